@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because SUNDIALS' CMake config looks for OpenMP (stack-notes.md).
+project(trotlab VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Debian's libSimTKcommon is built WITHOUT NDEBUG and Simbody's class layout depends on
+# it (stack-notes.md, pitfall 1). So NDEBUG is never defined in this project; Eigen's own
+# run-time checks are switched off with EIGEN_NO_DEBUG instead in optimised builds.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-declarations -UNDEBUG)
+if(CMAKE_BUILD_TYPE MATCHES "Release|RelWithDebInfo")
+  add_compile_definitions(EIGEN_NO_DEBUG)
+endif()
+
+find_package(Simbody 3.7 REQUIRED CONFIG)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED CONFIG)
+find_package(urdfdom REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED CONFIG)
+find_program(GNUPLOT_EXECUTABLE gnuplot)
+
+# Simbody's exported include directories; its config provides no namespaced target.
+add_library(trotlab_simbody INTERFACE)
+target_include_directories(trotlab_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+target_link_libraries(trotlab_simbody INTERFACE ${Simbody_LIBRARIES})
+
+# Simbody 3.7's headers do not compile as C++20 (its index types make the rewritten
+# operator== candidates ambiguous), so translation units that include Simbody are C++17.
+function(trotlab_uses_simbody target)
+  set_target_properties(${target} PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(${target} PRIVATE trotlab_simbody)
+endfunction()
+
+# Where the shipped robot models live (found by name: --robot hyq).
+set(TROTLAB_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
+set(TROTLAB_PLOTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/plots")
+
+# One static library per layer; dependencies point one way:
+# cli -> analysis -> control -> models -> core.
+add_subdirectory(core)
+add_subdirectory(models)
+add_subdirectory(control)
+add_subdirectory(analysis)
+add_subdirectory(cli)
+
+# The whole code as one library target.
+add_library(trotlab_lib INTERFACE)
+target_link_libraries(trotlab_lib INTERFACE trotlab_analysis trotlab_control trotlab_models trotlab_core)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,28 @@
+#pragma once
+// Shared pieces of the subcommands.
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <string>
+
+namespace trotlab::cli {
+
+/// Loads a YAML config file; InputError with the file name if unreadable or malformed.
+/// Top-level keys must be among `allowed`.
+YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::string>& allowed);
+
+/// True if the option was given on the command line.
+inline bool given(const CLI::App& app, const std::string& name) { return app.count(name) > 0; }
+
+/// Adds a double option with unit and default in its help text.
+CLI::Option* addNumber(CLI::App& app, const std::string& name, double& value,
+                       const std::string& unit, const std::string& doc);
+CLI::Option* addInteger(CLI::App& app, const std::string& name, int& value,
+                        const std::string& unit, const std::string& doc);
+
+void addDynamicsCommand(CLI::App& app);
+void addGaitCommand(CLI::App& app);
+void addLegInertiaCommand(CLI::App& app);
+
+}  // namespace trotlab::cli

@@ -1,0 +1,77 @@
+#include "control/swing.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace trotlab {
+
+namespace {
+struct TimeLaw {
+  double s, d, dd;  // sigma, dsigma/ds, d2sigma/ds2
+};
+TimeLaw quintic(double s) {
+  return {s * s * s * (10.0 - 15.0 * s + 6.0 * s * s), 30.0 * s * s * (1.0 - s) * (1.0 - s),
+          60.0 * s - 180.0 * s * s + 120.0 * s * s * s};
+}
+}  // namespace
+
+FootReference calcFootReference(const GaitSchedule& gait, double step_height, int leg, double t,
+                                const Vec3& p_nom_H, const Vec3& v_H) {
+  FootReference r;
+  r.phase = gait.findLegPhase(leg, t);
+  const Vec3 v(v_H.x(), v_H.y(), 0.0);
+  const Vec3 half_step = 0.5 * gait.getStanceDuration() * v;  // l_s / 2
+  if (!r.phase.swing) {
+    r.p = p_nom_H + half_step - r.phase.elapsed * v;
+    r.v = -v;
+    r.a.setZero();
+    return r;
+  }
+  const double T = gait.getSwingDuration();
+  const double s = r.phase.progress;
+  const TimeLaw law = quintic(s);
+  const double c = -std::cos(M_PI * law.s);
+  const double dc = M_PI * std::sin(M_PI * law.s) * law.d;
+  const double ddc = M_PI * M_PI * std::cos(M_PI * law.s) * law.d * law.d +
+                     M_PI * std::sin(M_PI * law.s) * law.dd;
+  const double e = std::sin(M_PI * law.s);
+  const double de = M_PI * std::cos(M_PI * law.s) * law.d;
+  const double dde = -M_PI * M_PI * std::sin(M_PI * law.s) * law.d * law.d +
+                     M_PI * std::cos(M_PI * law.s) * law.dd;
+  r.p = p_nom_H + c * half_step - T * (s - law.s) * v;
+  r.v = (dc * half_step - T * (1.0 - law.d) * v) / T;
+  r.a = (ddc * half_step + T * law.dd * v) / (T * T);
+  r.p.z() += step_height * e;
+  r.v.z() += step_height * de / T;
+  r.a.z() += step_height * dde / (T * T);
+  return r;
+}
+
+JointReference calcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
+                                  const Vec3& q_seed, const Vec3& q_nominal, const IkSettings& ik) {
+  const IkResult sol = solveLegIk(kin, ref.p, q_seed, q_nominal, ik);
+  if (!sol.success) {
+    throw InputError("leg " + std::string(kLegNames[leg]) + ": foot target (" + fmt(ref.p.x()) +
+                     ", " + fmt(ref.p.y()) + ", " + fmt(ref.p.z()) +
+                     ") m in the trunk frame is out of reach within the joint limits (closest " +
+                     fmt(sol.error) + " m away)");
+  }
+  JointReference jr;
+  jr.q = sol.q;
+  const Mat3 J = kin.calcFootJacobian(jr.q);
+  // Smallest singular value of J, from the eigenvalues of J^T J.
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(J.transpose() * J, Eigen::EigenvaluesOnly);
+  const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
+  if (!(sigma_min > 1e-4)) {
+    throw InputError("leg " + std::string(kLegNames[leg]) +
+                     ": singular at the foot target (smallest singular value of J " +
+                     fmt(sigma_min) + " m/rad)");
+  }
+  const Eigen::PartialPivLU<Mat3> lu(J);
+  jr.qd = lu.solve(ref.v);
+  jr.qdd = lu.solve(ref.a - kin.calcFootBiasAcceleration(jr.q, jr.qd));
+  return jr;
+}
+
+}  // namespace trotlab

@@ -1,0 +1,31 @@
+#include "core/csv_writer.hpp"
+
+#include <stdexcept>
+
+#include "core/json_writer.hpp"
+
+namespace trotlab {
+
+CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> header)
+    : file_(path), header_(std::move(header)) {
+  rowCells(header_);
+}
+
+void CsvWriter::row(const std::vector<double>& values) {
+  std::vector<std::string> cells;
+  cells.reserve(values.size());
+  for (double v : values) cells.push_back(formatNumber(v, 9));
+  rowCells(cells);
+}
+
+void CsvWriter::rowCells(const std::vector<std::string>& cells) {
+  if (cells.size() != header_.size()) {
+    throw std::logic_error("CSV row has " + std::to_string(cells.size()) + " cells, header " +
+                           std::to_string(header_.size()));
+  }
+  auto& out = file_.stream();
+  for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+  out << '\n';
+}
+
+}  // namespace trotlab

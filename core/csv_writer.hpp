@@ -1,0 +1,27 @@
+#pragma once
+// CSV tables with a header row whose names carry units ("vx[m/s]"); written atomically.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/atomic_file.hpp"
+
+namespace trotlab {
+
+class CsvWriter {
+ public:
+  /// Opens `path` (temporary until commit()) and writes the header.
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> header);
+  /// Appends one row of numbers (9 significant digits); the size must match the header.
+  void row(const std::vector<double>& values);
+  /// Appends one row of pre-formatted cells.
+  void rowCells(const std::vector<std::string>& cells);
+  void commit() { file_.commit(); }
+  std::size_t columns() const { return header_.size(); }
+
+ private:
+  AtomicFile file_;
+  std::vector<std::string> header_;
+};
+
+}  // namespace trotlab

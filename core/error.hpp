@@ -1,0 +1,20 @@
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace trotlab {
+
+/// Bad user input (file, flag, value, model). The CLI prints the message and exits with 2.
+/// Messages name the offending value and what is allowed.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Throws InputError(message) unless cond holds.
+void require(bool cond, const std::string& message);
+
+/// Formats a double compactly for messages ("%.6g").
+std::string fmt(double x);
+
+}  // namespace trotlab

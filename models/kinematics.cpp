@@ -1,0 +1,139 @@
+#include "models/kinematics.hpp"
+
+#include <ceres/ceres.h>
+
+namespace trotlab {
+
+namespace {
+Eigen::Isometry3d rotationAbout(const Vec3& axis, double angle) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  return X;
+}
+}  // namespace
+
+LegKinematics::LegKinematics(const LegDesc& leg) {
+  for (int k = 0; k < 3; ++k) {
+    X_PJ_[k] = leg.joints[k].X_PJ;
+    axis_[k] = leg.joints[k].axis_J;
+    lower_[k] = leg.joints[k].lower;
+    upper_[k] = leg.joints[k].upper;
+  }
+  p_LF_ = leg.p_LF;
+}
+
+void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
+                                    std::array<Vec3, 3>& a_B, Vec3& p_BF) const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 3; ++k) {
+    X = X * X_PJ_[k];
+    o_B[k] = X.translation();
+    a_B[k] = X.linear() * axis_[k];
+    X = X * rotationAbout(axis_[k], q[k]);
+  }
+  p_BF = X * p_LF_;
+}
+
+Vec3 LegKinematics::calcFootPosition(const Vec3& q) const {
+  std::array<Vec3, 3> o, a;
+  Vec3 p;
+  calcJointFrames(q, o, a, p);
+  return p;
+}
+
+Mat3 LegKinematics::calcFootJacobian(const Vec3& q) const {
+  std::array<Vec3, 3> o, a;
+  Vec3 p;
+  calcJointFrames(q, o, a, p);
+  Mat3 J;
+  for (int k = 0; k < 3; ++k) J.col(k) = a[k].cross(p - o[k]);
+  return J;
+}
+
+Vec3 LegKinematics::calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const {
+  std::array<Vec3, 3> o, a;
+  Vec3 p;
+  calcJointFrames(q, o, a, p);
+  // Velocities of the joint origins, axes and foot, for a chain of revolute joints.
+  Vec3 p_dot = Vec3::Zero();
+  for (int m = 0; m < 3; ++m) p_dot += qd[m] * a[m].cross(p - o[m]);
+  Vec3 result = Vec3::Zero();
+  Vec3 w_parent = Vec3::Zero();  // angular velocity of the body before joint k
+  for (int k = 0; k < 3; ++k) {
+    Vec3 o_dot = Vec3::Zero();
+    for (int m = 0; m < k; ++m) o_dot += qd[m] * a[m].cross(o[k] - o[m]);
+    const Vec3 a_dot = w_parent.cross(a[k]);
+    result += qd[k] * (a_dot.cross(p - o[k]) + a[k].cross(p_dot - o_dot));
+    w_parent += qd[k] * a[k];
+  }
+  return result;
+}
+
+namespace {
+
+class FootResidual final : public ceres::SizedCostFunction<3, 3> {
+ public:
+  FootResidual(const LegKinematics& kin, const Vec3& target) : kin_(kin), target_(target) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const Vec3 q(parameters[0][0], parameters[0][1], parameters[0][2]);
+    Eigen::Map<Vec3> r(residuals);
+    r = kin_.calcFootPosition(q) - target_;
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[0]);
+      J = kin_.calcFootJacobian(q);
+    }
+    return true;
+  }
+
+ private:
+  const LegKinematics& kin_;
+  Vec3 target_;
+};
+
+IkResult solveFrom(const LegKinematics& kin, const Vec3& target, const Vec3& seed,
+                   const IkSettings& s) {
+  IkResult r;
+  double q[3];
+  for (int k = 0; k < 3; ++k) q[k] = std::clamp(seed[k], kin.lower()[k], kin.upper()[k]);
+  FootResidual cost(kin, target);
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  problem.AddResidualBlock(&cost, nullptr, q);
+  for (int k = 0; k < 3; ++k) {
+    problem.SetParameterLowerBound(q, k, kin.lower()[k]);
+    problem.SetParameterUpperBound(q, k, kin.upper()[k]);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = s.max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.function_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  r.q = Vec3(q[0], q[1], q[2]);
+  r.error = (kin.calcFootPosition(r.q) - target).norm();
+  r.success = r.error <= s.tolerance;
+  return r;
+}
+
+}  // namespace
+
+IkResult solveLegIk(const LegKinematics& kin, const Vec3& p_BF, const Vec3& q_seed,
+                    const Vec3& q_nominal, const IkSettings& settings) {
+  IkResult best = solveFrom(kin, p_BF, q_seed, settings);
+  if (best.success) return best;
+  for (const Vec3& seed : {q_nominal, Vec3(0.5 * (kin.lower() + kin.upper()))}) {
+    const IkResult r = solveFrom(kin, p_BF, seed, settings);
+    if (r.error < best.error) best = r;
+    if (best.success) break;
+  }
+  return best;
+}
+
+}  // namespace trotlab

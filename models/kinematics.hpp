@@ -1,0 +1,61 @@
+#pragma once
+// Leg kinematics in the trunk frame B, computed from the description alone (no Simbody):
+// forward kinematics, the 3x3 foot Jacobian and its time derivative, and bounded inverse
+// kinematics (Ceres, box constraints = URDF joint limits).
+#include <string>
+
+#include "core/settings.hpp"
+#include "models/robot_description.hpp"
+
+namespace trotlab {
+
+class LegKinematics {
+ public:
+  LegKinematics() = default;
+  explicit LegKinematics(const LegDesc& leg);
+
+  /// p_BF: foot centre F in the trunk frame B at joint angles q (HAA, HFE, KFE) [m].
+  Vec3 calcFootPosition(const Vec3& q) const;
+  /// J = d p_BF / dq (3x3).
+  Mat3 calcFootJacobian(const Vec3& q) const;
+  /// Jdot(q, qd) * qd: the velocity-product part of the foot acceleration [m/s^2].
+  Vec3 calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const;
+  /// Joint axis origins and directions in B at q (for collision checks and tests).
+  void calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B, std::array<Vec3, 3>& a_B,
+                       Vec3& p_BF) const;
+
+  const Vec3& lower() const { return lower_; }
+  const Vec3& upper() const { return upper_; }
+  /// HAA joint position in B.
+  Vec3 getHipPosition() const { return X_PJ_[0].translation(); }
+
+ private:
+  std::array<Eigen::Isometry3d, 3> X_PJ_;
+  std::array<Vec3, 3> axis_;
+  Vec3 p_LF_ = Vec3::Zero();
+  Vec3 lower_ = Vec3::Zero(), upper_ = Vec3::Zero();
+};
+
+/// Settings of the inverse kinematics solver.
+struct IkSettings {
+  double tolerance = 1e-7;  ///< [m] a solution must put the foot this close to the target
+  int max_iterations = 50;  ///< [-] Levenberg-Marquardt iterations per seed
+  template <class V>
+  void visit(V& v) {
+    v.field("tolerance", tolerance, "m", Range::open(0.0, 0.01), "foot position tolerance");
+    v.field("max_iterations", max_iterations, "-", Range::closed(1, 1000), "LM iterations");
+  }
+};
+
+struct IkResult {
+  Vec3 q = Vec3::Zero();
+  double error = 0.0;  ///< |FK(q) - target| [m]
+  bool success = false;
+};
+
+/// Bounded IK: argmin |FK(q) - p_BF|^2 s.t. lower <= q <= upper, started from q_seed
+/// (then from the nominal pose and the joint-range centre if that fails).
+IkResult solveLegIk(const LegKinematics& kin, const Vec3& p_BF, const Vec3& q_seed,
+                    const Vec3& q_nominal, const IkSettings& settings = {});
+
+}  // namespace trotlab

@@ -1,0 +1,48 @@
+#pragma once
+// Simbody side of the model (include only from .cpp files of models/ and sim/).
+// Builds the Simbody tree of a RobotDescription into any matter subsystem.
+#include <Simbody.h>
+
+#include <array>
+
+#include "models/model.hpp"
+
+namespace trotlab {
+
+/// The mobilised bodies of one robot in a matter subsystem.
+struct RobotBodies {
+  SimTK::MobilizedBody trunk;  ///< Free mobilizer on Ground
+  std::array<SimTK::MobilizedBody, kNumJoints> links;  ///< Pin mobilizers, trotlab order
+  std::array<SimTK::MobilizedBodyIndex, kNumLegs> foot_bodies;
+  std::array<SimTK::Vec3, kNumLegs> p_LF;  ///< foot centres in their body frames
+};
+
+/// Adds trunk (Free) then legs LF, RF, LH, RH (HAA, HFE, KFE Pins) so that u follows
+/// trotlab's order: u[0:6] base, u[6 + 3 leg + j] joints.
+RobotBodies addRobotBodies(const RobotDescription& desc, SimTK::SimbodyMatterSubsystem& matter);
+
+/// Writes x into a Simbody state (q: quaternion, position, joints; u as given).
+void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::State& state);
+
+struct Model::Impl {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, kGravity};
+  RobotBodies bodies;
+  SimTK::Array_<SimTK::MobilizedBodyIndex> foot_index;
+  SimTK::Array_<SimTK::Vec3> foot_station;
+};
+
+struct Data::Impl {
+  SimTK::State state;
+  SimTK::Matrix M;
+  SimTK::Vector residual, zero_u, zero_forces_u;
+  SimTK::Matrix J;
+  SimTK::Vector Jdot_u;
+};
+
+inline SimTK::Vec3 toSimTK(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 toEigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+}  // namespace trotlab

@@ -1,0 +1,317 @@
+#include "models/robot_description.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+
+#ifndef TROTLAB_MODELS_DIR
+#error "TROTLAB_MODELS_DIR must be defined by the build"
+#endif
+
+namespace trotlab {
+
+namespace fs = std::filesystem;
+
+Mat3 MassProps::inertiaAboutOrigin() const {
+  return inertia_com + mass * (com.squaredNorm() * Mat3::Identity() - com * com.transpose());
+}
+
+MassProps MassProps::combinedWith(const MassProps& other, const Eigen::Isometry3d& X_AB) const {
+  MassProps out;
+  out.mass = mass + other.mass;
+  if (out.mass <= 0.0) return out;
+  const Vec3 c_other = X_AB * other.com;
+  out.com = (mass * com + other.mass * c_other) / out.mass;
+  const Mat3 R = X_AB.linear();
+  auto shift = [](const Mat3& I, double m, const Vec3& d) {
+    return I + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  };
+  out.inertia_com = shift(inertia_com, mass, com - out.com) +
+                    shift(R * other.inertia_com * R.transpose(), other.mass, c_other - out.com);
+  return out;
+}
+
+double RobotDescription::totalMass() const {
+  double m = trunk.mass;
+  for (int i = 0; i < kNumLegs; ++i) m += legMass(i);
+  return m;
+}
+
+double RobotDescription::legMass(int leg) const {
+  double m = 0.0;
+  for (const auto& b : legs[leg].bodies) m += b.mass;
+  return m;
+}
+
+std::string RobotDescription::jointLabel(int joint) const {
+  return std::string(kLegNames[joint / 3]) + "_" + std::string(kJointNames[joint % 3]);
+}
+
+std::vector<std::string> shippedRobotNames() { return {"hyq", "hyqreal"}; }
+
+fs::path findRobotUrdf(const std::string& name_or_path) {
+  for (const auto& n : shippedRobotNames()) {
+    if (name_or_path == n) return fs::path(TROTLAB_MODELS_DIR) / (n + ".urdf");
+  }
+  const fs::path p(name_or_path);
+  if (p.extension() == ".urdf" || name_or_path.find('/') != std::string::npos) return p;
+  std::string names;
+  for (const auto& n : shippedRobotNames()) names += (names.empty() ? "" : ", ") + n;
+  throw InputError("--robot: unknown robot '" + name_or_path + "' (allowed: " + names +
+                   ", or a path to a .urdf file)");
+}
+
+namespace {
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  return X;
+}
+
+MassProps massPropsOf(const urdf::Link& link, const std::string& where) {
+  MassProps mp;
+  if (!link.inertial) return mp;
+  const auto& in = *link.inertial;
+  if (!(in.mass >= 0.0) || !std::isfinite(in.mass)) {
+    throw InputError(where + ": link '" + link.name + "' has mass " + fmt(in.mass) +
+                     " (must be >= 0)");
+  }
+  const Eigen::Isometry3d X = toIsometry(in.origin);
+  Mat3 I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite()) throw InputError(where + ": link '" + link.name + "' has a non-finite inertia");
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(I);
+  const Vec3 ev = es.eigenvalues();
+  const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
+  if (ev.minCoeff() < -tol || ev[0] + ev[1] < ev[2] - tol) {
+    throw InputError(where + ": link '" + link.name +
+                     "' has an inertia that is not physical (principal moments must be >= 0 "
+                     "and satisfy the triangle inequality)");
+  }
+  mp.mass = in.mass;
+  mp.com = X.translation();
+  mp.inertia_com = X.linear() * I * X.linear().transpose();
+  return mp;
+}
+
+struct Merged {
+  MassProps props;
+  std::vector<std::pair<Vec3, double>> spheres;  // centre in the body frame, radius
+  std::vector<urdf::JointConstSharedPtr> moving_children;
+  std::vector<Eigen::Isometry3d> X_BP;  // pose of each moving child's parent link in body
+};
+
+// Collects a mobile body: `link` and everything attached to it through fixed joints.
+void mergeFixed(const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& X_BL, Merged& m,
+                const std::string& where) {
+  m.props = m.props.combinedWith(massPropsOf(*link, where), X_BL);
+  for (const auto& c : link->collision_array) {
+    if (!c || !c->geometry) continue;
+    if (c->geometry->type == urdf::Geometry::SPHERE) {
+      const auto* s = static_cast<const urdf::Sphere*>(c->geometry.get());
+      m.spheres.emplace_back(X_BL * toIsometry(c->origin).translation(), s->radius);
+    }
+  }
+  for (const auto& j : link->child_joints) {
+    const auto child = [&]() -> urdf::LinkConstSharedPtr {
+      for (const auto& cl : link->child_links)
+        if (cl->name == j->child_link_name) return cl;
+      return nullptr;
+    }();
+    if (!child) continue;
+    if (j->type == urdf::Joint::FIXED) {
+      mergeFixed(child, X_BL * toIsometry(j->parent_to_joint_origin_transform), m, where);
+    } else {
+      m.moving_children.push_back(j);
+      m.X_BP.push_back(X_BL);
+    }
+  }
+}
+
+std::string jointTypeName(int t) {
+  switch (t) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+urdf::LinkConstSharedPtr childLink(const urdf::ModelInterface& model, const urdf::Joint& j) {
+  return model.getLink(j.child_link_name);
+}
+
+JointDesc jointDesc(const urdf::Joint& j, const Eigen::Isometry3d& X_BP, const std::string& where) {
+  if (j.type != urdf::Joint::REVOLUTE) {
+    throw InputError(where + ": joint '" + j.name + "' is " + jointTypeName(j.type) +
+                     "; a leg joint must be revolute (with limits)");
+  }
+  if (!j.limits) throw InputError(where + ": revolute joint '" + j.name + "' has no <limit>");
+  JointDesc d;
+  d.name = j.name;
+  d.X_PJ = X_BP * toIsometry(j.parent_to_joint_origin_transform);
+  Vec3 a(j.axis.x, j.axis.y, j.axis.z);
+  if (!(a.norm() > 1e-9)) throw InputError(where + ": joint '" + j.name + "' has a zero axis");
+  d.axis_J = a.normalized();
+  d.lower = j.limits->lower;
+  d.upper = j.limits->upper;
+  d.effort = j.limits->effort;
+  d.velocity = j.limits->velocity;
+  if (!(d.lower < d.upper)) {
+    throw InputError(where + ": joint '" + j.name + "' has limits [" + fmt(d.lower) + ", " +
+                     fmt(d.upper) + "] (lower must be < upper)");
+  }
+  if (!(d.effort > 0.0) || !(d.velocity > 0.0)) {
+    throw InputError(where + ": joint '" + j.name + "' needs effort > 0 and velocity > 0 (got " +
+                     fmt(d.effort) + ", " + fmt(d.velocity) + ")");
+  }
+  return d;
+}
+
+void readSidecar(const fs::path& urdf_path, RobotDescription& desc) {
+  fs::path yaml = urdf_path;
+  yaml.replace_extension(".yaml");
+  if (!fs::exists(yaml)) return;
+  const std::string where = yaml.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ": not valid YAML: " + e.what());
+  }
+  const YAML::Node poses = root["nominal_joint_angles"];
+  if (!poses || !poses.IsMap()) throw InputError(where + ": needs a map 'nominal_joint_angles'");
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const YAML::Node n = poses[std::string(kLegNames[leg])];
+    if (!n || !n.IsSequence() || n.size() != 3) {
+      throw InputError(where + ": nominal_joint_angles." + std::string(kLegNames[leg]) +
+                       " must be a list of 3 angles [rad] (HAA, HFE, KFE)");
+    }
+    for (int j = 0; j < 3; ++j) {
+      double v = 0.0;
+      try {
+        v = n[j].as<double>();
+      } catch (const YAML::Exception&) {
+        throw InputError(where + ": nominal_joint_angles." + std::string(kLegNames[leg]) +
+                         " holds a non-number");
+      }
+      const JointDesc& jd = desc.legs[leg].joints[j];
+      if (!(v >= jd.lower && v <= jd.upper)) {
+        throw InputError(where + ": nominal angle " + fmt(v) + " of " + jd.name +
+                         " is outside its limits [" + fmt(jd.lower) + ", " + fmt(jd.upper) + "]");
+      }
+      desc.legs[leg].q_nominal[j] = v;
+    }
+  }
+  desc.nominal_from_sidecar = true;
+}
+
+}  // namespace
+
+RobotDescription loadRobotDescription(const fs::path& urdf_path) {
+  const std::string where = urdf_path.string();
+  std::ifstream in(urdf_path);
+  if (!in) throw InputError("cannot read URDF file '" + where + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
+  if (!model) throw InputError(where + ": not a valid URDF (the URDF parser rejected it)");
+  const urdf::LinkConstSharedPtr root = model->getRoot();
+  if (!root) throw InputError(where + ": URDF has no root link");
+
+  RobotDescription desc;
+  desc.name = model->getName();
+  desc.urdf_path = urdf_path;
+  desc.trunk_link = root->name;
+  Merged trunk;
+  mergeFixed(root, Eigen::Isometry3d::Identity(), trunk, where);
+  desc.trunk = trunk.props;
+  const std::string not_quadruped =
+      ": not a 4-leg x 3-joint quadruped: ";
+  if (trunk.moving_children.size() != kNumLegs) {
+    throw InputError(where + not_quadruped + "the trunk '" + root->name + "' has " +
+                     std::to_string(trunk.moving_children.size()) +
+                     " moving child joints (need exactly 4 hip joints)");
+  }
+  if (!(desc.trunk.mass > 0.0)) throw InputError(where + ": the trunk has no mass");
+
+  std::array<bool, kNumLegs> seen{};
+  for (std::size_t c = 0; c < trunk.moving_children.size(); ++c) {
+    LegDesc leg;
+    urdf::JointConstSharedPtr joint = trunk.moving_children[c];
+    Eigen::Isometry3d X_BP = trunk.X_BP[c];
+    for (int k = 0; k < kJointsPerLeg; ++k) {
+      leg.joints[k] = jointDesc(*joint, X_BP, where);
+      const auto child = childLink(*model, *joint);
+      Merged body;
+      mergeFixed(child, Eigen::Isometry3d::Identity(), body, where);
+      leg.links[k] = child->name;
+      leg.bodies[k] = body.props;
+      if (k < kJointsPerLeg - 1) {
+        if (body.moving_children.size() != 1) {
+          throw InputError(where + not_quadruped + "link '" + child->name + "' has " +
+                           std::to_string(body.moving_children.size()) +
+                           " moving child joints (a leg is a chain of exactly 3 joints)");
+        }
+        joint = body.moving_children[0];
+        X_BP = body.X_BP[0];
+      } else {
+        if (!body.moving_children.empty()) {
+          throw InputError(where + not_quadruped + "the leg ending at '" + child->name +
+                           "' has more than 3 moving joints");
+        }
+        if (body.spheres.size() != 1) {
+          throw InputError(where + ": the lower leg '" + child->name + "' needs exactly one "
+                           "sphere collision (the foot), found " +
+                           std::to_string(body.spheres.size()));
+        }
+        leg.p_LF = body.spheres[0].first;
+        leg.foot_radius = body.spheres[0].second;
+        if (!(leg.foot_radius > 0.0)) {
+          throw InputError(where + ": foot sphere of '" + child->name + "' has radius " +
+                           fmt(leg.foot_radius));
+        }
+      }
+    }
+    const Vec3 p_hip = leg.joints[0].X_PJ.translation();
+    if (std::abs(p_hip.x()) < 1e-6 || std::abs(p_hip.y()) < 1e-6) {
+      throw InputError(where + ": cannot tell which leg hip joint '" + leg.joints[0].name +
+                       "' belongs to (its position must have x != 0 and y != 0 in the trunk "
+                       "frame: x > 0 front, y > 0 left)");
+    }
+    const bool front = p_hip.x() > 0, left = p_hip.y() > 0;
+    const int id = front ? (left ? LF : RF) : (left ? LH : RH);
+    if (seen[id]) {
+      throw InputError(where + not_quadruped + "two hips in the " + std::string(kLegNames[id]) +
+                       " quadrant");
+    }
+    seen[id] = true;
+    desc.legs[id] = leg;
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (int j = 0; j < 3; ++j) {
+      const auto& jd = desc.legs[leg].joints[j];
+      desc.legs[leg].q_nominal[j] = std::clamp(0.0, jd.lower, jd.upper);
+    }
+  }
+  readSidecar(urdf_path, desc);
+  return desc;
+}
+
+}  // namespace trotlab

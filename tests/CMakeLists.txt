@@ -1,0 +1,5 @@
+add_executable(trotlab_tests test_dynamics.cpp)
+target_link_libraries(trotlab_tests PRIVATE trotlab_lib GTest::gtest GTest::gtest_main)
+trotlab_uses_simbody(trotlab_tests)
+include(GoogleTest)
+gtest_discover_tests(trotlab_tests DISCOVERY_TIMEOUT 60)
