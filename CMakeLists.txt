@@ -47,16 +47,20 @@ set(TROTLAB_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 set(TROTLAB_PLOTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/plots")
 
 # One static library per layer; dependencies point one way:
-# cli -> analysis -> control -> models -> core.
+# cli -> analysis -> sim -> control -> {models, qp, terrain} -> core.
 add_subdirectory(core)
+add_subdirectory(qp)
 add_subdirectory(models)
+add_subdirectory(terrain)
 add_subdirectory(control)
+add_subdirectory(sim)
 add_subdirectory(analysis)
 add_subdirectory(cli)
 
 # The whole code as one library target.
 add_library(trotlab_lib INTERFACE)
-target_link_libraries(trotlab_lib INTERFACE trotlab_analysis trotlab_control trotlab_models trotlab_core)
+target_link_libraries(trotlab_lib INTERFACE trotlab_analysis trotlab_sim trotlab_control
+  trotlab_models trotlab_qp trotlab_terrain trotlab_core)
 
 enable_testing()
 add_subdirectory(tests)

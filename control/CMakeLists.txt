@@ -1,2 +1,2 @@
 add_library(trotlab_control STATIC gait.cpp swing.cpp)
-target_link_libraries(trotlab_control PUBLIC trotlab_models trotlab_core)
+target_link_libraries(trotlab_control PUBLIC trotlab_models trotlab_qp trotlab_terrain trotlab_core)

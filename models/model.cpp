@@ -51,6 +51,17 @@ RobotBodies addRobotBodies(const RobotDescription& desc, SimTK::SimbodyMatterSub
   return b;
 }
 
+void calcGravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                           double g, SimTK::Vector_<SimTK::SpatialVec>& F) {
+  F.resize(matter.getNumBodies());
+  F.setToZero();
+  for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+    const SimTK::MobilizedBody& mobod = matter.getMobilizedBody(b);
+    const SimTK::MassProperties& mp = mobod.getBodyMassProperties(s);
+    mobod.applyForceToBodyPoint(s, mp.getMassCenter(), SimTK::Vec3(0, 0, -g * mp.getMass()), F);
+  }
+}
+
 void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::State& state) {
   const Quat& qt = x.quat_WB;
   SimTK::Vector& q = state.updQ();
@@ -206,24 +217,42 @@ void calcBiasForces(const Model& model, Data& data) {
   const Model::Impl& mi = model.impl();
   const SimTK::State& s = data.impl->state;
   // Inverse dynamics at udot = 0 with gravity as the only applied force: M*0 + h - 0.
+  calcGravityBodyForces(mi.matter, s, kGravity, data.impl->gravity_forces);
   mi.matter.calcResidualForceIgnoringConstraints(s, data.impl->zero_forces_u,
-                                                 mi.gravity.getBodyForces(s), data.impl->zero_u,
+                                                 data.impl->gravity_forces, data.impl->zero_u,
                                                  data.impl->residual);
   for (int i = 0; i < kNumDofs; ++i) data.h[i] = data.impl->residual[i];
 }
 
 void calcFootKinematics(const Model& model, Data& data) {
-  const Model::Impl& mi = model.impl();
+  // Analytic, from the leg kinematics and the trunk motion (checked against Simbody's
+  // station Jacobian and bias in the tests): with r = R_WB p_BF(q),
+  //   v_WF = v_WB + w x r + R_WB J q_dot,
+  //   a_WF = [J_c udot] + w x (w x r) + 2 w x (R_WB J q_dot) + R_WB Jdot q_dot.
   const SimTK::State& s = data.impl->state;
+  const SimTK::Vector& q = s.getQ();
+  const SimTK::Vector& u = s.getU();
+  const Mat3 R = Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  const Vec3 w(u[0], u[1], u[2]);
+  data.J_c.setZero();
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const auto& body = mi.matter.getMobilizedBody(mi.foot_index[leg]);
-    data.p_WF[leg] = toEigen(body.findStationLocationInGround(s, mi.foot_station[leg]));
-  }
-  mi.matter.calcStationJacobian(s, mi.foot_index, mi.foot_station, data.impl->J);
-  mi.matter.calcBiasForStationJacobian(s, mi.foot_index, mi.foot_station, data.impl->Jdot_u);
-  for (int r = 0; r < 12; ++r) {
-    for (int c = 0; c < kNumDofs; ++c) data.J_c(r, c) = data.impl->J(r, c);
-    data.Jdot_u[r] = data.impl->Jdot_u[r];
+    const LegKinematics& kin = model.legKinematics(leg);
+    const Vec3 q_leg(q[7 + 3 * leg], q[8 + 3 * leg], q[9 + 3 * leg]);
+    const Vec3 qd_leg(u[6 + 3 * leg], u[7 + 3 * leg], u[8 + 3 * leg]);
+    std::array<Vec3, 3> o, a;
+    Vec3 p_BF;
+    kin.calcJointFrames(q_leg, o, a, p_BF);
+    Mat3 J;
+    for (int k = 0; k < 3; ++k) J.col(k) = a[k].cross(p_BF - o[k]);
+    const Vec3 r = R * p_BF;
+    data.p_WF[leg] = data.p_WB + r;
+    auto rows = data.J_c.middleRows<3>(3 * leg);
+    rows.block<3, 3>(0, 0) << 0.0, r.z(), -r.y(), -r.z(), 0.0, r.x(), r.y(), -r.x(), 0.0;  // -[r]x
+    rows.block<3, 3>(0, 3).setIdentity();
+    rows.block<3, 3>(0, 6 + 3 * leg) = R * J;
+    const Vec3 v_rel = R * (J * qd_leg);
+    data.Jdot_u.segment<3>(3 * leg) = w.cross(w.cross(r)) + 2.0 * w.cross(v_rel) +
+                                      R * kin.calcFootBiasAcceleration(q_leg, qd_leg);
   }
 }
 
@@ -279,16 +308,14 @@ std::vector<BodyKinematics> calcBodyKinematics(const Model& model, const Data& d
 Vec18 calcForwardDynamics(const Model& model, Data& data, const Vec12& tau, bool gravity) {
   const Model::Impl& mi = model.impl();
   SimTK::State& s = data.impl->state;
-  mi.gravity.setMagnitude(s, gravity ? kGravity : 0.0);
-  mi.system.realize(s, SimTK::Stage::Velocity);
+  mi.system.realize(s, SimTK::Stage::Dynamics);  // required by calcAcceleration...
   SimTK::Vector f(kNumDofs, 0.0);
   for (int j = 0; j < kNumJoints; ++j) f[6 + j] = tau[j];
-  SimTK::Vector_<SimTK::SpatialVec> body_forces = mi.gravity.getBodyForces(s);
+  SimTK::Vector_<SimTK::SpatialVec> body_forces;
+  calcGravityBodyForces(mi.matter, s, gravity ? kGravity : 0.0, body_forces);
   SimTK::Vector udot;
   SimTK::Vector_<SimTK::SpatialVec> A_GB;
   mi.matter.calcAccelerationIgnoringConstraints(s, f, body_forces, udot, A_GB);
-  mi.gravity.setMagnitude(s, kGravity);
-  mi.system.realize(s, SimTK::Stage::Velocity);
   Vec18 out;
   for (int i = 0; i < kNumDofs; ++i) out[i] = udot[i];
   return out;

@@ -103,7 +103,8 @@ void setState(const Model& model, Data& data, const RobotState& x);
 void calcMassMatrix(const Model& model, Data& data);
 /// data.h = C(q, u) u + g(q): tau = M udot + h, computed as inverse dynamics at udot = 0.
 void calcBiasForces(const Model& model, Data& data);
-/// data.p_WF, data.J_c and data.Jdot_u for the four foot centres.
+/// data.p_WF, data.J_c and data.Jdot_u for the four foot centres (analytic; equal to
+/// Simbody's station Jacobian and its bias, see tests).
 void calcFootKinematics(const Model& model, Data& data);
 /// M, h and the foot kinematics at the state already set.
 void calcDynamics(const Model& model, Data& data);

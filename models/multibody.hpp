@@ -21,6 +21,10 @@ struct RobotBodies {
 /// trotlab's order: u[0:6] base, u[6 + 3 leg + j] joints.
 RobotBodies addRobotBodies(const RobotDescription& desc, SimTK::SimbodyMatterSubsystem& matter);
 
+/// Sets F to the gravity forces (magnitude g along -z of Ground) on every body of the robot.
+void calcGravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                           double g, SimTK::Vector_<SimTK::SpatialVec>& F);
+
 /// Writes x into a Simbody state (q: quaternion, position, joints; u as given).
 void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::State& state);
 
@@ -30,6 +34,7 @@ struct Model::Impl {
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, kGravity};
   RobotBodies bodies;
+  // Foot bodies and stations, for Simbody station queries (tests compare with them).
   SimTK::Array_<SimTK::MobilizedBodyIndex> foot_index;
   SimTK::Array_<SimTK::Vec3> foot_station;
 };
@@ -38,8 +43,7 @@ struct Data::Impl {
   SimTK::State state;
   SimTK::Matrix M;
   SimTK::Vector residual, zero_u, zero_forces_u;
-  SimTK::Matrix J;
-  SimTK::Vector Jdot_u;
+  SimTK::Vector_<SimTK::SpatialVec> gravity_forces;
 };
 
 inline SimTK::Vec3 toSimTK(const Vec3& v) { return {v.x(), v.y(), v.z()}; }

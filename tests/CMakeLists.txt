@@ -1,4 +1,4 @@
-add_executable(trotlab_tests test_dynamics.cpp)
+add_executable(trotlab_tests test_dynamics.cpp test_gait.cpp test_models.cpp)
 target_link_libraries(trotlab_tests PRIVATE trotlab_lib GTest::gtest GTest::gtest_main)
 trotlab_uses_simbody(trotlab_tests)
 include(GoogleTest)

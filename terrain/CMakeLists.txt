@@ -1,0 +1,3 @@
+add_library(trotlab_terrain INTERFACE)
+target_include_directories(trotlab_terrain INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(trotlab_terrain INTERFACE trotlab_core)

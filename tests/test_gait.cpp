@@ -1,0 +1,282 @@
+// Gait timing (control/gait.hpp) against the thesis' Tables 5.1/5.2, and the swing and
+// joint references (control/swing.hpp) against finite differences and the documented
+// formulas.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "control/gait.hpp"
+#include "control/swing.hpp"
+#include "core/error.hpp"
+#include "models/model.hpp"
+#include "test_util.hpp"
+
+namespace trotlab {
+namespace {
+
+// The thesis prints times rounded to 0.01 s (e.g. 1/1.4 = 0.714 printed as 0.72), so the
+// table comparison allows 0.01 s.
+constexpr double kTableTol = 0.01;
+
+// 10. Table 5.1 (per-leg lift-off/touchdown) and Table 5.2 (ordered stance changes).
+TEST(Gait, ThesisTables51And52) {
+  const GaitSchedule g(findGaitSequence("trot"), 1.4, 0.65);
+  // Table 5.1: lift-off times of cycles 0 and 1; touchdown times of those swings.
+  const double liftoff[4][2] = {{0.0, 0.72}, {0.36, 1.07}, {0.36, 1.07}, {0.0, 0.72}};
+  const double touchdown[4][2] = {{0.25, 0.97}, {0.61, 1.32}, {0.61, 1.32}, {0.25, 0.97}};
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (int n = 0; n < 2; ++n) {
+      const double lo = g.findLiftoffTime(leg, n);
+      EXPECT_NEAR(lo, liftoff[leg][n], kTableTol) << kLegNames[leg] << " cycle " << n;
+      EXPECT_NEAR(lo + g.getSwingDuration(), touchdown[leg][n], kTableTol)
+          << kLegNames[leg] << " cycle " << n;
+      // Exact values from the definitions: trot offsets LF = RH = 0, RF = LH = 1/2 cycle
+      // (thesis: LF and RH start), swing lasting (1 - D_f) / f_s. Rounding only: 1e-12 s.
+      const double offset = (leg == LF || leg == RH) ? 0.0 : 0.5;
+      EXPECT_NEAR(lo, (n + offset) / 1.4, 1e-12);
+    }
+  }
+  EXPECT_NEAR(g.getSwingDuration(), 0.35 / 1.4, 1e-12);
+  EXPECT_NEAR(g.getStanceDuration(), 0.65 / 1.4, 1e-12);
+  EXPECT_NEAR(g.getPeriod(), 1.0 / 1.4, 1e-12);
+
+  // Table 5.2 (k = 6..9, elided there, come from Table 5.1).
+  const std::vector<std::string> labels{"L_LF", "L_RH", "T_LF", "T_RH", "L_RF", "L_LH",
+                                        "T_RF", "T_LH", "L_LF", "L_RH", "T_LF", "T_RH",
+                                        "L_RF", "L_LH", "T_RF", "T_LH"};
+  const std::vector<double> dts{0,    0,    0.25, 0.25, 0.36, 0.36, 0.61, 0.61,
+                                0.72, 0.72, 0.97, 0.97, 1.07, 1.07, 1.32, 1.32};
+  const auto changes = g.calcStanceChanges(0.0, 2);
+  ASSERT_EQ(changes.size(), 16u);
+  for (std::size_t k = 0; k < changes.size(); ++k) {
+    EXPECT_EQ(changes[k].label(), labels[k]) << "k = " << k;
+    EXPECT_NEAR(changes[k].dt, dts[k], kTableTol) << "k = " << k;
+    EXPECT_NEAR(changes[k].t, changes[k].dt, 1e-12) << "k = " << k;  // t0 = 0
+    EXPECT_EQ(changes[k].liftoff, labels[k][0] == 'L');
+  }
+
+  // From a later query time the same events appear shifted (dt measured from t0).
+  const double t0 = 0.3;
+  const auto later = g.calcStanceChanges(t0, 2);
+  ASSERT_EQ(later.size(), 16u);
+  for (std::size_t k = 0; k + 1 < later.size(); ++k) EXPECT_LE(later[k].t, later[k + 1].t);
+  for (const auto& c : later) {
+    EXPECT_GE(c.t, t0);
+    EXPECT_LT(c.t, t0 + 2 / 1.4);
+    EXPECT_NEAR(c.dt, c.t - t0, 1e-12);
+  }
+  EXPECT_EQ(later.front().label(), "L_RF");  // first event after 0.3 s: L_RF/L_LH at 0.357
+}
+
+// 11. findLegPhase against an independent reading of the schedule; bad input.
+TEST(Gait, LegPhaseConsistencyAndBadInput) {
+  std::mt19937 rng(1111);
+  for (const std::string name : {"trot", "pace", "bound", "crawl"}) {
+    const GaitSequence seq = findGaitSequence(name);
+    const double fs = 1.7, df = 0.6;
+    const GaitSchedule g(seq, fs, df);
+    const double T = 1.0 / fs, T_sw = (1 - df) * T, T_st = df * T;
+    for (int k = 0; k < 200; ++k) {
+      const double t = test::uniform(rng, -2.0, 5.0);
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        const LegPhase p = g.findLegPhase(leg, t);
+        // Last lift-off at or before t, from the header's definition t = (n + o) / f_s.
+        const double n = std::floor(t * fs - seq.offsets[leg]);
+        const double since = t - (n + seq.offsets[leg]) * T;  // in [0, T)
+        const bool swing = since < T_sw;
+        // Away from phase boundaries (1e-9 s) the classification is unambiguous.
+        if (std::abs(since - T_sw) < 1e-9 || since < 1e-9 || T - since < 1e-9) continue;
+        EXPECT_EQ(p.swing, swing) << name << " leg " << leg << " t " << t;
+        const double dur = swing ? T_sw : T_st;
+        const double el = swing ? since : since - T_sw;
+        // Times of order 1 s: rounding 1e-15; 1e-12 s.
+        EXPECT_NEAR(p.elapsed, el, 1e-12);
+        EXPECT_NEAR(p.remaining, dur - el, 1e-12);
+        EXPECT_NEAR(p.progress, el / dur, 1e-11);
+        EXPECT_GE(p.progress, 0.0);
+        EXPECT_LT(p.progress, 1.0);
+      }
+    }
+  }
+  // Exactly at a lift-off the leg is swinging with progress 0; at touchdown it stands.
+  const GaitSchedule trot(findGaitSequence("trot"), 1.4, 0.65);
+  EXPECT_TRUE(trot.findLegPhase(LF, 0.0).swing);
+  EXPECT_NEAR(trot.findLegPhase(LF, 0.0).progress, 0.0, 1e-12);
+  EXPECT_FALSE(trot.findLegPhase(LF, 0.25 + 1e-9).swing);
+  EXPECT_FALSE(trot.findLegPhase(RF, 0.1).swing);
+
+  const GaitSequence seq = findGaitSequence("trot");
+  EXPECT_THROW(GaitSchedule(seq, 0.0, 0.6), InputError);
+  EXPECT_THROW(GaitSchedule(seq, -1.0, 0.6), InputError);
+  EXPECT_THROW(GaitSchedule(seq, 1.4, 0.0), InputError);
+  EXPECT_THROW(GaitSchedule(seq, 1.4, 1.0), InputError);
+  EXPECT_THROW(GaitSchedule(seq, 1.4, -0.2), InputError);
+  EXPECT_THROW(GaitSchedule(seq, 1.4, 1.5), InputError);
+  EXPECT_THROW(GaitSchedule(seq, std::nan(""), 0.6), InputError);
+  EXPECT_THROW(GaitSchedule(seq, 1.4, std::nan("")), InputError);
+  EXPECT_NO_THROW(GaitSchedule(seq, 1.4, 0.65));
+  EXPECT_THROW(findGaitSequence("gallop"), InputError);
+  EXPECT_THROW(findGaitSequence(""), InputError);
+  EXPECT_THROW(findGaitSequence("Trot"), InputError);
+}
+
+// The documented swing formula (control/swing.hpp header), written out independently.
+Vec3 swingFormula(const Vec3& p_nom, const Vec3& v, double T_sw, double T_st, double h_s,
+                  double s) {
+  const double sigma = 10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5);
+  const Vec3 vh(v.x(), v.y(), 0.0);
+  const Vec3 l_s = vh * T_st;
+  Vec3 p = p_nom - std::cos(M_PI * sigma) * 0.5 * l_s - vh * T_sw * (s - sigma);
+  p.z() = p_nom.z() + h_s * std::sin(M_PI * sigma);
+  return p;
+}
+
+struct SwingCase {
+  GaitSchedule gait;
+  double h_s;
+  Vec3 p_nom, v;
+};
+
+// 12. Swing reference: derivatives, continuity, apex and touchdown.
+TEST(Swing, FootReferenceDerivativesContinuityApexTouchdown) {
+  const std::vector<SwingCase> cases{
+      {GaitSchedule(findGaitSequence("trot"), 1.4, 0.65), 0.10, Vec3(0.37, 0.32, -0.57),
+       Vec3(0.5, 0.1, 0.0)},
+      {GaitSchedule(findGaitSequence("crawl"), 2.0, 0.7), 0.15, Vec3(-0.4, -0.25, -0.46),
+       Vec3(-0.3, 0.2, 0.3)},  // v_H.z must be ignored
+  };
+  std::mt19937 rng(1212);
+  for (const SwingCase& c : cases) {
+    const GaitSchedule& g = c.gait;
+    const double T_sw = g.getSwingDuration(), T_st = g.getStanceDuration();
+    const Vec3 vh(c.v.x(), c.v.y(), 0.0);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      auto ref = [&](double t) { return calcFootReference(g, c.h_s, leg, t, c.p_nom, c.v); };
+      // Derivatives by central differences at random times inside a phase (at least 1e-4 s
+      // from its ends). Step 1e-6 s: truncation eps^2 p''' / 6 with |p'''| <~ 1e4 m/s^3
+      // -> 2e-9; rounding 1e-16 * 1 m / 1e-6 s = 1e-10. Tolerance 1e-6 (m/s, m/s^2).
+      const double eps = 1e-6;
+      for (int k = 0; k < 100; ++k) {
+        const double t = test::uniform(rng, 0.0, 2.0 * g.getPeriod());
+        const FootReference r = ref(t);
+        if (r.phase.elapsed < 1e-4 || r.phase.remaining < 1e-4) continue;
+        const FootReference rp = ref(t + eps), rm = ref(t - eps);
+        ASSERT_EQ(rp.phase.swing, r.phase.swing);
+        ASSERT_EQ(rm.phase.swing, r.phase.swing);
+        EXPECT_LE((r.v - (rp.p - rm.p) / (2 * eps)).norm(), 1e-6) << "leg " << leg << " t " << t;
+        EXPECT_LE((r.a - (rp.v - rm.v) / (2 * eps)).norm(), 1e-6) << "leg " << leg << " t " << t;
+        // Position against the documented formula (stance: straight line at -v from
+        // +l_s/2 to -l_s/2 about p_nom). Same arithmetic, rounding only: 1e-12 m.
+        const Vec3 p_doc =
+            r.phase.swing
+                ? swingFormula(c.p_nom, c.v, T_sw, T_st, c.h_s, r.phase.progress)
+                : Vec3(c.p_nom + 0.5 * T_st * vh - r.phase.elapsed * vh);
+        EXPECT_LE((r.p - p_doc).norm(), 1e-12) << "leg " << leg << " t " << t;
+      }
+      // Continuity at lift-off and touchdown: C2 by design, so across t_e -+ 1e-7 s the
+      // position changes by |v| dt ~ 1e-7, the velocity by |a| dt ~ 1e-5, and the
+      // acceleration by the jerk step (<= 60 pi h_s / T_sw^3 ~ 2e3 m/s^3) x dt ~ 2e-4.
+      // Tolerances 1e-5 m, 1e-4 m/s, 1e-2 m/s^2; a real step (e.g. sigma' != 0 at the
+      // ends, or a sign error in the -v T_sw (s - sigma) term) is O(0.1-10).
+      for (int n = 0; n < 2; ++n) {
+        const double lo = g.findLiftoffTime(leg, n);
+        for (const double te : {lo, lo + T_sw}) {
+          const FootReference a = ref(te - 1e-7), b = ref(te + 1e-7);
+          EXPECT_NE(a.phase.swing, b.phase.swing) << "leg " << leg << " t " << te;
+          EXPECT_LE((a.p - b.p).norm(), 1e-5) << "leg " << leg << " t " << te;
+          EXPECT_LE((a.v - b.v).norm(), 1e-4) << "leg " << leg << " t " << te;
+          EXPECT_LE((a.a - b.a).norm(), 1e-2) << "leg " << leg << " t " << te;
+          // The foot is still in World at both ends: velocity in H = -v, acceleration 0.
+          EXPECT_LE((a.v + vh).norm(), 1e-4);
+          EXPECT_LE(a.a.norm(), 1e-2);
+        }
+        // Apex: at mid-swing z = z_nom + h_s, and xy = p_nom (symmetric ellipse).
+        const FootReference mid = ref(lo + 0.5 * T_sw);
+        ASSERT_TRUE(mid.phase.swing);
+        EXPECT_NEAR(mid.p.z(), c.p_nom.z() + c.h_s, 1e-12);
+        EXPECT_NEAR(mid.p.x(), c.p_nom.x(), 1e-12);
+        EXPECT_NEAR(mid.p.y(), c.p_nom.y(), 1e-12);
+        EXPECT_NEAR(mid.v.z(), 0.0, 1e-9);
+        // ... and it is the highest point of the swing.
+        for (int i = 1; i < 50; ++i) {
+          EXPECT_LE(ref(lo + i * T_sw / 50).p.z(), mid.p.z() + 1e-12);
+        }
+        // Touchdown at p_nom + l_s/2 (l_s = v T_st), lift-off at p_nom - l_s/2.
+        const Vec3 half = 0.5 * T_st * vh;
+        EXPECT_LE((ref(lo + T_sw).p - (c.p_nom + half)).norm(), 1e-12);
+        EXPECT_LE((ref(lo + T_sw - 1e-9).p - (c.p_nom + half)).norm(), 1e-8);
+        EXPECT_LE((ref(lo + 1e-9).p - (c.p_nom - half)).norm(), 1e-8);
+      }
+    }
+  }
+}
+
+// 13. Joint reference: consistent with the leg kinematics and with its own time derivatives.
+class JointRef : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(Robots, JointRef, ::testing::ValuesIn(test::robotNames()),
+                         [](const auto& info) { return info.param; });
+
+TEST_P(JointRef, MapsToFootMotionAndMatchesTimeDerivatives) {
+  const auto model = test::robot(GetParam());
+  const GaitSchedule g(findGaitSequence("trot"), 1.4, 0.65);
+  const double h_s = 0.1;
+  const Vec3 v(0.4, 0.1, 0.0);
+  // A tight IK tolerance makes q(t) smooth to ~1e-11 rad so that it can be differentiated
+  // numerically (the default 1e-7 m would leave ~3e-7 rad of noise).
+  IkSettings ik;
+  ik.tolerance = 1e-11;
+  ik.max_iterations = 200;
+  const Vec12 q_nom = model->getNominalJointAngles();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegKinematics& kin = model->legKinematics(leg);
+    const Vec3 p_nom = model->getNominalFootPositions()[leg];
+    const Vec3 qn = q_nom.segment<3>(3 * leg);
+    auto jref = [&](double t, const Vec3& seed) {
+      return calcJointReference(kin, leg, calcFootReference(g, h_s, leg, t, p_nom, v), seed, qn,
+                                ik);
+    };
+    const double lo = g.findLiftoffTime(leg, 0);
+    Vec3 seed = qn;
+    for (int i = 0; i <= 40; ++i) {
+      const double t = lo + (i + 0.5) * g.getPeriod() / 41;  // swing and stance
+      const FootReference fr = calcFootReference(g, h_s, leg, t, p_nom, v);
+      const JointReference jr = calcJointReference(kin, leg, fr, seed, qn, ik);
+      seed = jr.q;
+      // Mapped back through the kinematics: FK(q) = p, J qd = v, J qdd + Jdot qd = a.
+      // Linear solves with cond(J) ~ 10: rounding ~1e-14; tolerance 1e-8 (m, m/s, m/s^2).
+      const Mat3 J = kin.calcFootJacobian(jr.q);
+      EXPECT_LE((kin.calcFootPosition(jr.q) - fr.p).norm(), 1e-8) << "leg " << leg << " t " << t;
+      EXPECT_LE((J * jr.qd - fr.v).norm(), 1e-8) << "leg " << leg << " t " << t;
+      EXPECT_LE((J * jr.qdd + kin.calcFootBiasAcceleration(jr.q, jr.qd) - fr.a).norm(), 1e-8)
+          << "leg " << leg << " t " << t;
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_GE(jr.q[j], kin.lower()[j]);
+        EXPECT_LE(jr.q[j], kin.upper()[j]);
+      }
+      // Time derivatives by central differences (step 1e-5 s): IK noise ~1e-11 rad / 1e-5
+      // = 1e-6 rad/s; truncation eps^2 |q'''| / 6 with |q'''| <~ 1e4 rad/s^3 -> 2e-7. qdd is
+      // differenced from qd (itself smooth to ~1e-10). Tolerance 1e-4 x max(1, |value|).
+      if (!fr.phase.swing || fr.phase.elapsed < 1e-4 || fr.phase.remaining < 1e-4) continue;
+      const double eps = 1e-5;
+      const JointReference jp = jref(t + eps, jr.q), jm = jref(t - eps, jr.q);
+      const Vec3 qd_fd = (jp.q - jm.q) / (2 * eps);
+      const Vec3 qdd_fd = (jp.qd - jm.qd) / (2 * eps);
+      EXPECT_LE((qd_fd - jr.qd).norm(), 1e-4 * std::max(1.0, jr.qd.norm()))
+          << "leg " << leg << " t " << t;
+      EXPECT_LE((qdd_fd - jr.qdd).norm(), 1e-4 * std::max(1.0, jr.qdd.norm()))
+          << "leg " << leg << " t " << t;
+    }
+  }
+  // Out of reach: a foot reference 2 m below the hip throws InputError.
+  FootReference far;
+  far.p = model->legKinematics(LF).getHipPosition() - Vec3(0, 0, 2.0);
+  EXPECT_THROW(calcJointReference(model->legKinematics(LF), LF, far, q_nom.head<3>(),
+                                  q_nom.head<3>()),
+               InputError);
+}
+
+}  // namespace
+}  // namespace trotlab

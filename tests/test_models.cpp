@@ -1,0 +1,212 @@
+// The URDF loader (models/robot_description.hpp) on good and bad input, the shipped models'
+// masses and poses, and the strict number parsing of core/parse.hpp.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "models/model.hpp"
+#include "models/robot_description.hpp"
+#include "test_util.hpp"
+
+namespace trotlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A scratch directory for one test, removed afterwards.
+class Loader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() /
+           ("trotlab_test_" + std::string(info->name()) + "_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+    hyq_ = readFile(findRobotUrdf("hyq"));
+    ASSERT_FALSE(hyq_.empty());
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  /// hyq.urdf with the first occurrence of `from` replaced (the edit must apply).
+  std::string edited(const std::string& from, const std::string& to) {
+    std::string s = hyq_;
+    const auto pos = s.find(from);
+    EXPECT_NE(pos, std::string::npos) << "edit target not found: " << from;
+    if (pos != std::string::npos) s.replace(pos, from.size(), to);
+    return s;
+  }
+
+  fs::path dir_;
+  std::string hyq_;
+};
+
+TEST_F(Loader, UnmodifiedCopyLoads) {
+  // Control for the edits below: the copy itself is fine (no sidecar next to it, so the
+  // nominal pose is derived by IK instead of read).
+  const fs::path p = write("copy.urdf", hyq_);
+  RobotDescription d;
+  ASSERT_NO_THROW(d = loadRobotDescription(p));
+  EXPECT_FALSE(d.nominal_from_sidecar);
+  EXPECT_NEAR(d.totalMass(), 84.756, 1e-3);
+  ASSERT_NO_THROW(Model::load(p.string()));
+}
+
+TEST_F(Loader, MissingFile) {
+  EXPECT_THROW(loadRobotDescription(dir_ / "does_not_exist.urdf"), InputError);
+  EXPECT_THROW(Model::load((dir_ / "does_not_exist.urdf").string()), InputError);
+}
+
+TEST_F(Loader, MalformedXml) {
+  EXPECT_THROW(loadRobotDescription(write("cut.urdf", hyq_.substr(0, hyq_.size() / 2))),
+               InputError);
+  EXPECT_THROW(loadRobotDescription(write("junk.urdf", "this is not <xml")), InputError);
+  EXPECT_THROW(loadRobotDescription(write("empty.urdf", "")), InputError);
+}
+
+TEST_F(Loader, ThreeLegs) {
+  const auto begin = hyq_.find("  <!-- RH leg -->");
+  const auto end = hyq_.find("</robot>");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  std::string s = hyq_;
+  s.erase(begin, end - begin);
+  ASSERT_EQ(s.find("rh_"), std::string::npos);
+  EXPECT_THROW(loadRobotDescription(write("three.urdf", s)), InputError);
+}
+
+TEST_F(Loader, PrismaticLegJoint) {
+  const std::string s = edited(R"(name="lf_kfe_joint" type="revolute")",
+                               R"(name="lf_kfe_joint" type="prismatic")");
+  EXPECT_THROW(loadRobotDescription(write("prismatic.urdf", s)), InputError);
+}
+
+TEST_F(Loader, LegWithTwoJoints) {
+  // The knee becomes fixed: the lower leg merges into the upper leg, leaving 2 joints.
+  const std::string s =
+      edited(R"(name="rh_kfe_joint" type="revolute")", R"(name="rh_kfe_joint" type="fixed")");
+  EXPECT_THROW(loadRobotDescription(write("two.urdf", s)), InputError);
+}
+
+TEST_F(Loader, FootWithoutSphere) {
+  const std::string s = edited(R"(<sphere radius="0.02175"/>)", R"(<box size="0.04 0.04 0.04"/>)");
+  EXPECT_THROW(loadRobotDescription(write("box.urdf", s)), InputError);
+  // ... and with no collision at all.
+  const auto b = hyq_.find("<collision>"), e = hyq_.find("</collision>");
+  ASSERT_NE(b, std::string::npos);
+  std::string none = hyq_;
+  none.erase(b, e + std::string("</collision>").size() - b);
+  EXPECT_THROW(loadRobotDescription(write("none.urdf", none)), InputError);
+}
+
+TEST(Models, UnknownRobotName) {
+  EXPECT_THROW(findRobotUrdf("nosuchrobot"), InputError);
+  EXPECT_THROW(Model::load("nosuchrobot"), InputError);
+  EXPECT_NO_THROW(findRobotUrdf("hyq"));
+}
+
+TEST(Models, MassTotalsAndLegShares) {
+  const auto hyq = test::robot("hyq");
+  const auto real = test::robot("hyqreal");
+  // models/README.md mass tables. HyQ's numbers are given to 1 g; HyQReal's trunk is
+  // defined as 130 - legs, so its total is exact up to decimal rounding of the URDF.
+  EXPECT_NEAR(hyq->getTotalMass(), 84.756, 1e-3);
+  EXPECT_NEAR(real->getTotalMass(), 130.0, 1e-6);
+  EXPECT_NEAR(hyq->getLegsMass(), 25.796, 1e-3);
+  EXPECT_NEAR(real->getLegsMass(), 48.572, 1e-3);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    EXPECT_NEAR(hyq->getLegMass(leg), 6.449, 1e-3);
+    EXPECT_NEAR(real->getLegMass(leg), 12.143, 1e-3);
+  }
+  // Legs / total: 0.304 and 0.374 (README, robots.md: 0.30 and 0.37); HyQReal's legs are
+  // the larger share, the thesis' point.
+  const double r_hyq = hyq->getLegsMass() / hyq->getTotalMass();
+  const double r_real = real->getLegsMass() / real->getTotalMass();
+  EXPECT_NEAR(r_hyq, 0.304, 1e-3);
+  EXPECT_NEAR(r_real, 0.374, 1e-3);
+  EXPECT_GT(r_real, r_hyq);
+  // The sum of the body masses Simbody sees is the same total.
+  for (const auto& m : {hyq, real}) {
+    Data d(*m);
+    setState(*m, d, RobotState{});
+    double sum = 0.0;
+    for (const auto& b : calcBodyKinematics(*m, d)) sum += b.mass;
+    EXPECT_NEAR(sum, m->getTotalMass(), 1e-9);
+  }
+}
+
+TEST(Models, SidecarNominalPoseAndHeight) {
+  const auto hyq = test::robot("hyq");
+  const auto real = test::robot("hyqreal");
+  EXPECT_TRUE(hyq->description().nominal_from_sidecar);
+  EXPECT_TRUE(real->description().nominal_from_sidecar);
+  const Vec12 qh = hyq->getNominalJointAngles();
+  EXPECT_EQ(Vec3(qh.segment<3>(3 * LF)), Vec3(-0.2, 0.75, -1.5));
+  EXPECT_EQ(Vec3(qh.segment<3>(3 * LH)), Vec3(-0.2, -0.75, 1.5));
+  EXPECT_EQ(Vec3(real->getNominalJointAngles().segment<3>(3 * RH)), Vec3(0.0, 0.9, -1.8));
+  // Standing heights (README: 0.5957 m and 0.4920 m; robots.md ~0.60 and ~0.50).
+  EXPECT_GE(hyq->getNominalTrunkHeight(), 0.57);
+  EXPECT_LE(hyq->getNominalTrunkHeight(), 0.62);
+  EXPECT_GE(real->getNominalTrunkHeight(), 0.47);
+  EXPECT_LE(real->getNominalTrunkHeight(), 0.52);
+  // Independent of the model's bookkeeping: trunk height = foot radius - lowest foot-centre
+  // z from the leg FK at the nominal pose (all feet on the ground when the trunk is level).
+  for (const auto& m : {hyq, real}) {
+    double lowest = 0.0;
+    const Vec12 q = m->getNominalJointAngles();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Vec3 p = m->legKinematics(leg).calcFootPosition(q.segment<3>(3 * leg));
+      lowest = std::min(lowest, p.z() - m->description().legs[leg].foot_radius);
+      EXPECT_LE((p - m->getNominalFootPositions()[leg]).norm(), 1e-12);
+    }
+    EXPECT_NEAR(m->getNominalTrunkHeight(), -lowest, 1e-12);
+  }
+}
+
+// 15. Strict number parsing.
+TEST(Parse, Doubles) {
+  EXPECT_DOUBLE_EQ(parseDouble("--x", "1.5"), 1.5);
+  EXPECT_DOUBLE_EQ(parseDouble("--x", " -2e-3 "), -2e-3);
+  EXPECT_DOUBLE_EQ(parseDouble("--x", "+4"), 4.0);
+  for (const std::string bad : {"abc", "1.5x", "", " ", "nan", "NaN", "inf", "-inf", "1e400",
+                                "1,5", "--1", "0x10"}) {
+    EXPECT_THROW(parseDouble("--x", bad), InputError) << "'" << bad << "'";
+  }
+}
+
+TEST(Parse, DoubleLists) {
+  const std::vector<double> v = parseDoubleList("--v", " 1, 2 ,3");
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_DOUBLE_EQ(v[0], 1.0);
+  EXPECT_DOUBLE_EQ(v[1], 2.0);
+  EXPECT_DOUBLE_EQ(v[2], 3.0);
+  EXPECT_NO_THROW(parseDoubleList("--v", "1,2,3", 3));
+  EXPECT_THROW(parseDoubleList("--v", "1,2", 3), InputError);
+  EXPECT_THROW(parseDoubleList("--v", "1,2,3,4", 3), InputError);
+  EXPECT_THROW(parseDoubleList("--v", "1,,3"), InputError);
+  EXPECT_THROW(parseDoubleList("--v", "1,2,"), InputError);
+  EXPECT_THROW(parseDoubleList("--v", "1,x,3"), InputError);
+  EXPECT_THROW(parseDoubleList("--v", "1,nan,3"), InputError);
+}
+
+}  // namespace
+}  // namespace trotlab

@@ -1,0 +1,121 @@
+#pragma once
+// Helpers shared by the unit tests: cached models, deterministic random states, moving a
+// configuration along a generalised-speed direction, and momentum sums over the bodies.
+//
+// Everything here is written from the documented conventions (models/model.hpp) and
+// textbook rigid-body mechanics, not from the implementation under test.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "models/model.hpp"
+
+namespace trotlab::test {
+
+/// The shipped robots every model-dependent test runs on.
+inline const std::vector<std::string>& robotNames() {
+  static const std::vector<std::string> names{"hyq", "hyqreal"};
+  return names;
+}
+
+/// Loaded once per process (Model is immutable and shareable).
+inline std::shared_ptr<const Model> robot(const std::string& name) {
+  static std::map<std::string, std::shared_ptr<const Model>> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, Model::load(name)).first;
+  return it->second;
+}
+
+inline double uniform(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+inline Quat randomQuat(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Quat q(n(rng), n(rng), n(rng), n(rng));
+  q.normalize();
+  return q;
+}
+
+/// Joint angles uniformly inside the URDF limits shrunk by `margin` on each side.
+inline Vec12 randomJointAngles(const Model& m, std::mt19937& rng, double margin = 0.0) {
+  const Vec12 lo = m.getJointLowerLimits(), hi = m.getJointUpperLimits();
+  Vec12 q;
+  for (int j = 0; j < kNumJoints; ++j) q[j] = uniform(rng, lo[j] + margin, hi[j] - margin);
+  return q;
+}
+
+/// A random pose (arbitrary orientation), joints inside their limits, and, if
+/// `with_speeds`, base speeds in [-2, 2] rad/s, m/s and joint speeds in [-5, 5] rad/s.
+inline RobotState randomState(const Model& m, std::mt19937& rng, bool with_speeds = true) {
+  RobotState x;
+  for (int i = 0; i < 3; ++i) x.p_WB[i] = uniform(rng, -1.0, 1.0);
+  x.quat_WB = randomQuat(rng);
+  x.q = randomJointAngles(m, rng);
+  if (with_speeds) {
+    for (int i = 0; i < kNumBaseDofs; ++i) x.u[i] = uniform(rng, -2.0, 2.0);
+    for (int i = kNumBaseDofs; i < kNumDofs; ++i) x.u[i] = uniform(rng, -5.0, 5.0);
+  }
+  return x;
+}
+
+/// The configuration reached by moving for a "time" s with constant generalised speeds
+/// `dir` = [w_W; v_WBo_W; qd]: R(s) = exp(s [w]x) R(0) (w in World axes, so the rotation
+/// multiplies from the left), p_WB(s) = p_WB + s v, q(s) = q + s qd. Its tangent at s = 0
+/// is exactly `dir`, which is all a central difference needs. Speeds are left unchanged.
+inline RobotState moveAlong(const RobotState& x, const Vec18& dir, double s) {
+  RobotState y = x;
+  const Vec3 w = dir.head<3>();
+  const double wn = w.norm();
+  if (wn > 0.0) {
+    y.quat_WB = (Quat(Eigen::AngleAxisd(s * wn, w / wn)) * x.quat_WB).normalized();
+  }
+  y.p_WB += s * dir.segment<3>(3);
+  y.q += s * dir.tail<12>();
+  return y;
+}
+
+inline Vec18 unitSpeed(int i) {
+  Vec18 e = Vec18::Zero();
+  e[i] = 1.0;
+  return e;
+}
+
+/// Total mass, CoM, linear momentum and angular momentum about the CoM, summed body by body:
+/// P = sum m_b v_b, H_C = sum (r_b - c) x m_b v_b + I_b w_b. Also the per-body magnitudes,
+/// used as the scale a cancelling sum is compared against.
+struct Momentum {
+  double mass = 0.0;
+  Vec3 c = Vec3::Zero();
+  Vec3 P = Vec3::Zero();
+  Vec3 H = Vec3::Zero();
+  std::vector<Vec3> P_b, H_b;  // each body's contribution
+};
+
+inline Momentum sumMomentum(const std::vector<BodyKinematics>& bodies) {
+  Momentum m;
+  for (const auto& b : bodies) {
+    m.mass += b.mass;
+    m.c += b.mass * b.p_WBcm;
+  }
+  m.c /= m.mass;
+  for (const auto& b : bodies) {
+    const Vec3 p = b.mass * b.v_WBcm;
+    const Vec3 h = (b.p_WBcm - m.c).cross(p) + b.I_Bcm_W * b.w_WB;
+    m.P_b.push_back(p);
+    m.H_b.push_back(h);
+    m.P += p;
+    m.H += h;
+  }
+  return m;
+}
+
+inline Momentum momentumAt(const Model& model, Data& data, const RobotState& x) {
+  setState(model, data, x);
+  return sumMomentum(calcBodyKinematics(model, data));
+}
+
+}  // namespace trotlab::test
