@@ -24,5 +24,6 @@ CLI::Option* addInteger(CLI::App& app, const std::string& name, int& value,
 void addDynamicsCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
 void addLegInertiaCommand(CLI::App& app);
+void addRolloutCommand(CLI::App& app);
 
 }  // namespace trotlab::cli

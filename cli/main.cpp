@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addDynamicsCommand(app);
   trotlab::cli::addGaitCommand(app);
   trotlab::cli::addLegInertiaCommand(app);
+  trotlab::cli::addRolloutCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -203,6 +203,7 @@ void setState(const Model& model, Data& data, const RobotState& x) {
   setSimbodyState(mi.bodies, x, data.impl->state);
   mi.system.realize(data.impl->state, SimTK::Stage::Velocity);
   data.p_WC = toEigen(mi.matter.calcSystemMassCenterLocationInGround(data.impl->state));
+  data.v_WC = toEigen(mi.matter.calcSystemMassCenterVelocityInGround(data.impl->state));
   data.p_WB = x.p_WB;
 }
 

@@ -90,13 +90,14 @@ class Data {
   Vec12 Jdot_u = Vec12::Zero();     ///< Jdot_c u: a_WF = J_c udot + Jdot_u
   std::array<Vec3, kNumLegs> p_WF;  ///< foot centres in World [m]
   Vec3 p_WC = Vec3::Zero();         ///< robot CoM in World [m]
+  Vec3 v_WC = Vec3::Zero();         ///< robot CoM velocity in World [m/s]
   Vec3 p_WB = Vec3::Zero();         ///< trunk origin in World [m]
 
   struct Impl;  ///< the Simbody State
   std::unique_ptr<Impl> impl;
 };
 
-/// Sets the state and realises Simbody through Velocity; computes p_WC and p_WB.
+/// Sets the state and realises Simbody through Velocity; computes p_WC, v_WC and p_WB.
 /// InputError if the quaternion is not unit (|norm - 1| > 1e-6) or a value is not finite.
 void setState(const Model& model, Data& data, const RobotState& x);
 /// data.M, 18x18.

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <random>
 
 #include "models/kinematics.hpp"
@@ -45,10 +47,37 @@ double potentialEnergy(const Model& m, Data& d, const RobotState& x) {
   return V;
 }
 
+/// Foot centres, station Jacobian and its bias straight from Simbody's tree (station
+/// queries on the foot bodies), independent of trotlab's analytic calcFootKinematics.
+struct SimbodyFeet {
+  std::array<Vec3, kNumLegs> p_WF;
+  Mat12x18 J = Mat12x18::Zero();
+  Vec12 Jdot_u = Vec12::Zero();
+};
+
+SimbodyFeet simbodyFeet(const Model& m, const Data& d) {
+  const Model::Impl& mi = m.impl();
+  const SimTK::State& s = d.impl->state;
+  SimbodyFeet f;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    f.p_WF[leg] = toEigen(mi.matter.getMobilizedBody(mi.foot_index[leg])
+                              .findStationLocationInGround(s, mi.foot_station[leg]));
+  }
+  SimTK::Matrix J;
+  SimTK::Vector b;
+  mi.matter.calcStationJacobian(s, mi.foot_index, mi.foot_station, J);
+  mi.matter.calcBiasForStationJacobian(s, mi.foot_index, mi.foot_station, b);
+  for (int r = 0; r < 12; ++r) {
+    for (int c = 0; c < kNumDofs; ++c) f.J(r, c) = J(r, c);
+    f.Jdot_u[r] = b[r];
+  }
+  return f;
+}
+
+/// Foot centres in World from Simbody's body poses.
 std::array<Vec3, kNumLegs> footPositions(const Model& m, Data& d, const RobotState& x) {
   setState(m, d, x);
-  calcFootKinematics(m, d);
-  return d.p_WF;
+  return simbodyFeet(m, d).p_WF;
 }
 
 Mat12x18 footJacobian(const Model& m, Data& d, const RobotState& x) {
@@ -99,6 +128,11 @@ TEST_P(Dynamics, KineticEnergyMatchesBodySum) {
     // 1e-10 relative catches any wrong inertia, frame or speed convention (O(1) errors).
     EXPECT_NEAR(T_M, T_bodies, 1e-10 * T_bodies) << "state " << k;
     EXPECT_NEAR(calcKineticEnergy(model(), data()), T_bodies, 1e-10 * T_bodies) << "state " << k;
+    // The robot CoM of setState is the mass-weighted mean of the body CoMs (rounding on
+    // O(1 m) positions: 1e-12 m).
+    const test::Momentum mom = test::sumMomentum(calcBodyKinematics(model(), data()));
+    EXPECT_LE((data().p_WC - mom.c).norm(), 1e-12) << "state " << k;
+    EXPECT_NEAR(mom.mass, model().getTotalMass(), 1e-9);
   }
 }
 
@@ -236,7 +270,8 @@ TEST_P(Dynamics, ForwardDynamicsSatisfiesEquationOfMotion) {
   }
 }
 
-// 5. J_c and Jdot_u against finite differences of the foot positions.
+// 5. J_c and Jdot_u against Simbody's station Jacobian/bias and finite differences of the
+//    foot positions.
 TEST_P(Dynamics, FootJacobianMatchesFiniteDifferences) {
   std::mt19937 rng(505);
   for (int k = 0; k < kStates; ++k) {
@@ -245,7 +280,16 @@ TEST_P(Dynamics, FootJacobianMatchesFiniteDifferences) {
     calcFootKinematics(model(), data());
     const Mat12x18 J = data().J_c;
     const Vec12 Jdot_u = data().Jdot_u;
-    // Columns: d p_WF / ds along each speed direction. Step 1e-6; positions are O(1 m),
+    // Against Simbody's station queries at the same state (moving trunk, all speeds
+    // nonzero): two implementations, agreement to rounding. 1e-10 on O(1 m), O(1 m) and
+    // O(10-100 m/s^2) quantities.
+    const SimbodyFeet sb = simbodyFeet(model(), data());
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      EXPECT_LE((data().p_WF[leg] - sb.p_WF[leg]).norm(), 1e-10) << "state " << k << " leg " << leg;
+    }
+    EXPECT_LE((J - sb.J).cwiseAbs().maxCoeff(), 1e-10) << "state " << k;
+    EXPECT_LE((Jdot_u - sb.Jdot_u).norm(), 1e-10 * (1 + sb.Jdot_u.norm())) << "state " << k;
+    // Columns: d p_WF / ds along each speed direction (positions from Simbody's poses). Step 1e-6; positions are O(1 m),
     // so rounding ~1e-16/1e-6 = 1e-10 m/(unit speed), truncation ~eps^2 = 1e-12. Entries of
     // J are lever arms O(0.1-1 m); 1e-6 is loose yet far below any convention error
     // (a wrong frame or ordering changes entries by O(0.1 m)).
@@ -402,14 +446,14 @@ TEST_P(Dynamics, MomentumRateFromCalcForwardDynamics) {
                      });
 }
 
-// 8. Leg kinematics (no Simbody) against Simbody and against finite differences.
+// 8. Leg kinematics (no Simbody) against Simbody's station queries and finite differences.
 TEST_P(Dynamics, LegKinematicsMatchesSimbodyAndFiniteDifferences) {
   std::mt19937 rng(808);
   for (int k = 0; k < kStates; ++k) {
     RobotState x = test::randomState(model(), rng);
     x.u.head<6>().setZero();  // trunk at rest, so World foot motion = R * trunk-frame motion
     setState(model(), data(), x);
-    calcFootKinematics(model(), data());
+    const SimbodyFeet sb = simbodyFeet(model(), data());
     const Mat3 R = x.quat_WB.toRotationMatrix();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const LegKinematics& kin = model().legKinematics(leg);
@@ -417,19 +461,19 @@ TEST_P(Dynamics, LegKinematicsMatchesSimbodyAndFiniteDifferences) {
       // Two separate implementations of the same chain (Eigen transforms vs Simbody's
       // Pin mobilizers): agreement to rounding, 1e-12 m on O(1 m) positions.
       const Vec3 p_WF = x.p_WB + R * kin.calcFootPosition(q);
-      EXPECT_LE((p_WF - data().p_WF[leg]).norm(), 1e-12) << "state " << k << " leg " << leg;
+      EXPECT_LE((p_WF - sb.p_WF[leg]).norm(), 1e-12) << "state " << k << " leg " << leg;
       const Mat3 J = kin.calcFootJacobian(q);
-      EXPECT_LE((R * J - data().J_c.block<3, 3>(3 * leg, 6 + 3 * leg)).norm(), 1e-12)
+      EXPECT_LE((R * J - sb.J.block<3, 3>(3 * leg, 6 + 3 * leg)).norm(), 1e-12)
           << "state " << k << " leg " << leg;
       // The other legs' joints do not move this foot.
       for (int other = 0; other < kNumLegs; ++other) {
         if (other == leg) continue;
-        EXPECT_EQ((data().J_c.block<3, 3>(3 * leg, 6 + 3 * other).norm()), 0.0);
+        EXPECT_EQ((sb.J.block<3, 3>(3 * leg, 6 + 3 * other).norm()), 0.0);
       }
       const Vec3 bias = kin.calcFootBiasAcceleration(q, qd);
       // Trunk at rest: Simbody's Jdot_u for this foot is R * (Jdot qd). Rounding, 1e-10
       // on O(10 m/s^2).
-      EXPECT_LE((R * bias - data().Jdot_u.segment<3>(3 * leg)).norm(), 1e-10 * (1 + bias.norm()))
+      EXPECT_LE((R * bias - sb.Jdot_u.segment<3>(3 * leg)).norm(), 1e-10 * (1 + bias.norm()))
           << "state " << k << " leg " << leg;
 
       // Jacobian by central differences, step 1e-6: error ~1e-10 m/rad; tolerance 1e-8.

@@ -1,0 +1,130 @@
+// trotlab rollout: one closed-loop trot rollout on the Simbody plant.
+#include <iostream>
+
+#include "analysis/rollout_report.hpp"
+#include "cli/common.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace trotlab::cli {
+
+namespace {
+
+struct RolloutArgs {
+  std::string robot = "hyqreal";
+  std::string controller = "C1";
+  std::string sequence = "trot";
+  std::string config;
+  std::string out;
+  std::vector<std::string> pushes;
+  RolloutSettings rollout;
+  GaitSettings gait;
+  PlantSettings plant;
+};
+
+void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
+  RolloutSettings rs;
+  ControllerSettings cs;
+  PlantSettings ps;
+  std::vector<std::string> pushes;
+  if (!a.config.empty()) {
+    const YAML::Node cfg =
+        loadConfig(a.config, {"robot", "controller", "gait", "rollout", "gait_timing", "trunk",
+                              "mapper", "legs", "ik", "plant", "pushes"});
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
+    if (cfg["controller"] && !given(app, "--controller"))
+      a.controller = cfg["controller"].as<std::string>();
+    if (cfg["gait"] && !given(app, "--gait")) a.sequence = cfg["gait"].as<std::string>();
+    const std::string w = a.config + ": ";
+    readSettings(cfg["rollout"], w + "rollout", rs);
+    readSettings(cfg["gait_timing"], w + "gait_timing", cs.gait);
+    readSettings(cfg["trunk"], w + "trunk", cs.trunk);
+    readSettings(cfg["mapper"], w + "mapper", cs.mapper);
+    readSettings(cfg["legs"], w + "legs", cs.legs);
+    readSettings(cfg["ik"], w + "ik", cs.ik);
+    readSettings(cfg["plant"], w + "plant", ps);
+    if (cfg["pushes"]) {
+      if (!cfg["pushes"].IsSequence()) throw InputError(w + "pushes must be a list of strings");
+      for (const auto& p : cfg["pushes"]) pushes.push_back(p.as<std::string>());
+    }
+  }
+  // Flags given on the command line override the config file.
+  if (given(app, "--vf")) rs.command.v_H.x() = a.rollout.command.v_H.x();
+  if (given(app, "--vy")) rs.command.v_H.y() = a.rollout.command.v_H.y();
+  if (given(app, "--yaw-rate")) rs.command.yaw_rate = a.rollout.command.yaw_rate;
+  if (given(app, "--duration")) rs.duration = a.rollout.duration;
+  if (given(app, "--settle")) rs.settle = a.rollout.settle;
+  if (given(app, "--rate")) rs.control_rate = a.rollout.control_rate;
+  if (given(app, "--fs")) cs.gait.step_frequency = a.gait.step_frequency;
+  if (given(app, "--df")) cs.gait.duty_factor = a.gait.duty_factor;
+  if (given(app, "--hs")) cs.gait.step_height = a.gait.step_height;
+  if (given(app, "--dt")) ps.time_step = a.plant.time_step;
+  if (given(app, "--push")) pushes = a.pushes;
+  checkRange("--duration", rs.duration, "s", Range::openLow(0.0, 3600.0));
+  checkRange("--rate", rs.control_rate, "Hz", Range::closed(10.0, 10000.0));
+  checkRange("--dt", ps.time_step, "s", Range::closed(1e-5, 2e-3));
+  checkRange("--fs", cs.gait.step_frequency, "Hz", Range::openLow(0.0, 10.0));
+  checkRange("--df", cs.gait.duty_factor, "", Range::open(0.0, 1.0));
+  checkSettings(rs, "rollout.");
+  for (const auto& p : pushes) rs.pushes.push_back(parsePush(p));
+  const ControlConfiguration config = findConfiguration(a.controller);
+  if (config.mpc) {
+    throw InputError("--controller " + a.controller + " (" + config.describe() +
+                     ") needs the MPC trunk controller, which is not built yet; "
+                     "available: C1, C2, C3");
+  }
+  const GaitSequence seq = findGaitSequence(a.sequence);
+  const auto model = Model::load(a.robot);
+  Plant plant(model, std::make_shared<FlatTerrain>(), ps);
+  LocomotionController controller(model, config, cs, seq);
+  const RolloutResult r = runRollout(plant, controller, rs);
+  ensureOutputDirectory(a.out);
+  const std::string summary = writeRolloutOutputs(a.out, "", *model, r, rs, a.controller);
+  std::cout << summary;
+}
+
+}  // namespace
+
+void addRolloutCommand(CLI::App& app) {
+  auto a = std::make_shared<RolloutArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "rollout",
+      "Closed-loop trot rollout on the Simbody plant (flat ground, foot contact, 250 Hz "
+      "control, zero-order hold). Writes rollout.csv (250 Hz), touchdowns.csv, summary.yaml "
+      "and rollout.png into --out.");
+  sub->add_option("--robot", a->robot, "hyq, hyqreal or a path to a URDF quadruped")
+      ->capture_default_str();
+  sub->add_option("--controller", a->controller,
+                  "control configuration C1 (QP+LI+GC), C2 (+IC), C3 (QP+LI+IC)")
+      ->capture_default_str();
+  sub->add_option("--gait", a->sequence, "gait sequence G: trot, pace, bound, crawl")
+      ->capture_default_str();
+  addNumber(*sub, "--vf", a->rollout.command.v_H.x(), "m/s", "forward velocity command V_f");
+  addNumber(*sub, "--vy", a->rollout.command.v_H.y(), "m/s", "lateral velocity command");
+  addNumber(*sub, "--yaw-rate", a->rollout.command.yaw_rate, "rad/s", "yaw rate command");
+  addNumber(*sub, "--fs", a->gait.step_frequency, "Hz", "step frequency f_s, > 0");
+  addNumber(*sub, "--df", a->gait.duty_factor, "-", "duty factor D_f, in (0, 1)");
+  addNumber(*sub, "--hs", a->gait.step_height, "m", "step height h_s");
+  addNumber(*sub, "--duration", a->rollout.duration, "s", "walking time after settling, > 0");
+  addNumber(*sub, "--settle", a->rollout.settle, "s", "standing time before the gait");
+  addNumber(*sub, "--rate", a->rollout.control_rate, "Hz", "control task rate");
+  addNumber(*sub, "--dt", a->plant.time_step, "s", "plant integration step");
+  sub->add_option("--push", a->pushes,
+                  "push FORCE@START+DURATION [N@s+s], body-x by default, e.g. 700@2.0+0.1; "
+                  "append @body:x,y,z or @world:x,y,z for another direction; repeatable");
+  sub->add_option("--config", a->config,
+                  "YAML file: robot, controller, gait, pushes, and sections rollout, "
+                  "gait_timing, trunk, mapper, legs, ik, plant (keys below); flags override");
+  sub->add_option("--out", a->out, "output directory")->required();
+  ControllerSettings cs;
+  PlantSettings ps;
+  RolloutSettings rs;
+  sub->footer("Config sections (key [unit] = default  range  meaning):\nrollout:\n" +
+              documentSettings(rs) + "gait_timing:\n" + documentSettings(cs.gait) +
+              "trunk:\n" + documentSettings(cs.trunk) + "mapper:\n" +
+              documentSettings(cs.mapper) + "legs:\n" + documentSettings(cs.legs) + "ik:\n" +
+              documentSettings(cs.ik) + "plant:\n" + documentSettings(ps));
+  sub->callback([a, sub] { runRolloutCommand(*sub, *a); });
+}
+
+}  // namespace trotlab::cli

@@ -1,0 +1,154 @@
+#pragma once
+// The locomotion controller, structured like the thesis' Fig. 4.10 / 5.1:
+//   motion generation (gait scheduler, swing/stance references in the horizontal frame, IK)
+//   -> foothold prediction (4.3)
+//   -> trunk controller (here the PD trunk controller + torque mapper; the MPC of the next
+//      layer replaces only this block)
+//   -> leg control (swing joint PD + feed-forward, stance leg impedance, tau = -S J_c^T F).
+// One update() per control tick (250 Hz).
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "control/configuration.hpp"
+#include "control/gait.hpp"
+#include "control/swing.hpp"
+#include "control/torque_mapper.hpp"
+#include "models/model.hpp"
+
+namespace trotlab {
+
+/// PD workspace control (2.15)-(2.16), gains per axis as accelerations.
+struct TrunkPdSettings {
+  double kp_xy = 10.0;     ///< [1/s^2]
+  double kd_xy = 15.0;     ///< [1/s]
+  double kp_z = 400.0;     ///< [1/s^2]
+  double kd_z = 40.0;      ///< [1/s]
+  double kp_rp = 400.0;    ///< roll/pitch [1/s^2]
+  double kd_rp = 40.0;     ///< [1/s]
+  double kp_yaw = 100.0;   ///< [1/s^2]
+  double kd_yaw = 20.0;    ///< [1/s]
+  double max_position_error = 0.1;  ///< [m] the xy reference is kept this close to the CoM
+  template <class V>
+  void visit(V& v) {
+    v.field("kp_xy", kp_xy, "1/s^2", Range::closed(0, 1e4), "CoM xy stiffness");
+    v.field("kd_xy", kd_xy, "1/s", Range::closed(0, 1e3), "CoM xy damping");
+    v.field("kp_z", kp_z, "1/s^2", Range::closed(0, 1e4), "CoM height stiffness");
+    v.field("kd_z", kd_z, "1/s", Range::closed(0, 1e3), "CoM height damping");
+    v.field("kp_rp", kp_rp, "1/s^2", Range::closed(0, 1e4), "roll/pitch stiffness");
+    v.field("kd_rp", kd_rp, "1/s", Range::closed(0, 1e3), "roll/pitch damping");
+    v.field("kp_yaw", kp_yaw, "1/s^2", Range::closed(0, 1e4), "yaw stiffness");
+    v.field("kd_yaw", kd_yaw, "1/s", Range::closed(0, 1e3), "yaw damping");
+    v.field("max_position_error", max_position_error, "m", Range::openLow(0, 10),
+            "xy reference leash");
+  }
+};
+
+/// Joint-space gains of the legs.
+struct LegGainSettings {
+  double swing_kp = 400.0;   ///< [N m/rad]
+  double swing_kd = 12.0;    ///< [N m s/rad]
+  double stance_kp = 60.0;   ///< stance leg impedance (LI) [N m/rad]
+  double stance_kd = 4.0;    ///< [N m s/rad]
+  double touchdown_progress = 0.75;  ///< [-] swing share after which contact = touchdown
+  template <class V>
+  void visit(V& v) {
+    v.field("swing_kp", swing_kp, "N*m/rad", Range::closed(0, 1e5), "swing joint stiffness");
+    v.field("swing_kd", swing_kd, "N*m*s/rad", Range::closed(0, 1e4), "swing joint damping");
+    v.field("stance_kp", stance_kp, "N*m/rad", Range::closed(0, 1e5), "LI stiffness");
+    v.field("stance_kd", stance_kd, "N*m*s/rad", Range::closed(0, 1e4), "LI damping");
+    v.field("touchdown_progress", touchdown_progress, "-", Range::closed(0, 1),
+            "early touchdown accepted after this swing share");
+  }
+};
+
+struct ControllerSettings {
+  GaitSettings gait;
+  TrunkPdSettings trunk;
+  TorqueMapperSettings mapper;
+  LegGainSettings legs;
+  IkSettings ik;
+};
+
+struct VelocityCommand {
+  Vec3 v_H = Vec3::Zero();  ///< [m/s] trunk velocity in the horizontal frame (z ignored)
+  double yaw_rate = 0.0;    ///< [rad/s]
+};
+
+struct ControllerInput {
+  double t = 0.0;         ///< [s] time
+  bool walking = false;   ///< false: stand on all four feet (settling)
+  double gait_time = 0.0; ///< [s] time since the gait started
+  RobotState x;           ///< measured state (the plant's, perfect estimation)
+  std::array<bool, kNumLegs> contact{};  ///< foot contact sensing
+  VelocityCommand command;
+};
+
+/// A foot's touchdown and how well it was predicted (4.3).
+struct TouchdownEvent {
+  int leg = 0;
+  double t_liftoff = 0.0, t_touchdown = 0.0;
+  Vec3 predicted_at_liftoff = Vec3::Zero();
+  Vec3 predicted_at_apex = Vec3::Zero();  ///< the foothold the VFA acts on (4.3.4)
+  Vec3 actual = Vec3::Zero();
+  double error_apex = 0.0;   ///< horizontal |predicted_at_apex - actual| [m]
+  double error_mean = 0.0;   ///< mean over the swing of the horizontal error [m]
+  double error_liftoff = 0.0;
+};
+
+struct ControllerOutput {
+  Vec12 tau = Vec12::Zero();             ///< joint torques [N m]
+  Wrench w_d;                            ///< total desired wrench (about CoM, World)
+  Wrench w_l;                            ///< leg inertia wrench applied (zero without IC)
+  std::array<Vec3, kNumLegs> F_d;        ///< desired GRFs [N]
+  std::array<bool, kNumLegs> stance{};   ///< legs given to the torque mapper
+  std::array<Vec3, kNumLegs> foothold;   ///< predicted touchdown (swing) or contact point
+  Vec12 q_d = Vec12::Zero(), qd_d = Vec12::Zero(), qdd_d = Vec12::Zero();
+  QpStatus mapper_status = QpStatus::Solved;
+  std::vector<TouchdownEvent> touchdowns;  ///< touchdowns detected this tick
+};
+
+class LocomotionController {
+ public:
+  LocomotionController(std::shared_ptr<const Model> model, ControlConfiguration config,
+                       ControllerSettings settings, GaitSequence sequence);
+  ~LocomotionController();
+
+  /// Sets the references from the initial state (position, yaw).
+  void reset(const RobotState& x0);
+  const ControllerOutput& update(const ControllerInput& in);
+  void setConfiguration(const ControlConfiguration& c) { config_ = c; }
+  const ControlConfiguration& configuration() const { return config_; }
+  const GaitSchedule& gait() const { return gait_; }
+  const ControllerSettings& settings() const { return settings_; }
+  /// Centroidal inertia in the trunk frame at the nominal pose [kg m^2].
+  const Mat3& getCentroidalInertia() const { return I_B_; }
+
+ private:
+  void predictFootholds(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
+                        const Mat3& R_WH, const Vec3& v_W);
+
+  std::shared_ptr<const Model> model_;
+  ControlConfiguration config_;
+  ControllerSettings settings_;
+  GaitSchedule gait_;
+  std::unique_ptr<Data> data_;
+  Mat3 I_B_ = Mat3::Identity();
+  double com_height_ = 0.0;  ///< nominal CoM height above ground [m]
+  Vec3 r_ref_ = Vec3::Zero();
+  double yaw_ref_ = 0.0;
+  double last_t_ = 0.0;
+  Vec12 q_ref_prev_ = Vec12::Zero();
+  ControllerOutput out_;
+  // Foothold prediction per leg over the current swing.
+  struct SwingTrack {
+    bool in_swing = false;
+    double t_liftoff = 0.0;
+    Vec3 at_liftoff = Vec3::Zero(), at_apex = Vec3::Zero();
+    bool have_apex = false;
+    std::vector<Vec3> history;
+  };
+  std::array<SwingTrack, kNumLegs> track_;
+};
+
+}  // namespace trotlab

@@ -1,0 +1,51 @@
+#pragma once
+// Torque mapper (5.1)-(5.3): ground reaction forces of the stance feet that best produce a
+// desired trunk wrench, within friction pyramids and normal-force bounds, mapped to torques.
+#include <array>
+
+#include "core/settings.hpp"
+#include "core/types.hpp"
+#include "qp/qp.hpp"
+
+namespace trotlab {
+
+struct TorqueMapperSettings {
+  double friction = 0.6;       ///< mu used by the controller [-] (below the plant's)
+  double f_min = 10.0;         ///< F_min [N], lower bound of a stance foot's normal force
+  double f_max = 2000.0;       ///< F_max [N]
+  double weight_force = 1.0;   ///< L on the force rows [1/N^2]
+  double weight_moment = 1.0;  ///< L on the moment rows [1/(N m)^2]
+  double regularization = 1e-6;  ///< K on the forces [1/N^2]
+  template <class V>
+  void visit(V& v) {
+    v.field("friction", friction, "-", Range::openLow(0.0, 3.0), "friction coefficient mu");
+    v.field("f_min", f_min, "N", Range::closed(0.0, 1e4), "minimum normal force");
+    v.field("f_max", f_max, "N", Range::openLow(0.0, 1e5), "maximum normal force");
+    v.field("weight_force", weight_force, "1/N^2", Range::closed(0.0, 1e6), "L (force rows)");
+    v.field("weight_moment", weight_moment, "1/(N*m)^2", Range::closed(0.0, 1e6),
+            "L (moment rows)");
+    v.field("regularization", regularization, "1/N^2", Range::openLow(0.0, 1e3), "K");
+  }
+};
+
+struct TorqueMapperResult {
+  std::array<Vec3, kNumLegs> F;  ///< GRF on each foot, World axes [N] (zero if swinging)
+  Wrench achieved;               ///< B F [N, N m] about the CoM
+  QpStatus status = QpStatus::Solved;
+};
+
+/// Solves (5.2): min |B F - w_d|_L^2 + |F|_K^2 s.t. |F_x|, |F_y| <= mu F_z,
+/// F_min <= F_z <= F_max for the feet with stance[i]; world-z normals (flat ground) or the
+/// given terrain normals. p_WF: foot positions, p_WC: CoM, w_d about the CoM in World.
+TorqueMapperResult solveTorqueMapper(const TorqueMapperSettings& s, const Wrench& w_d,
+                                     const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
+                                     const std::array<bool, kNumLegs>& stance,
+                                     const std::array<Vec3, kNumLegs>& normals);
+
+/// Builds the QP of (5.2) (for tests and export); variables are the stance feet's forces.
+QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
+                              const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
+                              const std::array<bool, kNumLegs>& stance,
+                              const std::array<Vec3, kNumLegs>& normals);
+
+}  // namespace trotlab

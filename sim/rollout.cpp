@@ -1,0 +1,162 @@
+#include "sim/rollout.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "core/progress.hpp"
+
+namespace trotlab {
+
+Push parsePush(const std::string& text) {
+  const std::string what = "--push '" + text + "'";
+  const auto at = text.find('@');
+  const auto plus = text.find('+', at == std::string::npos ? 0 : at);
+  if (at == std::string::npos || plus == std::string::npos) {
+    throw InputError(what + ": expected FORCE@START+DURATION, e.g. 700@2.0+0.1 [N@s+s], "
+                     "optionally @body:x,y,z or @world:x,y,z for the direction");
+  }
+  Push p;
+  p.magnitude = parseDouble(what + " force", text.substr(0, at));
+  const auto at2 = text.find('@', plus);
+  p.start = parseDouble(what + " start", text.substr(at + 1, plus - at - 1));
+  p.duration = parseDouble(what + " duration",
+                           text.substr(plus + 1, at2 == std::string::npos ? std::string::npos
+                                                                          : at2 - plus - 1));
+  if (at2 != std::string::npos) {
+    const std::string dir = text.substr(at2 + 1);
+    const auto colon = dir.find(':');
+    const std::string frame = dir.substr(0, colon);
+    if (colon == std::string::npos || (frame != "body" && frame != "world")) {
+      throw InputError(what + ": direction must be body:x,y,z or world:x,y,z");
+    }
+    p.body_frame = frame == "body";
+    const auto d = parseDoubleList(what + " direction", dir.substr(colon + 1), 3);
+    p.direction = Vec3(d[0], d[1], d[2]);
+    if (!(p.direction.norm() > 0.0)) throw InputError(what + ": direction is zero");
+    p.direction.normalize();
+  }
+  if (!(p.magnitude >= 0.0)) throw InputError(what + ": force must be >= 0 N");
+  if (!(p.duration > 0.0)) throw InputError(what + ": duration must be > 0 s");
+  if (!(p.start >= 0.0)) throw InputError(what + ": start must be >= 0 s");
+  return p;
+}
+
+Vec3 rollPitchYaw(const Mat3& R) {
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+              std::atan2(R(1, 0), R(0, 0)));
+}
+
+RobotState standingState(const Model& model) {
+  RobotState x;
+  x.q = model.getNominalJointAngles();
+  x.p_WB.z() = model.getNominalTrunkHeight();
+  return x;
+}
+
+RolloutResult runRollout(Plant& plant, LocomotionController& controller,
+                         const RolloutSettings& s, const std::vector<ConfigurationSwitch>& switches) {
+  RolloutSettings checked = s;
+  checkSettings(checked, "");
+  const double t_end = s.settle + s.duration;
+  for (const Push& p : s.pushes) {
+    if (p.start < 0.0 || p.start + p.duration > t_end + 1e-9) {
+      throw InputError("push at " + fmt(p.start) + " s for " + fmt(p.duration) +
+                       " s is outside the rollout [0, " + fmt(t_end) + "] s (settle " +
+                       fmt(s.settle) + " s + duration " + fmt(s.duration) + " s)");
+    }
+  }
+  for (const auto& sw : switches) {
+    if (sw.t < 0.0 || sw.t > t_end) {
+      throw InputError("configuration switch at " + fmt(sw.t) + " s is outside the rollout");
+    }
+  }
+  const Model& model = plant.model();
+  RolloutResult res;
+  res.metrics_start = s.settle + s.ramp;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const RobotState x0 = standingState(model);
+  plant.reset(x0);
+  controller.reset(x0);
+  const double dt = 1.0 / s.control_rate;
+  const long n = std::lround(std::ceil(t_end * s.control_rate - 1e-9));
+  res.samples.reserve(n + 1);
+  const double h_nom = model.getNominalTrunkHeight();
+  std::size_t next_switch = 0;
+  Progress progress("rollout " + model.name() + " " + controller.configuration().name, n);
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * dt;
+    while (next_switch < switches.size() && switches[next_switch].t <= t + 1e-12) {
+      controller.setConfiguration(switches[next_switch].configuration);
+      ++next_switch;
+    }
+    RolloutSample smp;
+    smp.t = t;
+    smp.x = plant.getState();
+    smp.contact = plant.getContacts();
+    const Mat3 R_WB = smp.x.quat_WB.normalized().toRotationMatrix();
+    smp.rpy = rollPitchYaw(R_WB);
+    // Failure detection.
+    if (!plant.isFinite()) {
+      res.status = "diverged";
+      res.reason = "non-finite state";
+      break;
+    }
+    if (smp.x.p_WB.z() < s.fall_height_ratio * h_nom) {
+      res.status = "fell";
+      res.reason = "trunk height " + fmt(smp.x.p_WB.z()) + " m below " +
+                   fmt(s.fall_height_ratio * h_nom) + " m";
+      break;
+    }
+    if (std::abs(smp.rpy.x()) > s.max_tilt || std::abs(smp.rpy.y()) > s.max_tilt) {
+      res.status = "fell";
+      res.reason = "tilt above " + fmt(s.max_tilt) + " rad";
+      break;
+    }
+    ControllerInput in;
+    in.t = t;
+    in.walking = t >= s.settle;
+    in.gait_time = std::max(0.0, t - s.settle);
+    in.x = smp.x;
+    for (int leg = 0; leg < kNumLegs; ++leg) in.contact[leg] = smp.contact[leg].active;
+    const double ramp = s.ramp > 0.0 ? std::clamp(in.gait_time / s.ramp, 0.0, 1.0) : 1.0;
+    in.command = s.command;
+    in.command.v_H *= ramp;
+    in.command.yaw_rate *= ramp;
+    const ControllerOutput& out = controller.update(in);
+    for (const auto& ev : out.touchdowns) res.touchdowns.push_back(ev);
+    res.mapper_failures += out.mapper_status != QpStatus::Solved;
+    smp.ctrl = out;
+    smp.ctrl.touchdowns.clear();
+    smp.configuration = controller.configuration().name;
+    const double yaw = smp.rpy.z();
+    const Mat3 R_WH = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+    smp.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
+    smp.v_H = R_WH.transpose() * smp.x.u.segment<3>(3);
+    if (k == n) {  // last sample: state only
+      res.samples.push_back(smp);
+      break;
+    }
+    res.torque_clips += plant.setJointTorques(out.tau);
+    smp.tau_applied = plant.getAppliedTorques();
+    Vec3 f = Vec3::Zero();
+    for (const Push& p : s.pushes) {
+      if (t + 1e-12 >= p.start && t < p.start + p.duration - 1e-12) {
+        f += p.magnitude * (p.body_frame ? Vec3(R_WB * p.direction) : p.direction);
+      }
+    }
+    smp.push_W = f;
+    plant.setExternalForce(f);
+    res.samples.push_back(smp);
+    plant.advance(dt);
+    progress.update(k + 1);
+  }
+  progress.finish();
+  res.end_time = res.samples.empty() ? 0.0 : res.samples.back().t;
+  res.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace trotlab

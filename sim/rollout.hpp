@@ -1,0 +1,93 @@
+#pragma once
+// A closed-loop rollout: the controller at its task rate (zero-order hold on the torques)
+// driving the plant, with pushes, configuration switches and failure detection.
+#include <string>
+#include <vector>
+
+#include "control/locomotion_controller.hpp"
+#include "sim/plant.hpp"
+
+namespace trotlab {
+
+/// An external force on the trunk CoM: magnitude [N] along `direction` (trunk axes if
+/// body_frame, else World), from `start` for `duration` [s] (times from the rollout start).
+struct Push {
+  double magnitude = 0.0;
+  double start = 0.0;
+  double duration = 0.0;
+  Vec3 direction = Vec3::UnitX();
+  bool body_frame = true;
+};
+
+/// Parses "700@2.0+0.1" (body x) or "700@2.0+0.1@world:0,1,0" / "...@body:0,1,0".
+Push parsePush(const std::string& text);
+
+struct RolloutSettings {
+  double duration = 10.0;      ///< [s] walking time (after settling)
+  double settle = 0.5;         ///< [s] standing on four feet before the gait starts
+  double ramp = 1.0;           ///< [s] the velocity command ramps up over this time
+  double control_rate = 250.0; ///< [Hz] task rate (torques held in between)
+  double fall_height_ratio = 0.5;  ///< trunk height below this share of nominal: fell
+  double max_tilt = 1.0;       ///< [rad] |roll| or |pitch| above this: fell
+  VelocityCommand command;
+  std::vector<Push> pushes;
+  template <class V>
+  void visit(V& v) {
+    v.field("duration", duration, "s", Range::openLow(0.0, 3600.0), "walking time");
+    v.field("settle", settle, "s", Range::closed(0.0, 60.0), "standing time first");
+    v.field("ramp", ramp, "s", Range::closed(0.0, 60.0), "velocity command ramp");
+    v.field("control_rate", control_rate, "Hz", Range::closed(10.0, 10000.0), "task rate");
+    v.field("fall_height_ratio", fall_height_ratio, "-", Range::open(0.0, 1.0),
+            "fall threshold on trunk height");
+    v.field("max_tilt", max_tilt, "rad", Range::openLow(0.0, 3.2), "fall threshold on tilt");
+    v.field("vf", command.v_H.x(), "m/s", Range::closed(-3.0, 3.0), "forward velocity V_f,x");
+    v.field("vy", command.v_H.y(), "m/s", Range::closed(-2.0, 2.0), "lateral velocity V_f,y");
+    v.field("yaw_rate", command.yaw_rate, "rad/s", Range::closed(-3.0, 3.0), "yaw rate");
+  }
+};
+
+/// One control tick.
+struct RolloutSample {
+  double t = 0.0, gait_time = 0.0;
+  RobotState x;
+  Vec3 rpy = Vec3::Zero();    ///< roll, pitch, yaw (ZYX) [rad]
+  Vec3 v_cmd_H = Vec3::Zero();
+  Vec3 v_H = Vec3::Zero();    ///< trunk origin velocity in the horizontal frame
+  ControllerOutput ctrl;      ///< touchdowns not kept here
+  std::array<FootContact, kNumLegs> contact;
+  Vec12 tau_applied = Vec12::Zero();
+  Vec3 push_W = Vec3::Zero();
+  std::string configuration;
+};
+
+struct RolloutResult {
+  std::string status = "ok";  ///< ok | fell | diverged
+  std::string reason;
+  double end_time = 0.0;      ///< [s] simulated
+  double wall_time = 0.0;     ///< [s]
+  long torque_clips = 0;      ///< joint torques clipped to effort limits (count)
+  long mapper_failures = 0;
+  std::vector<RolloutSample> samples;
+  std::vector<TouchdownEvent> touchdowns;
+  double metrics_start = 0.0;  ///< [s] samples from here on enter the metrics
+};
+
+/// A configuration switch at time t (the thesis' C1 -> C2 -> ... protocol).
+struct ConfigurationSwitch {
+  double t = 0.0;
+  ControlConfiguration configuration;
+};
+
+/// Runs a rollout from the nominal standing pose. Pushes outside [0, settle + duration]
+/// are InputErrors.
+RolloutResult runRollout(Plant& plant, LocomotionController& controller,
+                         const RolloutSettings& settings,
+                         const std::vector<ConfigurationSwitch>& switches = {});
+
+/// The initial state: nominal pose, feet just touching flat ground at z = 0.
+RobotState standingState(const Model& model);
+
+/// Roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll).
+Vec3 rollPitchYaw(const Mat3& R);
+
+}  // namespace trotlab
