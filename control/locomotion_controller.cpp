@@ -177,8 +177,11 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
       tau = -data.J_c.block<3, 3>(3 * leg, c).transpose() * out_.F_d[leg];  // (5.3)
       if (config_.li) tau += s.legs.stance_kp * e + s.legs.stance_kd * ed;
     } else {
-      tau = s.legs.swing_kp * e + s.legs.swing_kd * ed +
-            data.M.block<3, 3>(c, c) * out_.qdd_d.segment<3>(3 * leg);
+      // Swing: joint PD shaped by the leg's own inertia (so that one natural frequency suits
+      // light and heavy joints at the 250 Hz hold), plus the inertial feed-forward.
+      const double wn = s.legs.swing_frequency, zeta = s.legs.swing_damping_ratio;
+      tau = data.M.block<3, 3>(c, c) *
+            (out_.qdd_d.segment<3>(3 * leg) + wn * wn * e + 2.0 * zeta * wn * ed);
     }
     if (config_.gc) tau += data.h.segment<3>(c);
     out_.tau.segment<3>(3 * leg) = tau;

@@ -24,8 +24,8 @@ struct TrunkPdSettings {
   double kd_xy = 15.0;     ///< [1/s]
   double kp_z = 400.0;     ///< [1/s^2]
   double kd_z = 40.0;      ///< [1/s]
-  double kp_rp = 400.0;    ///< roll/pitch [1/s^2]
-  double kd_rp = 40.0;     ///< [1/s]
+  double kp_rp = 800.0;    ///< roll/pitch [1/s^2]
+  double kd_rp = 80.0;     ///< [1/s]
   double kp_yaw = 100.0;   ///< [1/s^2]
   double kd_yaw = 20.0;    ///< [1/s]
   double max_position_error = 0.1;  ///< [m] the xy reference is kept this close to the CoM
@@ -44,17 +44,20 @@ struct TrunkPdSettings {
   }
 };
 
-/// Joint-space gains of the legs.
+/// Joint-space gains of the legs. Swing: tau = M_leg (qdd_d + w^2 e + 2 zeta w e_dot) [+ h_a],
+/// with M_leg the leg's 3x3 block of M. Stance (LI): tau += kp e + kd e_dot.
 struct LegGainSettings {
-  double swing_kp = 400.0;   ///< [N m/rad]
-  double swing_kd = 12.0;    ///< [N m s/rad]
+  double swing_frequency = 40.0;    ///< swing joint PD natural frequency [rad/s]
+  double swing_damping_ratio = 0.8;  ///< [-]
   double stance_kp = 60.0;   ///< stance leg impedance (LI) [N m/rad]
   double stance_kd = 4.0;    ///< [N m s/rad]
   double touchdown_progress = 0.75;  ///< [-] swing share after which contact = touchdown
   template <class V>
   void visit(V& v) {
-    v.field("swing_kp", swing_kp, "N*m/rad", Range::closed(0, 1e5), "swing joint stiffness");
-    v.field("swing_kd", swing_kd, "N*m*s/rad", Range::closed(0, 1e4), "swing joint damping");
+    v.field("swing_frequency", swing_frequency, "rad/s", Range::closed(0, 200),
+            "swing PD natural frequency (gains = M_leg w^2, 2 zeta w M_leg)");
+    v.field("swing_damping_ratio", swing_damping_ratio, "-", Range::closed(0, 5),
+            "swing PD damping ratio");
     v.field("stance_kp", stance_kp, "N*m/rad", Range::closed(0, 1e5), "LI stiffness");
     v.field("stance_kd", stance_kd, "N*m*s/rad", Range::closed(0, 1e4), "LI damping");
     v.field("touchdown_progress", touchdown_progress, "-", Range::closed(0, 1),

@@ -14,7 +14,7 @@ struct TorqueMapperSettings {
   double f_min = 10.0;         ///< F_min [N], lower bound of a stance foot's normal force
   double f_max = 2000.0;       ///< F_max [N]
   double weight_force = 1.0;   ///< L on the force rows [1/N^2]
-  double weight_moment = 1.0;  ///< L on the moment rows [1/(N m)^2]
+  double weight_moment = 20.0;  ///< L on the moment rows [1/(N m)^2]
   double regularization = 1e-6;  ///< K on the forces [1/N^2]
   template <class V>
   void visit(V& v) {
