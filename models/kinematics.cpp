@@ -124,8 +124,35 @@ IkResult solveFrom(const LegKinematics& kin, const Vec3& target, const Vec3& see
 
 }  // namespace
 
+namespace {
+// Fast path for warm starts (control ticks): damped Newton steps projected onto the joint
+// box. It only accepts a solution strictly inside the tolerance; anything else goes to the
+// bounded Levenberg-Marquardt solve in Ceres.
+IkResult newtonFrom(const LegKinematics& kin, const Vec3& target, const Vec3& seed,
+                    const IkSettings& s) {
+  IkResult r;
+  r.q = seed.cwiseMax(kin.lower()).cwiseMin(kin.upper());
+  for (int it = 0; it < 8; ++it) {
+    const Vec3 e = target - kin.calcFootPosition(r.q);
+    r.error = e.norm();
+    if (r.error <= s.tolerance) {
+      r.success = true;
+      return r;
+    }
+    const Mat3 J = kin.calcFootJacobian(r.q);
+    const Mat3 A = J.transpose() * J + 1e-9 * Mat3::Identity();
+    r.q = (r.q + A.ldlt().solve(J.transpose() * e)).cwiseMax(kin.lower()).cwiseMin(kin.upper());
+  }
+  r.error = (target - kin.calcFootPosition(r.q)).norm();
+  r.success = r.error <= s.tolerance;
+  return r;
+}
+}  // namespace
+
 IkResult solveLegIk(const LegKinematics& kin, const Vec3& p_BF, const Vec3& q_seed,
                     const Vec3& q_nominal, const IkSettings& settings) {
+  const IkResult fast = newtonFrom(kin, p_BF, q_seed, settings);
+  if (fast.success) return fast;
   IkResult best = solveFrom(kin, p_BF, q_seed, settings);
   if (best.success) return best;
   for (const Vec3& seed : {q_nominal, Vec3(0.5 * (kin.lower() + kin.upper()))}) {

@@ -53,8 +53,9 @@ struct IkResult {
   bool success = false;
 };
 
-/// Bounded IK: argmin |FK(q) - p_BF|^2 s.t. lower <= q <= upper, started from q_seed
-/// (then from the nominal pose and the joint-range centre if that fails).
+/// Bounded IK: argmin |FK(q) - p_BF|^2 s.t. lower <= q <= upper. A few projected Newton
+/// steps from q_seed first (warm starts converge in 1-3); failing that, Ceres' bounded
+/// Levenberg-Marquardt from q_seed, then from the nominal pose and the joint-range centre.
 IkResult solveLegIk(const LegKinematics& kin, const Vec3& p_BF, const Vec3& q_seed,
                     const Vec3& q_nominal, const IkSettings& settings = {});
 

@@ -38,7 +38,7 @@ struct ContactSettings {
 };
 
 struct PlantSettings {
-  double time_step = 5.0e-4;  ///< [s] fixed integration step
+  double time_step = 1.0e-3;  ///< [s] fixed integration step (see ARCHITECTURE.md)
   ContactSettings contact;
   template <class V>
   void visit(V& v) {

@@ -1,0 +1,10 @@
+# 10 s trot at 0.5 m/s on flat ground, C1:
+#   trotlab rollout --config examples/rollout_trot.yaml --robot hyq --out out/trot_hyq
+robot: hyqreal
+controller: C1
+rollout:
+  vf: 0.5
+  duration: 10.0
+gait_timing:
+  step_frequency: 1.4
+  duty_factor: 0.6
