@@ -1,5 +1,6 @@
 #include "analysis/rollout_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -145,6 +146,32 @@ void writeTouchdowns(const std::filesystem::path& path, const RolloutResult& r) 
   csv.commit();
 }
 
+void writeMpcLog(const std::filesystem::path& path, const RolloutResult& r) {
+  std::vector<std::string> h{"solve_t[s]", "j[-]", "t[s]"};
+  const char* names[] = {"roll[rad]", "pitch[rad]", "yaw[rad]", "x[m]", "y[m]", "z[m]",
+                         "wx[rad/s]", "wy[rad/s]", "wz[rad/s]", "vx[m/s]", "vy[m/s]", "vz[m/s]"};
+  for (const char* n : names) h.push_back(std::string("ref_") + n);
+  for (const char* n : names) h.push_back(std::string("pred_") + n);
+  CsvWriter csv(path, h);
+  std::vector<double> row;
+  for (const MpcSolveRecord& rec : r.mpc_solves) {
+    for (std::size_t j = 0; j < rec.x_ref.size() && j < rec.x_pred.size(); ++j) {
+      row.assign({rec.t, double(j + 1), rec.t + (j + 1) * rec.dt});
+      for (int i = 0; i < 12; ++i) row.push_back(rec.x_ref[j][i]);
+      for (int i = 0; i < 12; ++i) row.push_back(rec.x_pred[j][i]);
+      csv.row(row);
+    }
+  }
+  csv.commit();
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
 }  // namespace
 
 std::string writeRolloutOutputs(const std::filesystem::path& dir, const std::string& prefix,
@@ -185,6 +212,23 @@ std::string writeRolloutOutputs(const std::filesystem::path& dir, const std::str
       << num(p.rms_apex) << ", max: " << num(p.max_apex)
       << ", rms_swing_mean: " << num(p.rms_mean) << "}\n";
   }
+  if (!r.mpc_solves.empty()) {
+    std::vector<double> times;
+    long failures = 0, fallbacks = 0, vars = 0;
+    for (const auto& rec : r.mpc_solves) {
+      times.push_back(rec.solve_time);
+      failures += rec.status != QpStatus::Solved;
+      fallbacks += rec.fallback;
+      vars = std::max<long>(vars, rec.variables);
+    }
+    y << "mpc: {solves: " << r.mpc_solves.size() << ", failures: " << failures
+      << ", fallbacks: " << fallbacks << ", max_variables: " << vars
+      << ", solve_time_median: " << num(percentile(times, 0.5))
+      << ", solve_time_p99: " << num(percentile(times, 0.99))
+      << ", solve_time_max: " << num(percentile(times, 1.0)) << "}  # [s] build + solve\n";
+    if (!r.mpc_solves.front().x_ref.empty()) writeMpcLog(dir / (prefix + "mpc.csv"), r);
+  }
+  if (!r.qp_export.empty()) writeFileAtomically(dir / (prefix + "mpc_qp.json"), r.qp_export);
   y << "torque_clips: " << r.torque_clips << "\n";
   y << "torque_mapper_failures: " << r.mapper_failures << "\n";
   writeFileAtomically(dir / (prefix + "summary.yaml"), y.str());

@@ -5,6 +5,7 @@
 #include "cli/common.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/parse.hpp"
 
 namespace trotlab::cli {
 
@@ -17,6 +18,11 @@ struct RolloutArgs {
   std::string config;
   std::string out;
   std::vector<std::string> pushes;
+  std::vector<std::string> switches;
+  std::string formulation = "condensed";
+  double export_qp_at = -1.0;
+  bool mpc_log = false;
+  MpcSettings mpc;
   RolloutSettings rollout;
   GaitSettings gait;
   PlantSettings plant;
@@ -30,7 +36,8 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   if (!a.config.empty()) {
     const YAML::Node cfg =
         loadConfig(a.config, {"robot", "controller", "gait", "rollout", "gait_timing", "trunk",
-                              "mapper", "legs", "ik", "plant", "pushes"});
+                              "mapper", "legs", "ik", "plant", "pushes", "mpc", "switches",
+                              "mpc_formulation"});
     if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
     if (cfg["controller"] && !given(app, "--controller"))
       a.controller = cfg["controller"].as<std::string>();
@@ -43,6 +50,13 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
     readSettings(cfg["legs"], w + "legs", cs.legs);
     readSettings(cfg["ik"], w + "ik", cs.ik);
     readSettings(cfg["plant"], w + "plant", ps);
+    readSettings(cfg["mpc"], w + "mpc", cs.mpc);
+    if (cfg["mpc_formulation"] && !given(app, "--mpc-formulation"))
+      a.formulation = cfg["mpc_formulation"].as<std::string>();
+    if (cfg["switches"] && !given(app, "--switch")) {
+      if (!cfg["switches"].IsSequence()) throw InputError(w + "switches must be a list");
+      for (const auto& p : cfg["switches"]) a.switches.push_back(p.as<std::string>());
+    }
     if (cfg["pushes"]) {
       if (!cfg["pushes"].IsSequence()) throw InputError(w + "pushes must be a list of strings");
       for (const auto& p : cfg["pushes"]) pushes.push_back(p.as<std::string>());
@@ -60,6 +74,17 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   if (given(app, "--hs")) cs.gait.step_height = a.gait.step_height;
   if (given(app, "--dt")) ps.time_step = a.plant.time_step;
   if (given(app, "--push")) pushes = a.pushes;
+  if (given(app, "--mpc-rate")) cs.mpc.rate = a.mpc.rate;
+  if (given(app, "--mpc-samples")) cs.mpc.samples = a.mpc.samples;
+  if (given(app, "--mpc-cycles")) cs.mpc.horizon_cycles = a.mpc.horizon_cycles;
+  if (given(app, "--mpc-weight-input")) cs.mpc.weight_input = a.mpc.weight_input;
+  checkRange("--mpc-samples", cs.mpc.samples, "", Range::closed(1, 1000));
+  checkRange("--mpc-rate", cs.mpc.rate, "Hz", Range::openLow(0.0, 1e4));
+  checkRange("--mpc-weight-input", cs.mpc.weight_input, "1/N^2", Range::openLow(0.0, 1e3));
+  cs.mpc_formulation = findMpcFormulation(a.formulation);
+  cs.task_rate = rs.control_rate;
+  rs.export_qp_at = a.export_qp_at;
+  rs.log_mpc = a.mpc_log;
   checkRange("--duration", rs.duration, "s", Range::openLow(0.0, 3600.0));
   checkRange("--rate", rs.control_rate, "Hz", Range::closed(10.0, 10000.0));
   checkRange("--dt", ps.time_step, "s", Range::closed(1e-5, 2e-3));
@@ -68,16 +93,20 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   checkSettings(rs, "rollout.");
   for (const auto& p : pushes) rs.pushes.push_back(parsePush(p));
   const ControlConfiguration config = findConfiguration(a.controller);
-  if (config.mpc) {
-    throw InputError("--controller " + a.controller + " (" + config.describe() +
-                     ") needs the MPC trunk controller, which is not built yet; "
-                     "available: C1, C2, C3");
+  std::vector<ConfigurationSwitch> switches;
+  for (const auto& sw : a.switches) {
+    const auto at = sw.find('@');
+    if (at == std::string::npos) {
+      throw InputError("--switch '" + sw + "': expected CONFIG@TIME, e.g. C2@3.0 [s]");
+    }
+    switches.push_back({parseDouble("--switch '" + sw + "' time", sw.substr(at + 1)),
+                        findConfiguration(sw.substr(0, at))});
   }
   const GaitSequence seq = findGaitSequence(a.sequence);
   const auto model = Model::load(a.robot);
   Plant plant(model, std::make_shared<FlatTerrain>(), ps);
   LocomotionController controller(model, config, cs, seq);
-  const RolloutResult r = runRollout(plant, controller, rs);
+  const RolloutResult r = runRollout(plant, controller, rs, switches);
   ensureOutputDirectory(a.out);
   const std::string summary = writeRolloutOutputs(a.out, "", *model, r, rs, a.controller);
   std::cout << summary;
@@ -95,7 +124,8 @@ void addRolloutCommand(CLI::App& app) {
   sub->add_option("--robot", a->robot, "hyq, hyqreal or a path to a URDF quadruped")
       ->capture_default_str();
   sub->add_option("--controller", a->controller,
-                  "control configuration C1 (QP+LI+GC), C2 (+IC), C3 (QP+LI+IC)")
+                  "control configuration: C1 = QP+LI+GC, C2 = QP+LI+GC+IC, C3 = QP+LI+IC, "
+                  "C4 = LI+IC+MPC, C5 = IC+MPC, C6 = MPC")
       ->capture_default_str();
   sub->add_option("--gait", a->sequence, "gait sequence G: trot, pace, bound, crawl")
       ->capture_default_str();
@@ -112,6 +142,19 @@ void addRolloutCommand(CLI::App& app) {
   sub->add_option("--push", a->pushes,
                   "push FORCE@START+DURATION [N@s+s], body-x by default, e.g. 700@2.0+0.1; "
                   "append @body:x,y,z or @world:x,y,z for another direction; repeatable");
+  sub->add_option("--switch", a->switches,
+                  "switch configuration at a time, CONFIG@TIME [s], e.g. C2@3.0; repeatable "
+                  "(the thesis' C1 -> C2 -> ... protocol)");
+  addNumber(*sub, "--mpc-rate", a->mpc.rate, "Hz", "MPC solves per second (divides --rate)");
+  addInteger(*sub, "--mpc-samples", a->mpc.samples, "-", "MPC horizon samples N, >= 1");
+  addInteger(*sub, "--mpc-cycles", a->mpc.horizon_cycles, "-", "MPC horizon in gait cycles");
+  addNumber(*sub, "--mpc-weight-input", a->mpc.weight_input, "1/N^2", "MPC input weight K");
+  sub->add_option("--mpc-formulation", a->formulation, "condensed (dense) or sparse (CHOLMOD)")
+      ->capture_default_str();
+  sub->add_flag("--mpc-log", a->mpc_log,
+                "write mpc.csv: each solve's CoM reference and predicted trajectory (Fig. 5.4)");
+  addNumber(*sub, "--export-qp", a->export_qp_at, "s",
+            "write mpc_qp.json: the MPC QP solved first at or after this time");
   sub->add_option("--config", a->config,
                   "YAML file: robot, controller, gait, pushes, and sections rollout, "
                   "gait_timing, trunk, mapper, legs, ik, plant (keys below); flags override");
@@ -123,7 +166,8 @@ void addRolloutCommand(CLI::App& app) {
               documentSettings(rs) + "gait_timing:\n" + documentSettings(cs.gait) +
               "trunk:\n" + documentSettings(cs.trunk) + "mapper:\n" +
               documentSettings(cs.mapper) + "legs:\n" + documentSettings(cs.legs) + "ik:\n" +
-              documentSettings(cs.ik) + "plant:\n" + documentSettings(ps));
+              documentSettings(cs.ik) + "mpc:\n" + documentSettings(cs.mpc) + "plant:\n" +
+              documentSettings(ps));
   sub->callback([a, sub] { runRolloutCommand(*sub, *a); });
 }
 

@@ -25,5 +25,6 @@ void addDynamicsCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
 void addLegInertiaCommand(CLI::App& app);
 void addRolloutCommand(CLI::App& app);
+void addStudyCommand(CLI::App& app);
 
 }  // namespace trotlab::cli

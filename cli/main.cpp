@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addGaitCommand(app);
   trotlab::cli::addLegInertiaCommand(app);
   trotlab::cli::addRolloutCommand(app);
+  trotlab::cli::addStudyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

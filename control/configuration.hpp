@@ -9,7 +9,8 @@ struct ControlConfiguration {
   std::string name;
   bool qp = false;   ///< PD trunk controller (2.15)-(2.16) + torque mapper (5.2)
   bool li = false;   ///< stance leg impedance
-  bool gc = false;   ///< gravity compensation (m g in the wrench, h_a feed-forward)
+  bool gc = false;   ///< gravity compensation: m g feed-forward in the PD trunk wrench.
+                     ///< (The legs' joint-space h_a is added in every configuration.)
   bool ic = false;   ///< leg inertia compensation (5.26)-(5.27)
   bool mpc = false;  ///< MPC trunk controller (5.22)
   std::string describe() const;  ///< "QP+LI+GC"

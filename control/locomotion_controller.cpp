@@ -1,5 +1,6 @@
 #include "control/locomotion_controller.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -39,6 +40,18 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
   checkSettings(settings_.mapper, "mapper.");
   checkSettings(settings_.legs, "legs.");
   checkSettings(settings_.ik, "ik.");
+  checkSettings(settings_.mpc, "mpc.");
+  checkRange("task rate", settings_.task_rate, "Hz", Range::closed(1.0, 1e4));
+  if (settings_.mpc.rate > settings_.task_rate + 1e-9) {
+    throw InputError("mpc.rate = " + fmt(settings_.mpc.rate) + " Hz is above the task rate " +
+                     fmt(settings_.task_rate) + " Hz");
+  }
+  const double ratio = settings_.task_rate / settings_.mpc.rate;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+    throw InputError("mpc.rate = " + fmt(settings_.mpc.rate) + " Hz does not divide the task "
+                     "rate " + fmt(settings_.task_rate) + " Hz");
+  }
+  ticks_per_solve_ = static_cast<int>(std::lround(ratio));
   require(settings_.mapper.f_min < settings_.mapper.f_max,
           "mapper.f_min must be below mapper.f_max");
   // Centroidal inertia and CoM height at the nominal standing pose (level trunk).
@@ -52,6 +65,9 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
     const Mat3 S = skew(b.p_WBcm - data_->p_WC);
     I_B_ += b.I_Bcm_W + b.mass * S.transpose() * S;
   }
+  mpc_ = std::make_unique<MpcController>(model_->getTotalMass(), I_B_, com_height_,
+                                         model_->getNominalFootPositions(), gait_,
+                                         settings_.mpc, settings_.mpc_formulation);
   reset(x);
 }
 
@@ -65,6 +81,9 @@ void LocomotionController::reset(const RobotState& x0) {
   last_t_ = -1.0;
   q_ref_prev_ = model_->getNominalJointAngles();
   for (auto& t : track_) t = SwingTrack{};
+  tick_ = 0;
+  have_solution_ = false;
+  mpc_log_.clear();
 }
 
 const ControllerOutput& LocomotionController::update(const ControllerInput& in) {
@@ -81,10 +100,8 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
   const double yaw = yawOf(R_WB);
   const Mat3 R_WH = rotZ(yaw);
   const Mat3 R_HB = R_WH.transpose() * R_WB;
-  const Vec3 w_W = in.x.u.head<3>();
   const Vec3 v_cmd_H = in.walking ? Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0)
                                   : Vec3::Zero();
-  const Vec3 v_d_W = R_WH * v_cmd_H;
 
   // --- Motion generation: references in H, then joint space through IK.
   std::array<LegPhase, kNumLegs> phase;
@@ -121,31 +138,23 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
   }
   predictFootholds(in, phase, R_WH, in.x.u.segment<3>(3));
 
-  // --- Trunk controller: PD workspace control (2.15)-(2.16) -> desired wrench.
-  const double m = model.getTotalMass();
-  out_.w_d = Wrench{};
-  if (config_.qp) {
-    r_ref_.head<2>() += dt * v_d_W.head<2>();
-    const Vec2 lag = r_ref_.head<2>() - data.p_WC.head<2>();
-    if (lag.norm() > s.trunk.max_position_error) {
-      r_ref_.head<2>() = data.p_WC.head<2>() + lag.normalized() * s.trunk.max_position_error;
-    }
-    yaw_ref_ += dt * (in.walking ? in.command.yaw_rate : 0.0);
-    const Vec3 e_p = R_WH.transpose() * (r_ref_ - data.p_WC);
-    const Vec3 e_v = R_WH.transpose() * (v_d_W - data.v_WC);
-    const Vec3 rdd_H(s.trunk.kp_xy * e_p.x() + s.trunk.kd_xy * e_v.x(),
-                     s.trunk.kp_xy * e_p.y() + s.trunk.kd_xy * e_v.y(),
-                     s.trunk.kp_z * e_p.z() + s.trunk.kd_z * e_v.z());  // (2.15)
-    const Vec3 e_R = R_WH.transpose() * orientationError(rotZ(yaw_ref_), R_WB);
-    const Vec3 e_w =
-        R_WH.transpose() * (Vec3(0, 0, in.walking ? in.command.yaw_rate : 0.0) - w_W);
-    const Vec3 wd_H(s.trunk.kp_rp * e_R.x() + s.trunk.kd_rp * e_w.x(),
-                    s.trunk.kp_rp * e_R.y() + s.trunk.kd_rp * e_w.y(),
-                    s.trunk.kp_yaw * e_R.z() + s.trunk.kd_yaw * e_w.z());  // (2.16)
-    out_.w_d.force = m * (R_WH * rdd_H);
-    if (config_.gc) out_.w_d.force.z() += m * kGravity;  // GC
-    out_.w_d.moment = R_WB * I_B_ * R_WB.transpose() * (R_WH * wd_H);
+  // Contact points on the ground.
+  std::array<Vec3, kNumLegs> p_contact, normals;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    p_contact[leg] = data.p_WF[leg] - model.description().legs[leg].foot_radius * Vec3::UnitZ();
+    normals[leg] = Vec3::UnitZ();
   }
+  // --- Trunk controller: the PD controller (2.15)-(2.16) or the MPC (5.22)-(5.23).
+  out_.w_d = Wrench{};
+  out_.mpc_solved = false;
+  out_.trunk_source = 0;
+  if (config_.mpc) {
+    updateMpc(in, p_contact);
+    out_.w_d = out_.w_mpc;
+  } else if (config_.qp) {
+    out_.w_d = calcPdWrench(in, dt, R_WB, R_WH, config_.gc);
+  }
+  ++tick_;
   // Leg inertia compensation (5.26)-(5.27).
   out_.w_l = Wrench{};
   if (config_.ic) {
@@ -154,12 +163,7 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
     out_.w_d.moment += out_.w_l.moment;
   }
 
-  // --- Torque mapper (5.2) on the stance feet, contact points on the ground.
-  std::array<Vec3, kNumLegs> p_contact, normals;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    p_contact[leg] = data.p_WF[leg] - model.description().legs[leg].foot_radius * Vec3::UnitZ();
-    normals[leg] = Vec3::UnitZ();
-  }
+  // --- Torque mapper (5.2) on the stance feet.
   const TorqueMapperResult tm =
       solveTorqueMapper(s.mapper, out_.w_d, p_contact, data.p_WC, out_.stance, normals);
   out_.mapper_status = tm.status;
@@ -183,10 +187,117 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
       tau = data.M.block<3, 3>(c, c) *
             (out_.qdd_d.segment<3>(3 * leg) + wn * wn * e + 2.0 * zeta * wn * ed);
     }
-    if (config_.gc) tau += data.h.segment<3>(c);
+    // The legs' own gravity and velocity terms h_a: (5.3) maps the GRFs through massless
+    // legs, so every configuration adds them (the MPC's g state and GC hold the trunk).
+    tau += data.h.segment<3>(c);
     out_.tau.segment<3>(3 * leg) = tau;
   }
   return out_;
+}
+
+Wrench LocomotionController::calcPdWrench(const ControllerInput& in, double dt, const Mat3& R_WB,
+                                          const Mat3& R_WH, bool gravity) {
+  const ControllerSettings& s = settings_;
+  const Data& data = *data_;
+  const double m = model_->getTotalMass();
+  const Vec3 v_d_W = R_WH * (in.walking ? Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0)
+                                        : Vec3::Zero());
+  r_ref_.head<2>() += dt * v_d_W.head<2>();
+  const Vec2 lag = r_ref_.head<2>() - data.p_WC.head<2>();
+  if (lag.norm() > s.trunk.max_position_error) {
+    r_ref_.head<2>() = data.p_WC.head<2>() + lag.normalized() * s.trunk.max_position_error;
+  }
+  yaw_ref_ += dt * (in.walking ? in.command.yaw_rate : 0.0);
+  const Vec3 e_p = R_WH.transpose() * (r_ref_ - data.p_WC);
+  const Vec3 e_v = R_WH.transpose() * (v_d_W - data.v_WC);
+  const Vec3 rdd_H(s.trunk.kp_xy * e_p.x() + s.trunk.kd_xy * e_v.x(),
+                   s.trunk.kp_xy * e_p.y() + s.trunk.kd_xy * e_v.y(),
+                   s.trunk.kp_z * e_p.z() + s.trunk.kd_z * e_v.z());  // (2.15)
+  const Vec3 e_R = R_WH.transpose() * orientationError(rotZ(yaw_ref_), R_WB);
+  const Vec3 e_w = R_WH.transpose() *
+                   (Vec3(0, 0, in.walking ? in.command.yaw_rate : 0.0) - in.x.u.head<3>());
+  const Vec3 wd_H(s.trunk.kp_rp * e_R.x() + s.trunk.kd_rp * e_w.x(),
+                  s.trunk.kp_rp * e_R.y() + s.trunk.kd_rp * e_w.y(),
+                  s.trunk.kp_yaw * e_R.z() + s.trunk.kd_yaw * e_w.z());  // (2.16)
+  Wrench w;
+  w.force = m * (R_WH * rdd_H);
+  if (gravity) w.force.z() += m * kGravity;  // GC
+  w.moment = R_WB * I_B_ * R_WB.transpose() * (R_WH * wd_H);
+  return w;
+}
+
+void LocomotionController::updateMpc(const ControllerInput& in,
+                                     const std::array<Vec3, kNumLegs>& p_contact) {
+  const Data& data = *data_;
+  const bool solve_now = !have_solution_ || tick_ % ticks_per_solve_ == 0;
+  if (solve_now) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MpcInput mi;
+    mi.gait_time = in.gait_time;
+    mi.walking = in.walking;
+    const Mat3 R_WB = in.x.quat_WB.normalized().toRotationMatrix();
+    mi.rpy = Vec3(std::atan2(R_WB(2, 1), R_WB(2, 2)), std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0)),
+                  std::atan2(R_WB(1, 0), R_WB(0, 0)));
+    mi.p_WC = data.p_WC;
+    mi.v_WC = data.v_WC;
+    mi.w_WB = in.x.u.head<3>();
+    mi.v_WB = in.x.u.segment<3>(3);
+    mi.p_WB = in.x.p_WB;
+    mi.stance = out_.stance;
+    mi.p_contact = p_contact;
+    mi.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
+    mi.yaw_rate = in.walking ? in.command.yaw_rate : 0.0;
+    const MpcProblem pb = mpc_->buildProblem(mi);
+    MpcResult r = mpc_->solve(pb);
+    out_.mpc_solved = true;
+    MpcSolveRecord rec;
+    rec.t = in.t;
+    rec.status = r.status;
+    rec.variables = r.qp_variables;
+    rec.iterations = r.qp_iterations;
+    rec.dt = pb.dt;
+    rec.solve_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.status == QpStatus::Solved) {
+      last_ = std::move(r);
+      have_solution_ = true;
+      t_solution_ = in.t;
+    } else {
+      rec.fallback = true;
+    }
+    if (log_mpc_) {
+      rec.x_ref = pb.x_ref;
+      rec.x_pred = have_solution_ ? last_.x_pred : std::vector<MpcState>{};
+    }
+    mpc_log_.push_back(std::move(rec));
+  }
+  // (5.23) from the input in force now: the newest solution's first input, or, after a
+  // failed solve, the last good solution shifted to the current time.
+  std::array<Vec3, kNumLegs> F;
+  F.fill(Vec3::Zero());
+  out_.trunk_source = 1;
+  bool ok = have_solution_;
+  if (ok) {
+    const int j = static_cast<int>(std::floor((in.t - t_solution_) / mpc_->getSamplingTime() + 1e-9));
+    if (j >= static_cast<int>(last_.forces.size())) ok = false;
+    else {
+      F = last_.forces[j];
+      if (j > 0 || (solve_now && mpc_log_.back().fallback)) out_.trunk_source = 2;
+    }
+  }
+  if (!ok) {
+    // No usable MPC solution: the baseline PD trunk controller with gravity compensation.
+    const Mat3 R_WB = in.x.quat_WB.normalized().toRotationMatrix();
+    const Mat3 R_WH = rotZ(yawOf(R_WB));
+    out_.w_mpc = calcPdWrench(in, 1.0 / settings_.task_rate, R_WB, R_WH, true);
+    out_.trunk_source = 3;
+    return;
+  }
+  if (solve_now || out_.trunk_source == 2) {
+    // Held (zero-order hold) until the next solve: w_MPC about the CoM at solve time.
+    std::array<Vec3, kNumLegs> p = p_contact;
+    out_.w_mpc = calcMpcWrench(F, p, data.p_WC);
+  }
 }
 
 void LocomotionController::predictFootholds(const ControllerInput& in,

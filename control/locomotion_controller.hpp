@@ -12,6 +12,7 @@
 
 #include "control/configuration.hpp"
 #include "control/gait.hpp"
+#include "control/mpc.hpp"
 #include "control/swing.hpp"
 #include "control/torque_mapper.hpp"
 #include "models/model.hpp"
@@ -71,6 +72,20 @@ struct ControllerSettings {
   TorqueMapperSettings mapper;
   LegGainSettings legs;
   IkSettings ik;
+  MpcSettings mpc;
+  MpcFormulation mpc_formulation = MpcFormulation::Condensed;
+  double task_rate = 250.0;  ///< [Hz] control ticks per second (the MPC rate divides it)
+};
+
+/// One MPC solve, for logs (Fig. 5.4) and statistics.
+struct MpcSolveRecord {
+  double t = 0.0;
+  QpStatus status = QpStatus::Solved;
+  int variables = 0, iterations = 0;
+  double solve_time = 0.0;  ///< [s] wall clock of build + solve
+  double dt = 0.0;          ///< sampling time [s]
+  std::vector<MpcState> x_ref, x_pred;
+  bool fallback = false;    ///< the controller used a fallback after this solve
 };
 
 struct VelocityCommand {
@@ -109,6 +124,9 @@ struct ControllerOutput {
   Vec12 q_d = Vec12::Zero(), qd_d = Vec12::Zero(), qdd_d = Vec12::Zero();
   QpStatus mapper_status = QpStatus::Solved;
   std::vector<TouchdownEvent> touchdowns;  ///< touchdowns detected this tick
+  Wrench w_mpc;                            ///< MPC wrench in use (5.23)
+  bool mpc_solved = false;                 ///< an MPC solve ran this tick
+  int trunk_source = 0;  ///< 0 PD, 1 MPC, 2 MPC last solution shifted, 3 PD fallback
 };
 
 class LocomotionController {
@@ -124,12 +142,20 @@ class LocomotionController {
   const ControlConfiguration& configuration() const { return config_; }
   const GaitSchedule& gait() const { return gait_; }
   const ControllerSettings& settings() const { return settings_; }
+  /// Every MPC solve so far (if log_mpc).
+  const std::vector<MpcSolveRecord>& getMpcLog() const { return mpc_log_; }
+  void setLogMpc(bool on) { log_mpc_ = on; }
+  /// The MPC (null if the configuration has none).
+  MpcController* mpc() { return mpc_.get(); }
   /// Centroidal inertia in the trunk frame at the nominal pose [kg m^2].
   const Mat3& getCentroidalInertia() const { return I_B_; }
 
  private:
   void predictFootholds(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
                         const Mat3& R_WH, const Vec3& v_W);
+  Wrench calcPdWrench(const ControllerInput& in, double dt, const Mat3& R_WB, const Mat3& R_WH,
+                      bool gravity);
+  void updateMpc(const ControllerInput& in, const std::array<Vec3, kNumLegs>& p_contact);
 
   std::shared_ptr<const Model> model_;
   ControlConfiguration config_;
@@ -152,6 +178,15 @@ class LocomotionController {
     std::vector<Vec3> history;
   };
   std::array<SwingTrack, kNumLegs> track_;
+  // MPC state.
+  std::unique_ptr<MpcController> mpc_;
+  long tick_ = 0;
+  int ticks_per_solve_ = 10;
+  bool have_solution_ = false;
+  double t_solution_ = 0.0;
+  MpcResult last_;
+  bool log_mpc_ = false;
+  std::vector<MpcSolveRecord> mpc_log_;
 };
 
 }  // namespace trotlab

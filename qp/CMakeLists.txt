@@ -1,3 +1,11 @@
-add_library(trotlab_qp STATIC dense_qp.cpp)
+# SuiteSparse ships no CMake config on Debian 12 (stack-notes.md): find CHOLMOD by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(lib cholmod suitesparseconfig amd camd colamd ccolamd)
+  find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
+endforeach()
+
+add_library(trotlab_qp STATIC dense_qp.cpp sparse_qp.cpp)
 target_include_directories(trotlab_qp PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(trotlab_qp PUBLIC Eigen3::Eigen)
+target_include_directories(trotlab_qp SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(trotlab_qp PUBLIC Eigen3::Eigen ${SUITESPARSE_LIBRARIES})

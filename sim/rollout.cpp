@@ -84,6 +84,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
   res.samples.reserve(n + 1);
   const double h_nom = model.getNominalTrunkHeight();
   std::size_t next_switch = 0;
+  controller.setLogMpc(s.log_mpc);
   Progress progress("rollout " + model.name() + " " + controller.configuration().name, n);
   for (long k = 0; k <= n; ++k) {
     const double t = k * dt;
@@ -124,7 +125,11 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     in.command = s.command;
     in.command.v_H *= ramp;
     in.command.yaw_rate *= ramp;
+    const bool want_export = res.qp_export.empty() && s.export_qp_at >= 0.0 &&
+                             t + 1e-12 >= s.export_qp_at && controller.configuration().mpc;
+    if (want_export) controller.mpc()->requestQpExport();
     const ControllerOutput& out = controller.update(in);
+    if (want_export) res.qp_export = controller.mpc()->takeQpExport();
     for (const auto& ev : out.touchdowns) res.touchdowns.push_back(ev);
     res.mapper_failures += out.mapper_status != QpStatus::Solved;
     smp.ctrl = out;
@@ -153,6 +158,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     progress.update(k + 1);
   }
   progress.finish();
+  res.mpc_solves = controller.getMpcLog();
   res.end_time = res.samples.empty() ? 0.0 : res.samples.back().t;
   res.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

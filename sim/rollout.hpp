@@ -31,6 +31,8 @@ struct RolloutSettings {
   double max_tilt = 1.0;       ///< [rad] |roll| or |pitch| above this: fell
   VelocityCommand command;
   std::vector<Push> pushes;
+  double export_qp_at = -1.0;  ///< [s] export the first MPC QP solved at or after this time
+  bool log_mpc = false;        ///< keep each MPC solve's reference and prediction
   template <class V>
   void visit(V& v) {
     v.field("duration", duration, "s", Range::openLow(0.0, 3600.0), "walking time");
@@ -70,6 +72,8 @@ struct RolloutResult {
   std::vector<RolloutSample> samples;
   std::vector<TouchdownEvent> touchdowns;
   double metrics_start = 0.0;  ///< [s] samples from here on enter the metrics
+  std::vector<MpcSolveRecord> mpc_solves;
+  std::string qp_export;       ///< JSON of the exported QP (if asked for)
 };
 
 /// A configuration switch at time t (the thesis' C1 -> C2 -> ... protocol).

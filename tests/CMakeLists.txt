@@ -1,5 +1,13 @@
-add_executable(trotlab_tests test_dynamics.cpp test_gait.cpp test_models.cpp)
+add_executable(trotlab_tests test_dynamics.cpp test_gait.cpp test_models.cpp test_qp.cpp
+  test_plant.cpp test_rollout.cpp)
 target_link_libraries(trotlab_tests PRIVATE trotlab_lib GTest::gtest GTest::gtest_main)
 trotlab_uses_simbody(trotlab_tests)
 include(GoogleTest)
 gtest_discover_tests(trotlab_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end checks of the command line (tests/cli_test.sh): smoke runs, determinism of the
+# output files, and bad input (exit 2, one error line, nothing written).
+add_test(NAME cli_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_test_tmp ${PROJECT_SOURCE_DIR}/models)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 120)

@@ -1,0 +1,227 @@
+#include "analysis/studies.hpp"
+
+#include <cstdio>
+#include <cstdarg>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "analysis/plot.hpp"
+#include "core/csv_writer.hpp"
+#include "core/error.hpp"
+#include "core/json_writer.hpp"
+
+namespace trotlab {
+
+namespace {
+
+struct Run {
+  std::string robot, config, label;
+  std::shared_ptr<const Model> model;
+  RolloutSettings rollout;
+  std::vector<ConfigurationSwitch> switches;
+  RolloutResult result;
+};
+
+void executeRun(Run& run, const StudyBase& base, const StudySettings& s) {
+  ControllerSettings cs = base.controller;
+  cs.gait.step_frequency = s.fs;
+  cs.gait.duty_factor = s.df;
+  cs.gait.step_height = s.hs;
+  cs.task_rate = run.rollout.control_rate;
+  Plant plant(run.model, std::make_shared<FlatTerrain>(), base.plant);
+  LocomotionController controller(run.model, findConfiguration(run.config), cs,
+                                  findGaitSequence(base.sequence));
+  run.result = runRollout(plant, controller, run.rollout, run.switches);
+}
+
+// Runs independent rollouts on `jobs` threads; results do not depend on the thread count.
+void executeAll(std::vector<Run>& runs, const StudyBase& base, const StudySettings& s) {
+  std::vector<std::exception_ptr> errors(runs.size());
+  std::size_t next = 0;
+  std::mutex m;
+  auto worker = [&] {
+    while (true) {
+      std::size_t i;
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (next >= runs.size()) return;
+        i = next++;
+      }
+      try {
+        executeRun(runs[i], base, s);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(s.jobs, static_cast<int>(runs.size())));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+RolloutSettings baseRollout(const StudySettings& s, double duration) {
+  RolloutSettings r;
+  r.command.v_H = Vec3(s.vf, 0.0, 0.0);
+  r.duration = duration;
+  return r;
+}
+
+std::string tableRow(const char* fmt_, ...) __attribute__((format(printf, 1, 2)));
+std::string tableRow(const char* fmt_, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, fmt_);
+  std::vsnprintf(buf, sizeof buf, fmt_, ap);
+  va_end(ap);
+  return buf;
+}
+
+}  // namespace
+
+std::string runCompensationStudy(const std::vector<std::string>& robots, const StudySettings& s,
+                                 const StudyBase& base, const std::filesystem::path& dir) {
+  const std::vector<std::string> configs = configurationNames();
+  std::vector<Run> runs;
+  for (const auto& robot : robots) {
+    const auto model = Model::load(robot);
+    for (const auto& c : configs) {
+      Run r{model->name(), c, model->name() + "_" + c, model, baseRollout(s, s.duration), {}, {}};
+      runs.push_back(std::move(r));
+    }
+    // The thesis' protocol: one continuous trot switching C1 -> C2 -> ... -> C6.
+    Run p{model->name(), "C1", model->name() + "_protocol", model,
+          baseRollout(s, s.segment * configs.size()), {}, {}};
+    for (std::size_t i = 1; i < configs.size(); ++i) {
+      p.switches.push_back({p.rollout.settle + s.segment * i, findConfiguration(configs[i])});
+    }
+    runs.push_back(std::move(p));
+  }
+  executeAll(runs, base, s);
+
+  ensureOutputDirectory(dir);
+  CsvWriter csv(dir / "compensation_summary.csv",
+                {"robot", "run", "configuration", "components", "status", "t_from[s]",
+                 "t_to[s]", "rms_verr[m/s]", "max_verr[m/s]", "rms_roll[rad]", "rms_pitch[rad]",
+                 "rms_wl_force[N]", "max_wl_force[N]", "rms_wl_moment[N*m]",
+                 "max_wl_moment[N*m]", "mean_vx[m/s]"});
+  std::string text = tableRow("%-8s %-9s %-4s %-14s %-6s %9s %9s %9s %9s %9s %9s %9s\n",
+                              "robot", "run", "cfg", "components", "status", "rmsVerr",
+                              "maxVerr", "rmsRoll", "rmsPitch", "rms|wl|", "max|wl|", "meanVx");
+  auto addRow = [&](const Run& run, const std::string& config, const std::string& kind,
+                    double from, double to) {
+    const RolloutMetrics m =
+        calcRolloutMetrics(run.result, run.model->getNominalTrunkHeight(), from, to);
+    const std::string status = run.result.end_time + 1e-9 < to ? run.result.status : "ok";
+    const std::string comp = findConfiguration(config).describe();
+    csv.rowCells({run.robot, kind, config, comp, status, formatNumber(from, 6),
+                  formatNumber(to, 6), formatNumber(m.rms_velocity_error, 6),
+                  formatNumber(m.max_velocity_error, 6), formatNumber(m.rms_roll, 6),
+                  formatNumber(m.rms_pitch, 6), formatNumber(m.rms_wl_force, 6),
+                  formatNumber(m.max_wl_force, 6), formatNumber(m.rms_wl_moment, 6),
+                  formatNumber(m.max_wl_moment, 6), formatNumber(m.mean_vx, 6)});
+    text += tableRow("%-8s %-9s %-4s %-14s %-6s %9.4f %9.4f %9.5f %9.5f %9.2f %9.2f %9.4f\n",
+                     run.robot.c_str(), kind.c_str(), config.c_str(), comp.c_str(),
+                     status.c_str(), m.rms_velocity_error, m.max_velocity_error, m.rms_roll,
+                     m.rms_pitch, m.rms_wl_force, m.max_wl_force, m.mean_vx);
+  };
+  for (const Run& run : runs) {
+    if (run.switches.empty()) {
+      addRow(run, run.config, "separate", run.result.metrics_start,
+             run.rollout.settle + run.rollout.duration);
+    } else {
+      for (std::size_t i = 0; i < configs.size(); ++i) {
+        const double t0 = run.rollout.settle + s.segment * i +
+                          (i == 0 ? std::max(run.rollout.ramp, s.transition) : s.transition);
+        addRow(run, configs[i], "protocol", t0, run.rollout.settle + s.segment * (i + 1));
+      }
+    }
+  }
+  csv.commit();
+  for (Run& run : runs) {
+    writeRolloutOutputs(dir, run.label + "_", *run.model, run.result, run.rollout,
+                        run.switches.empty() ? run.config : "protocol C1-C6");
+  }
+  for (const auto& robot : robots) {
+    const std::string name = Model::load(robot)->name();
+    std::string csvs, names;
+    for (const auto& c : configs) {
+      csvs += (csvs.empty() ? "" : " ") + (dir / (name + "_" + c + "_rollout.csv")).string();
+      names += (names.empty() ? "" : " ") + c;
+    }
+    renderPlot("compensation.gp",
+               {{"csvs", csvs}, {"names", names}, {"title", name + ": velocity error, C1-C6"}},
+               dir / ("compensation_" + name + ".png"));
+  }
+  return text;
+}
+
+std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
+                         const StudySettings& s, const StudyBase& base,
+                         const std::filesystem::path& dir) {
+  const auto model = Model::load(robot);
+  std::vector<Run> runs;
+  for (const auto& c : configs) {
+    Run r{model->name(), c, model->name() + "_push_" + c, model, baseRollout(s, s.duration), {},
+          {}};
+    for (int k = 0; k < s.pushes; ++k) {
+      Push p;
+      p.magnitude = s.push_force;
+      p.start = s.push_first + k * s.push_interval;
+      p.duration = s.push_duration;
+      r.rollout.pushes.push_back(p);
+    }
+    runs.push_back(std::move(r));
+  }
+  executeAll(runs, base, s);
+  ensureOutputDirectory(dir);
+  CsvWriter csv(dir / "push_summary.csv",
+                {"robot", "configuration", "status", "leg", "touchdowns[-]",
+                 "rms_prediction_error[m]", "max_prediction_error[m]",
+                 "rms_swing_mean_error[m]", "rms_verr[m/s]", "max_verr[m/s]", "rms_roll[rad]",
+                 "max_roll[rad]", "rms_pitch[rad]", "max_pitch[rad]"});
+  std::string text = tableRow("%-8s %-4s %-6s %-4s %5s %9s %9s %9s %9s %9s %9s\n", "robot",
+                              "cfg", "status", "leg", "n", "rmsPred", "maxPred", "rmsVerr",
+                              "maxVerr", "maxRoll", "maxPitch");
+  std::string pushes;
+  for (const Push& p : runs.front().rollout.pushes)
+    pushes += (pushes.empty() ? "" : " ") + formatNumber(p.start, 6);
+  for (Run& run : runs) {
+    const RolloutMetrics m = calcRolloutMetrics(run.result, model->getNominalTrunkHeight(),
+                                                run.result.metrics_start, run.result.end_time);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const auto& p = m.prediction[leg];
+      csv.rowCells({run.robot, run.config, run.result.status, std::string(kLegNames[leg]),
+                    std::to_string(p.touchdowns), formatNumber(p.rms_apex, 6),
+                    formatNumber(p.max_apex, 6), formatNumber(p.rms_mean, 6),
+                    formatNumber(m.rms_velocity_error, 6), formatNumber(m.max_velocity_error, 6),
+                    formatNumber(m.rms_roll, 6), formatNumber(m.max_roll, 6),
+                    formatNumber(m.rms_pitch, 6), formatNumber(m.max_pitch, 6)});
+      text += tableRow("%-8s %-4s %-6s %-4s %5d %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n",
+                       run.robot.c_str(), run.config.c_str(), run.result.status.c_str(),
+                       std::string(kLegNames[leg]).c_str(), p.touchdowns, p.rms_apex,
+                       p.max_apex, m.rms_velocity_error, m.max_velocity_error, m.max_roll,
+                       m.max_pitch);
+    }
+    writeRolloutOutputs(dir, run.label + "_", *model, run.result, run.rollout, run.config);
+  }
+  csv.commit();
+  std::string csvs, names;
+  for (const Run& run : runs) {
+    csvs += (csvs.empty() ? "" : " ") + (dir / (run.label + "_rollout.csv")).string();
+    names += (names.empty() ? "" : " ") + run.config;
+  }
+  renderPlot("push.gp",
+             {{"csvs", csvs}, {"names", names}, {"pushes", pushes},
+              {"title", model->name() + ": " + std::to_string(s.pushes) + " pushes of " +
+                            formatNumber(s.push_force, 6) + " N for " +
+                            formatNumber(s.push_duration, 6) + " s along trunk x"}},
+             dir / "push.png");
+  return text;
+}
+
+}  // namespace trotlab

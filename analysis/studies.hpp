@@ -1,0 +1,60 @@
+#pragma once
+// The control studies of thesis 5.5 on trotlab's plant: leg-inertia compensation across the
+// configurations C1-C6, and foothold prediction under pushes.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/rollout_report.hpp"
+
+namespace trotlab {
+
+/// Common gait and command of the studies.
+struct StudySettings {
+  double vf = 0.5;        ///< [m/s]
+  double fs = 1.4;        ///< [Hz]
+  double df = 0.6;        ///< [-]
+  double hs = 0.10;       ///< [m]
+  double duration = 10.0; ///< [s] walking time of each run
+  double segment = 5.0;   ///< [s] time per configuration in the switching protocol
+  double transition = 1.0;  ///< [s] after a switch, excluded from the segment metrics
+  double push_force = 700.0;     ///< [N] along trunk x
+  double push_duration = 0.1;    ///< [s]
+  double push_first = 3.0;       ///< [s] first push (rollout time)
+  double push_interval = 2.0;    ///< [s]
+  int pushes = 3;
+  int jobs = 2;                  ///< rollouts run in parallel
+  template <class V>
+  void visit(V& v) {
+    v.field("vf", vf, "m/s", Range::closed(-3, 3), "forward velocity");
+    v.field("fs", fs, "Hz", Range::openLow(0, 10), "step frequency");
+    v.field("df", df, "-", Range::open(0, 1), "duty factor");
+    v.field("hs", hs, "m", Range::closed(0, 0.5), "step height");
+    v.field("duration", duration, "s", Range::openLow(0, 3600), "walking time per run");
+    v.field("segment", segment, "s", Range::openLow(0, 3600), "protocol time per config");
+    v.field("transition", transition, "s", Range::closed(0, 60), "excluded after a switch");
+    v.field("push_force", push_force, "N", Range::closed(0, 1e5), "push magnitude");
+    v.field("push_duration", push_duration, "s", Range::openLow(0, 10), "push duration");
+    v.field("push_first", push_first, "s", Range::closed(0, 3600), "first push time");
+    v.field("push_interval", push_interval, "s", Range::openLow(0, 3600), "time between pushes");
+    v.field("pushes", pushes, "-", Range::closed(0, 100), "number of pushes");
+    v.field("jobs", jobs, "-", Range::closed(1, 64), "parallel rollouts");
+  }
+};
+
+/// Base controller/plant settings used by the studies (defaults unless a config sets them).
+struct StudyBase {
+  ControllerSettings controller;
+  PlantSettings plant;
+  std::string sequence = "trot";
+};
+
+/// Compensation study: returns the printed table; writes into dir.
+std::string runCompensationStudy(const std::vector<std::string>& robots, const StudySettings& s,
+                                 const StudyBase& base, const std::filesystem::path& dir);
+/// Push study (HyQReal by default, C1 and C5).
+std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
+                         const StudySettings& s, const StudyBase& base,
+                         const std::filesystem::path& dir);
+
+}  // namespace trotlab

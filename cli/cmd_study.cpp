@@ -1,0 +1,122 @@
+// trotlab study compensation | push: the control studies of thesis 5.5.
+#include <iostream>
+
+#include "analysis/studies.hpp"
+#include "cli/common.hpp"
+#include "core/error.hpp"
+
+namespace trotlab::cli {
+
+namespace {
+
+struct StudyArgs {
+  std::string robot;
+  std::vector<std::string> controllers;
+  std::string config, out;
+  std::string formulation = "condensed";
+  StudySettings flags;
+};
+
+void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyBase& base) {
+  if (!a.config.empty()) {
+    const YAML::Node cfg = loadConfig(a.config, {"robot", "controllers", "study", "gait",
+                                                 "trunk", "mapper", "legs", "ik", "mpc",
+                                                 "plant", "mpc_formulation"});
+    const std::string w = a.config + ": ";
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
+    if (cfg["controllers"] && !given(app, "--controllers")) {
+      a.controllers.clear();
+      for (const auto& c : cfg["controllers"]) a.controllers.push_back(c.as<std::string>());
+    }
+    if (cfg["gait"]) base.sequence = cfg["gait"].as<std::string>();
+    if (cfg["mpc_formulation"] && !given(app, "--mpc-formulation"))
+      a.formulation = cfg["mpc_formulation"].as<std::string>();
+    readSettings(cfg["study"], w + "study", s);
+    readSettings(cfg["trunk"], w + "trunk", base.controller.trunk);
+    readSettings(cfg["mapper"], w + "mapper", base.controller.mapper);
+    readSettings(cfg["legs"], w + "legs", base.controller.legs);
+    readSettings(cfg["ik"], w + "ik", base.controller.ik);
+    readSettings(cfg["mpc"], w + "mpc", base.controller.mpc);
+    readSettings(cfg["plant"], w + "plant", base.plant);
+  }
+  const StudySettings& f = a.flags;
+  if (given(app, "--vf")) s.vf = f.vf;
+  if (given(app, "--fs")) s.fs = f.fs;
+  if (given(app, "--df")) s.df = f.df;
+  if (given(app, "--duration")) s.duration = f.duration;
+  if (given(app, "--segment")) s.segment = f.segment;
+  if (given(app, "--jobs")) s.jobs = f.jobs;
+  checkSettings(s, "--");
+  base.controller.mpc_formulation = findMpcFormulation(a.formulation);
+  findGaitSequence(base.sequence);
+}
+
+void addCommonFlags(CLI::App& sub, StudyArgs& a) {
+  addNumber(sub, "--vf", a.flags.vf, "m/s", "forward velocity V_f");
+  addNumber(sub, "--fs", a.flags.fs, "Hz", "step frequency f_s, > 0");
+  addNumber(sub, "--df", a.flags.df, "-", "duty factor D_f, in (0, 1)");
+  addNumber(sub, "--duration", a.flags.duration, "s", "walking time of each run, > 0");
+  addInteger(sub, "--jobs", a.flags.jobs, "-", "rollouts run in parallel");
+  sub.add_option("--mpc-formulation", a.formulation, "condensed or sparse")
+      ->capture_default_str();
+  sub.add_option("--config", a.config,
+                 "YAML: robot, controllers, gait, mpc_formulation and sections study, trunk, "
+                 "mapper, legs, ik, mpc, plant; flags override it");
+  sub.add_option("--out", a.out, "output directory")->required();
+  StudySettings s;
+  sub.footer("study section (key [unit] = default  range  meaning):\n" + documentSettings(s));
+}
+
+}  // namespace
+
+void addStudyCommand(CLI::App& app) {
+  CLI::App* study = app.add_subcommand("study", "Control studies (thesis 5.5)");
+  study->require_subcommand(1);
+
+  auto c = std::make_shared<StudyArgs>();
+  c->robot = "all";
+  CLI::App* comp = study->add_subcommand(
+      "compensation",
+      "Leg-inertia compensation: trot on flat ground under every configuration C1-C6 (separate "
+      "runs of equal length after settling) and the switching protocol C1 -> ... -> C6; per "
+      "robot and configuration RMS/max velocity error, RMS roll/pitch, RMS/max |w_l|; CSV per "
+      "run and a PNG of the velocity error per robot.");
+  comp->add_option("--robot", c->robot, "hyq, hyqreal, all or a URDF path")->capture_default_str();
+  addNumber(*comp, "--segment", c->flags.segment, "s", "protocol time per configuration");
+  addCommonFlags(*comp, *c);
+  comp->callback([c, comp] {
+    StudyArgs a = *c;
+    StudySettings s;
+    StudyBase base;
+    loadStudyConfig(*comp, a, s, base);
+    std::vector<std::string> robots;
+    if (a.robot == "all") robots = shippedRobotNames();
+    else robots.push_back(a.robot);
+    for (const auto& r : robots) Model::load(r);  // bad robots fail before any work
+    std::cout << runCompensationStudy(robots, s, base, a.out);
+  });
+
+  auto p = std::make_shared<StudyArgs>();
+  p->robot = "hyqreal";
+  p->controllers = {"C1", "C5"};
+  CLI::App* push = study->add_subcommand(
+      "push",
+      "Push recovery: pushes along trunk x while trotting (default three of 700 N for 0.1 s), "
+      "for C1 and C5; RMS/max foothold prediction error per leg, velocity error, roll and "
+      "pitch; CSV per run and a PNG with the push times marked.");
+  push->add_option("--robot", p->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
+  push->add_option("--controllers", p->controllers, "configurations to compare")
+      ->capture_default_str();
+  addCommonFlags(*push, *p);
+  push->callback([p, push] {
+    StudyArgs a = *p;
+    StudySettings s;
+    StudyBase base;
+    loadStudyConfig(*push, a, s, base);
+    for (const auto& c : a.controllers) findConfiguration(c);
+    Model::load(a.robot);
+    std::cout << runPushStudy(a.robot, a.controllers, s, base, a.out);
+  });
+}
+
+}  // namespace trotlab::cli

@@ -1,0 +1,502 @@
+#include "control/mpc.hpp"
+
+#include <cmath>
+#include <type_traits>
+
+#include "core/error.hpp"
+#include "core/json_writer.hpp"
+
+namespace trotlab {
+
+MpcFormulation findMpcFormulation(const std::string& name) {
+  if (name == "condensed") return MpcFormulation::Condensed;
+  if (name == "sparse") return MpcFormulation::Sparse;
+  throw InputError("--mpc-formulation: unknown '" + name + "' (allowed: condensed, sparse)");
+}
+
+std::string toString(MpcFormulation f) {
+  return f == MpcFormulation::Condensed ? "condensed" : "sparse";
+}
+
+namespace {
+
+Mat3 skew(const Vec3& v) {
+  Mat3 S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Mat3 rotationFromRpy(const Vec3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+template <class M>
+void writeMatrix(JsonWriter& j, const M& m) {
+  j.beginObject();
+  j.key("rows").value(static_cast<int>(m.rows()));
+  j.key("cols").value(static_cast<int>(m.cols()));
+  j.key("triplets").beginArray();
+  Eigen::SparseMatrix<double> sm;
+  if constexpr (std::is_base_of_v<Eigen::SparseMatrixBase<M>, M>) sm = m;
+  else sm = m.sparseView(0.0, 0.0);
+  for (int c = 0; c < sm.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sm, c); it; ++it) {
+      j.beginArray().value(static_cast<int>(it.row())).value(static_cast<int>(it.col()))
+          .value(it.value()).endArray();
+    }
+  j.endArray();
+  j.endObject();
+}
+
+template <class MH, class MA>
+std::string qpToJson(const std::string& formulation, const MH& H, const Eigen::VectorXd& g,
+                     const MA& A_eq, const Eigen::VectorXd& b_eq, const MA& A_in,
+                     const Eigen::VectorXd& b_in, const Eigen::VectorXd& x) {
+  JsonWriter j;
+  j.beginObject();
+  j.key("formulation").value(formulation);
+  j.key("n").value(static_cast<int>(g.size()));
+  j.key("objective").value("1/2 x^T H x + g^T x, s.t. A_eq x = b_eq, A_in x >= b_in");
+  j.key("H");
+  writeMatrix(j, H);
+  j.key("g").value(g);
+  j.key("A_eq");
+  writeMatrix(j, A_eq);
+  j.key("b_eq").value(b_eq);
+  j.key("A_in");
+  writeMatrix(j, A_in);
+  j.key("b_in").value(b_in);
+  j.key("x").value(x);
+  j.endObject();
+  return j.str();
+}
+
+// State blocks of (5.17).
+constexpr int kTheta = 0, kPos = 3, kOmega = 6, kVel = 9, kGrav = 12;
+
+}  // namespace
+
+Mat3 calcEulerRateMatrix(const Vec3& rpy) {
+  // (5.15) for R = Rz(psi) Ry(theta) Rx(phi), omega in World axes.
+  const double ct = std::cos(rpy.y()), tt = std::tan(rpy.y());
+  const double cp = std::cos(rpy.z()), sp = std::sin(rpy.z());
+  Mat3 T;
+  T << cp / ct, sp / ct, 0.0, -sp, cp, 0.0, tt * cp, tt * sp, 1.0;
+  return T;
+}
+
+void calcMpcContinuousModel(double mass, const Mat3& I_B, const Vec3& rpy,
+                            const std::array<Vec3, kNumLegs>& p_rel, MpcA& A, MpcB& B) {
+  A.setZero();
+  B.setZero();
+  A.block<3, 3>(kTheta, kOmega) = calcEulerRateMatrix(rpy);  // Theta_dot = T omega (5.16)
+  A.block<3, 3>(kPos, kVel).setIdentity();                    // r_dot
+  A.block<3, 3>(kVel, kGrav).setIdentity();                   // r_ddot = sum F / m + g (5.9)
+  const Mat3 R = rotationFromRpy(rpy);
+  const Mat3 I_inv = (R * I_B * R.transpose()).inverse();     // (5.12)
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    B.block<3, 3>(kOmega, 3 * leg) = I_inv * skew(p_rel[leg]);  // (5.10)
+    B.block<3, 3>(kVel, 3 * leg) = Mat3::Identity() / mass;
+  }
+}
+
+void discretizeMpcModel(const MpcA& A, const MpcB& B, double dt, MpcA& Ad, MpcB& Bd) {
+  // exp([[A, B], [0, 0]] dt) with A^3 = 0 and A^2 B = 0 for this model (A^2 only maps g
+  // into r, and no input drives g): Ad = I + A dt + A^2 dt^2/2, Bd = B dt + A B dt^2/2.
+  Ad = MpcA::Identity() + A * dt + A * A * (0.5 * dt * dt);
+  Bd = B * dt + A * B * (0.5 * dt * dt);
+}
+
+Wrench calcMpcWrench(const std::array<Vec3, kNumLegs>& F, const std::array<Vec3, kNumLegs>& p,
+                     const Vec3& p_WC) {
+  Wrench w;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    w.force += F[leg];
+    w.moment += (p[leg] - p_WC).cross(F[leg]);
+  }
+  return w;
+}
+
+MpcController::MpcController(double mass, const Mat3& I_B, double nominal_com_height,
+                             std::array<Vec3, kNumLegs> p_nom_H, const GaitSchedule& gait,
+                             MpcSettings s, MpcFormulation formulation)
+    : mass_(mass),
+      I_B_(I_B),
+      com_height_(nominal_com_height),
+      p_nom_H_(p_nom_H),
+      gait_(gait),
+      s_(s),
+      formulation_(formulation) {
+  checkSettings(s_, "mpc.");
+  require(s_.f_min < s_.f_max, "mpc.f_min must be below mpc.f_max");
+  require(getSamplingTime() > 0.0, "mpc: the horizon is shorter than one sample");
+}
+
+double MpcController::getSamplingTime() const {
+  return s_.horizon_cycles * gait_.getPeriod() / s_.samples;
+}
+
+MpcProblem MpcController::buildProblem(const MpcInput& in) const {
+  MpcProblem pb;
+  const int N = s_.samples;
+  pb.dt = getSamplingTime();
+  const double yaw = in.rpy.z();
+  const Mat3 R_WH = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  const Vec3 v_W = R_WH * Vec3(in.v_cmd_H.x(), in.v_cmd_H.y(), 0.0);
+  const double dz = s_.height_offset >= 0.0 ? s_.height_offset : com_height_;
+
+  // Contact sequence task (5.3): stance changes over the horizon, footholds (5.4).
+  const Vec3 half_step = 0.5 * gait_.getStanceDuration() * v_W;  // l_s / 2
+  const Vec3 v_xy(in.v_WB.x(), in.v_WB.y(), 0.0);
+  auto predictFoothold = [&](int leg, double dt_k) {
+    Vec3 p_bar = in.p_WB + R_WH * p_nom_H_[leg];  // ellipse centre now
+    Vec3 p = p_bar + half_step + dt_k * v_xy;
+    p.z() = 0.0;  // flat ground: the terrain-aware task adjusts this
+    return p;
+  };
+  std::array<Vec3, kNumLegs> current;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegPhase ph = gait_.findLegPhase(leg, in.gait_time);
+    current[leg] = in.stance[leg] ? in.p_contact[leg]
+                                  : predictFoothold(leg, ph.swing ? ph.remaining : 0.0);
+  }
+  pb.changes = in.walking ? gait_.calcStanceChanges(in.gait_time, s_.horizon_cycles)
+                          : std::vector<StanceChange>{};
+  std::array<Vec3, kNumLegs> latest = current;
+  for (const StanceChange& c : pb.changes) {
+    if (!c.liftoff) latest[c.leg] = predictFoothold(c.leg, c.dt);
+    pb.change_footholds.push_back(latest);
+  }
+  // Footholds and stance of each leg at time tau from now.
+  auto footholdsAt = [&](double tau, std::array<bool, kNumLegs>& st) {
+    std::array<Vec3, kNumLegs> p = current;
+    for (std::size_t k = 0; k < pb.changes.size(); ++k) {
+      if (pb.changes[k].dt > tau) break;
+      p = pb.change_footholds[k];
+    }
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      st[leg] = in.walking ? !gait_.findLegPhase(leg, in.gait_time + tau).swing : true;
+    }
+    return p;
+  };
+
+  // CoM reference (5.5)-(5.8) at the sample times t_j = j dt. x, y and yaw follow the
+  // command continuously ((5.5)-(5.6) evaluated at t_j); height, roll and pitch come from
+  // the plane through the footholds in force at t_j (zero-order hold between changes).
+  std::vector<Vec3> rpy_ref(N + 1);
+  std::vector<double> z_ref(N + 1);
+  for (int j = 0; j <= N; ++j) {
+    const double t = j * pb.dt;
+    std::array<bool, kNumLegs> st;
+    const auto p = footholdsAt(t, st);
+    // Least-squares plane z = a + b x + c y through the 4 footholds.
+    Eigen::Matrix<double, 4, 3> M;
+    Eigen::Vector4d zf;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      M.row(leg) << 1.0, p[leg].x(), p[leg].y();
+      zf[leg] = p[leg].z();
+    }
+    const Vec3 abc = M.colPivHouseholderQr().solve(zf);
+    const Vec3 centre = 0.25 * (p[0] + p[1] + p[2] + p[3]);
+    const double psi = yaw + t * in.yaw_rate;
+    // Slopes along the heading and across it.
+    const double sx = abc.y() * std::cos(psi) + abc.z() * std::sin(psi);
+    const double sy = -abc.y() * std::sin(psi) + abc.z() * std::cos(psi);
+    rpy_ref[j] = Vec3(std::atan(sy), -std::atan(sx), psi);
+    z_ref[j] = abc.x() + abc.y() * centre.x() + abc.z() * centre.y() + dz;
+  }
+  pb.x_ref.resize(N);
+  const Vec3 g(0, 0, -kGravity);
+  for (int j = 1; j <= N; ++j) {
+    const double t = j * pb.dt;
+    const double dpsi = t * in.yaw_rate;
+    MpcState x;
+    Vec3 r = in.p_WC + Eigen::AngleAxisd(dpsi, Vec3::UnitZ()).toRotationMatrix() * (t * v_W);
+    r.z() = z_ref[j];
+    // Rates by numerical differentiation (backward) of the sampled references.
+    Vec3 rpy_dot = (rpy_ref[j] - rpy_ref[j - 1]) / pb.dt;
+    rpy_dot.z() = in.yaw_rate;
+    const Vec3 omega = calcEulerRateMatrix(rpy_ref[j]).inverse() * rpy_dot;
+    Vec3 v = v_W;
+    v.z() = (z_ref[j] - z_ref[j - 1]) / pb.dt;
+    x << rpy_ref[j], r, omega, v, g;
+    pb.x_ref[j - 1] = x;
+  }
+  pb.x0 << in.rpy, in.p_WC, in.w_WB, in.v_WC, g;
+
+  // Contact schedule (G) and models per input interval j (0 .. N-1).
+  pb.stance.resize(N);
+  pb.footholds.resize(N);
+  pb.A.resize(N);
+  pb.B.resize(N);
+  for (int j = 0; j < N; ++j) {
+    std::array<bool, kNumLegs> st;
+    // The interval's contact state is taken at its middle; the first one is the measured.
+    pb.footholds[j] = footholdsAt(j == 0 ? 0.0 : (j + 0.5) * pb.dt, st);
+    pb.stance[j] = j == 0 ? in.stance : st;
+    const MpcState& xr = j == 0 ? pb.x0 : pb.x_ref[j - 1];
+    const Vec3 r_lin = j == 0 ? in.p_WC : Vec3(xr.segment<3>(kPos));
+    const Vec3 rpy_lin = j == 0 ? Vec3(rpy_ref[0]) : Vec3(xr.segment<3>(kTheta));
+    std::array<Vec3, kNumLegs> p_rel;
+    for (int leg = 0; leg < kNumLegs; ++leg) p_rel[leg] = pb.footholds[j][leg] - r_lin;
+    MpcA Ac;
+    MpcB Bc;
+    calcMpcContinuousModel(mass_, I_B_, rpy_lin, p_rel, Ac, Bc);
+    discretizeMpcModel(Ac, Bc, pb.dt, pb.A[j], pb.B[j]);
+  }
+  return pb;
+}
+
+namespace {
+Eigen::Matrix<double, kMpcStates, 1> stateWeights(const MpcSettings& s) {
+  Eigen::Matrix<double, kMpcStates, 1> L;
+  L << Vec3::Constant(s.weight_orientation), Vec3::Constant(s.weight_position),
+      Vec3::Constant(s.weight_angular_velocity), Vec3::Constant(s.weight_velocity),
+      Vec3::Zero();  // g is constant: no cost
+  return L;
+}
+
+// Friction pyramid and normal bounds on one foot force (World z normal), 6 rows.
+void frictionRows(const MpcSettings& s, Eigen::Matrix<double, 6, 3>& C, Eigen::Matrix<double, 6, 1>& d) {
+  const double mu = s.friction;
+  C << -1, 0, mu,  //  mu Fz - Fx >= 0
+      1, 0, mu,    //  mu Fz + Fx >= 0
+      0, -1, mu,   //  mu Fz - Fy >= 0
+      0, 1, mu,    //  mu Fz + Fy >= 0
+      0, 0, 1,     //  Fz >= f_min
+      0, 0, -1;    // -Fz >= -f_max
+  d << 0, 0, 0, 0, s.f_min, -s.f_max;
+}
+}  // namespace
+
+QpProblem MpcController::buildCondensedQp(const MpcProblem& pb,
+                                          std::vector<std::pair<int, int>>* var_map) const {
+  // (5.21) X = A_bar x0 + B_bar u over the stance forces only (G = 0 eliminated), then
+  // H = 2 (B_bar^T L B_bar + K), g = 2 B_bar^T L (A_bar x0 - X_d), built in O(N^2) by the
+  // backward recursion Y[j][k] = L G[j][k] + A_j^T Y[j+1][k] (G[j][k] = d x_j / d u_k).
+  const int N = static_cast<int>(pb.A.size());
+  const auto Lw = stateWeights(s_);
+  std::vector<int> offset(N + 1, 0);
+  std::vector<std::vector<int>> cols(N);  // input components (0..11) kept per interval
+  for (int j = 0; j < N; ++j) {
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      if (pb.stance[j][leg])
+        for (int c = 0; c < 3; ++c) cols[j].push_back(3 * leg + c);
+    offset[j + 1] = offset[j] + static_cast<int>(cols[j].size());
+  }
+  const int n = offset[N];
+  if (var_map) {
+    var_map->clear();
+    for (int j = 0; j < N; ++j)
+      for (int c : cols[j]) var_map->push_back({j, c});
+  }
+  std::vector<Eigen::MatrixXd> Bs(N);  // B_j restricted to the kept inputs
+  for (int j = 0; j < N; ++j) {
+    Bs[j].resize(kMpcStates, cols[j].size());
+    for (std::size_t c = 0; c < cols[j].size(); ++c) Bs[j].col(c) = pb.B[j].col(cols[j][c]);
+  }
+  // Free response e_j = x_j(u = 0) - x_ref_j, and the gradient recursion.
+  std::vector<MpcState> e(N + 1);
+  MpcState x = pb.x0;
+  for (int j = 1; j <= N; ++j) {
+    x = pb.A[j - 1] * x;
+    e[j] = x - pb.x_ref[j - 1];
+  }
+  QpProblem qp;
+  qp.H = Eigen::MatrixXd::Zero(n, n);
+  qp.g = Eigen::VectorXd::Zero(n);
+  {
+    MpcState y = MpcState::Zero();  // y[j] = L e_j + A_j^T y[j+1]
+    for (int j = N; j >= 1; --j) {
+      y = Lw.asDiagonal() * e[j] + (j < N ? MpcState(pb.A[j].transpose() * y) : MpcState::Zero());
+      // input k = j - 1 influences x_j onwards: g_k = 2 B_k^T y[k+1]
+      const int k = j - 1;
+      if (Bs[k].cols()) qp.g.segment(offset[k], Bs[k].cols()) = 2.0 * Bs[k].transpose() * y;
+    }
+  }
+  for (int k = 0; k < N; ++k) {
+    const int mk = static_cast<int>(Bs[k].cols());
+    if (!mk) continue;
+    // G[j][k] for j = k+1..N, then Y[j][k] backwards; H_ik = 2 B_i^T Y[i+1][k], i >= k.
+    std::vector<Eigen::MatrixXd> G(N + 2);
+    G[k + 1] = Bs[k];
+    for (int j = k + 1; j < N; ++j) G[j + 1] = pb.A[j] * G[j];
+    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(kMpcStates, mk);
+    for (int j = N; j >= k + 1; --j) {
+      Y = Lw.asDiagonal() * G[j] + (j < N ? Eigen::MatrixXd(pb.A[j].transpose() * Y)
+                                           : Eigen::MatrixXd::Zero(kMpcStates, mk));
+      const int i = j - 1;  // input whose B multiplies Y[i+1] = Y[j]
+      const int mi = static_cast<int>(Bs[i].cols());
+      if (i >= k && mi) {
+        const Eigen::MatrixXd Hik = 2.0 * Bs[i].transpose() * Y;
+        qp.H.block(offset[i], offset[k], mi, mk) = Hik;
+        if (i != k) qp.H.block(offset[k], offset[i], mk, mi) = Hik.transpose();
+      }
+    }
+  }
+  qp.H.diagonal().array() += 2.0 * s_.weight_input;
+  qp.H = 0.5 * (qp.H + qp.H.transpose()).eval();
+  // Friction pyramid and bounds per stance force.
+  const int m_feet = n / 3;
+  qp.A_in = Eigen::MatrixXd::Zero(6 * m_feet, n);
+  qp.b_in = Eigen::VectorXd::Zero(6 * m_feet);
+  Eigen::Matrix<double, 6, 3> C;
+  Eigen::Matrix<double, 6, 1> d;
+  frictionRows(s_, C, d);
+  for (int f = 0; f < m_feet; ++f) {
+    qp.A_in.block<6, 3>(6 * f, 3 * f) = C;
+    qp.b_in.segment<6>(6 * f) = d;
+  }
+  qp.A_eq.resize(0, n);
+  qp.b_eq.resize(0);
+  return qp;
+}
+
+MpcResult MpcController::solve(const MpcProblem& p) {
+  return formulation_ == MpcFormulation::Condensed ? solveCondensed(p) : solveSparse(p);
+}
+
+MpcResult MpcController::solveCondensed(const MpcProblem& pb) {
+  std::vector<std::pair<int, int>> map;
+  const QpProblem qp = buildCondensedQp(pb, &map);
+  const QpSolution sol = solveDenseQp(qp);
+  if (export_requested_) {
+    exported_ = qpToJson("condensed", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
+    export_requested_ = false;
+  }
+  MpcResult r;
+  r.status = sol.status;
+  r.qp_variables = qp.numVariables();
+  r.qp_iterations = sol.iterations;
+  r.objective = sol.objective;
+  const int N = static_cast<int>(pb.A.size());
+  r.forces.assign(N, std::array<Vec3, kNumLegs>{});
+  for (auto& f : r.forces) f.fill(Vec3::Zero());
+  if (!sol.ok()) return r;
+  for (std::size_t v = 0; v < map.size(); ++v)
+    r.forces[map[v].first][map[v].second / 3][map[v].second % 3] = sol.x[v];
+  MpcState x = pb.x0;
+  for (int j = 0; j < N; ++j) {
+    Eigen::Matrix<double, kMpcInputs, 1> u;
+    for (int leg = 0; leg < kNumLegs; ++leg) u.segment<3>(3 * leg) = r.forces[j][leg];
+    x = pb.A[j] * x + pb.B[j] * u;
+    r.x_pred.push_back(x);
+  }
+  return r;
+}
+
+}  // namespace trotlab
+
+// ---------------------------------------------------------------------------------------
+// Sparse formulation: z = [u_0, x_1, u_1, x_2, ..., u_{N-1}, x_N], all 12 forces per
+// interval (swing forces pinned to zero by equality rows), dynamics as equality rows. The
+// sparsity pattern depends on N only, so CHOLMOD's symbolic analysis is done once.
+
+#include "qp/sparse_qp.hpp"
+
+namespace trotlab {
+
+struct MpcController::SparseImpl {
+  SparseQpSolver solver;
+  Eigen::VectorXd last_z;  // previous solution (warm start)
+  double last_dt = 0.0;
+};
+
+MpcController::~MpcController() = default;
+
+MpcResult MpcController::solveSparse(const MpcProblem& pb) {
+  if (!sparse_) sparse_ = std::make_unique<SparseImpl>();
+  const int N = static_cast<int>(pb.A.size());
+  constexpr int nx = kMpcStates, nu = kMpcInputs, nb = nx + nu;
+  const int n = nb * N;
+  auto iu = [&](int j) { return nb * j; };       // u_j
+  auto ix = [&](int j) { return nb * (j - 1) + nu; };  // x_j, j = 1..N
+  const auto Lw = stateWeights(s_);
+  SparseQpProblem qp;
+  // Cost.
+  std::vector<Eigen::Triplet<double>> tH;
+  qp.g = Eigen::VectorXd::Zero(n);
+  for (int j = 0; j < N; ++j) {
+    for (int c = 0; c < nu; ++c) tH.emplace_back(iu(j) + c, iu(j) + c, 2.0 * s_.weight_input);
+    for (int c = 0; c < nx; ++c) {
+      tH.emplace_back(ix(j + 1) + c, ix(j + 1) + c, 2.0 * Lw[c]);
+      qp.g[ix(j + 1) + c] = -2.0 * Lw[c] * pb.x_ref[j][c];
+    }
+  }
+  qp.H.resize(n, n);
+  qp.H.setFromTriplets(tH.begin(), tH.end());
+  // Dynamics x_{j+1} - A_j x_j - B_j u_j = 0 (x_0 known), then swing forces = 0.
+  const int m_eq = nx * N + nu * N;
+  std::vector<Eigen::Triplet<double>> tE;
+  qp.b_eq = Eigen::VectorXd::Zero(m_eq);
+  for (int j = 0; j < N; ++j) {
+    const int row = nx * j;
+    for (int r = 0; r < nx; ++r) {
+      tE.emplace_back(row + r, ix(j + 1) + r, 1.0);
+      for (int c = 0; c < nu; ++c) tE.emplace_back(row + r, iu(j) + c, -pb.B[j](r, c));
+      if (j > 0) {
+        for (int c = 0; c < nx; ++c) tE.emplace_back(row + r, ix(j) + c, -pb.A[j](r, c));
+      }
+    }
+    if (j == 0) qp.b_eq.segment<nx>(0) = pb.A[0] * pb.x0;
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      for (int c = 0; c < 3; ++c)
+        tE.emplace_back(nx * N + nu * j + 3 * leg + c, iu(j) + 3 * leg + c,
+                        pb.stance[j][leg] ? 0.0 : 1.0);
+  }
+  qp.A_eq.resize(m_eq, n);
+  qp.A_eq.setFromTriplets(tE.begin(), tE.end());
+  // Friction pyramids and bounds; relaxed for swing feet (their force is pinned to zero).
+  Eigen::Matrix<double, 6, 3> C;
+  Eigen::Matrix<double, 6, 1> d;
+  frictionRows(s_, C, d);
+  std::vector<Eigen::Triplet<double>> tC;
+  qp.b_in = Eigen::VectorXd::Zero(6 * kNumLegs * N);
+  for (int j = 0; j < N; ++j) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const int row = 6 * (kNumLegs * j + leg);
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 3; ++c)
+          if (C(r, c) != 0.0) tC.emplace_back(row + r, iu(j) + 3 * leg + c, C(r, c));
+      Eigen::Matrix<double, 6, 1> rhs = d;
+      if (!pb.stance[j][leg]) rhs << -1, -1, -1, -1, -1, -s_.f_max;
+      qp.b_in.segment<6>(row) = rhs;
+    }
+  }
+  qp.A_in.resize(6 * kNumLegs * N, n);
+  qp.A_in.setFromTriplets(tC.begin(), tC.end());
+
+  // Warm start: the previous solution shifted by one sample.
+  Eigen::VectorXd warm;
+  const Eigen::VectorXd* warm_ptr = nullptr;
+  if (sparse_->last_z.size() == n) {
+    warm = Eigen::VectorXd::Zero(n);
+    warm.head(n - nb) = sparse_->last_z.tail(n - nb);
+    warm.tail(nb) = sparse_->last_z.tail(nb);
+    warm_ptr = &warm;
+  }
+  const QpSolution sol = sparse_->solver.solve(qp, SparseQpSettings{}, warm_ptr);
+  if (export_requested_) {
+    exported_ = qpToJson("sparse", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
+    export_requested_ = false;
+  }
+  MpcResult r;
+  r.status = sol.status;
+  r.qp_variables = n;
+  r.qp_iterations = sol.iterations;
+  r.objective = sol.objective;
+  r.forces.assign(N, std::array<Vec3, kNumLegs>{});
+  for (auto& f : r.forces) f.fill(Vec3::Zero());
+  if (!sol.ok()) return r;
+  sparse_->last_z = sol.x;
+  for (int j = 0; j < N; ++j) {
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      r.forces[j][leg] = pb.stance[j][leg] ? Vec3(sol.x.segment<3>(iu(j) + 3 * leg)) : Vec3::Zero();
+    r.x_pred.push_back(sol.x.segment<nx>(ix(j + 1)));
+  }
+  return r;
+}
+
+}  // namespace trotlab

@@ -1,0 +1,156 @@
+#pragma once
+// The MPC trunk controller of thesis 5.3-5.4: contact sequence task (5.3)-(5.4), CoM
+// reference (5.5)-(5.8), simplified centroidal model (5.9)-(5.19) linearised at the
+// reference and discretised with an exact zero-order hold (5.20), and the QP (5.22) in two
+// formulations behind one interface: condensed (5.21) solved densely (Goldfarb-Idnani) and
+// sparse (states kept as variables, banded KKT) solved by an interior-point method with
+// CHOLMOD. The first input gives w_MPC (5.23).
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/gait.hpp"
+#include "core/settings.hpp"
+#include "core/types.hpp"
+#include <Eigen/Sparse>
+
+#include "qp/qp.hpp"
+
+namespace trotlab {
+
+inline constexpr int kMpcStates = 15;  ///< x = [Theta; r; omega; r_dot; g] (5.17)
+inline constexpr int kMpcInputs = 12;  ///< u = [F_LF; F_RF; F_LH; F_RH]
+using MpcState = Eigen::Matrix<double, kMpcStates, 1>;
+using MpcA = Eigen::Matrix<double, kMpcStates, kMpcStates>;
+using MpcB = Eigen::Matrix<double, kMpcStates, kMpcInputs>;
+
+enum class MpcFormulation { Condensed, Sparse };
+MpcFormulation findMpcFormulation(const std::string& name);  ///< "condensed" | "sparse"
+std::string toString(MpcFormulation f);
+
+struct MpcSettings {
+  int horizon_cycles = 2;   ///< gait cycles in the horizon (5.3): 2 = 8 footholds
+  int samples = 20;         ///< N, constant sampling dt_s = horizon / N
+  double rate = 25.0;       ///< [Hz] solves per second (divides the task rate)
+  double weight_orientation = 1.0;  ///< L on Theta [1/rad^2]
+  double weight_position = 1.0;     ///< L on r [1/m^2]
+  double weight_angular_velocity = 1.0;  ///< L on omega [s^2/rad^2]
+  double weight_velocity = 1.0;     ///< L on r_dot [s^2/m^2]
+  double weight_input = 1e-9;       ///< K [1/N^2]
+  double friction = 0.6;            ///< mu [-]
+  double f_min = 10.0;              ///< u_min on F_z [N]
+  double f_max = 2000.0;            ///< u_max on F_z [N]
+  double height_offset = -1.0;      ///< Delta z [m] CoM above the foothold plane; < 0: nominal
+  template <class V>
+  void visit(V& v) {
+    v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
+    v.field("samples", samples, "-", Range::closed(1, 1000), "horizon samples N");
+    v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4), "MPC rate (divides the task rate)");
+    v.field("weight_orientation", weight_orientation, "1/rad^2", Range::closed(0, 1e9), "L_Theta");
+    v.field("weight_position", weight_position, "1/m^2", Range::closed(0, 1e9), "L_r");
+    v.field("weight_angular_velocity", weight_angular_velocity, "s^2/rad^2",
+            Range::closed(0, 1e9), "L_omega");
+    v.field("weight_velocity", weight_velocity, "s^2/m^2", Range::closed(0, 1e9), "L_rdot");
+    v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3), "K (> 0)");
+    v.field("friction", friction, "-", Range::openLow(0, 3), "mu");
+    v.field("f_min", f_min, "N", Range::closed(0, 1e4), "u_min");
+    v.field("f_max", f_max, "N", Range::openLow(0, 1e5), "u_max");
+    v.field("height_offset", height_offset, "m", Range::closed(-1, 5),
+            "Delta z (negative: the nominal CoM height)");
+  }
+};
+
+/// Everything the MPC needs about the robot and its current situation.
+struct MpcInput {
+  double gait_time = 0.0;  ///< [s]
+  bool walking = true;
+  Vec3 rpy = Vec3::Zero();      ///< trunk roll, pitch, yaw [rad]
+  Vec3 p_WC = Vec3::Zero();     ///< CoM [m]
+  Vec3 w_WB = Vec3::Zero();     ///< angular velocity, World [rad/s]
+  Vec3 v_WC = Vec3::Zero();     ///< CoM velocity [m/s]
+  Vec3 v_WB = Vec3::Zero();     ///< trunk origin velocity (foothold prediction) [m/s]
+  Vec3 p_WB = Vec3::Zero();     ///< trunk origin [m]
+  std::array<bool, kNumLegs> stance{};  ///< legs in stance now
+  std::array<Vec3, kNumLegs> p_contact; ///< current contact points (stance legs) [m]
+  Vec3 v_cmd_H = Vec3::Zero();  ///< commanded velocity, horizontal frame [m/s]
+  double yaw_rate = 0.0;        ///< [rad/s]
+};
+
+/// The reference, contact schedule and model over the horizon (built before solving).
+struct MpcProblem {
+  double dt = 0.0;                         ///< sampling time dt_s [s]
+  MpcState x0 = MpcState::Zero();
+  std::vector<MpcState> x_ref;             ///< x_d[1..N]
+  std::vector<std::array<bool, kNumLegs>> stance;       ///< input interval j = 0..N-1
+  std::vector<std::array<Vec3, kNumLegs>> footholds;    ///< p_i for interval j
+  std::vector<MpcA> A;                     ///< A_d[j]
+  std::vector<MpcB> B;                     ///< B_d[j]
+  std::vector<StanceChange> changes;       ///< contact sequence (5.3)
+  std::vector<std::array<Vec3, kNumLegs>> change_footholds;  ///< footholds after each change
+};
+
+struct MpcResult {
+  QpStatus status = QpStatus::Solved;
+  std::vector<std::array<Vec3, kNumLegs>> forces;  ///< u*[0..N-1] per leg [N]
+  std::vector<MpcState> x_pred;                    ///< predicted x[1..N]
+  int qp_variables = 0, qp_iterations = 0;
+  double objective = 0.0;
+};
+
+/// The continuous model (5.18)/(5.19) at attitude Theta, footholds p (relative to r_ref).
+void calcMpcContinuousModel(double mass, const Mat3& I_B, const Vec3& rpy,
+                            const std::array<Vec3, kNumLegs>& p_rel, MpcA& A, MpcB& B);
+/// Exact ZOH discretisation of (A, B) over dt (A^3 = 0 for this model: closed form).
+void discretizeMpcModel(const MpcA& A, const MpcB& B, double dt, MpcA& Ad, MpcB& Bd);
+/// T(Theta) of (5.15): Theta_dot = T omega.
+Mat3 calcEulerRateMatrix(const Vec3& rpy);
+
+class MpcController {
+ public:
+  MpcController(double mass, const Mat3& I_B, double nominal_com_height,
+                std::array<Vec3, kNumLegs> p_nom_H, const GaitSchedule& gait, MpcSettings s,
+                MpcFormulation formulation);
+  ~MpcController();
+
+  /// Builds the reference, contact schedule and the discretised models.
+  MpcProblem buildProblem(const MpcInput& in) const;
+  /// Solves the QP of `problem` (warm-started from the last solution).
+  MpcResult solve(const MpcProblem& problem);
+  /// The QP as solved by the condensed formulation (variables: stance forces only).
+  QpProblem buildCondensedQp(const MpcProblem& problem,
+                             std::vector<std::pair<int, int>>* var_map = nullptr) const;
+  const MpcSettings& settings() const { return s_; }
+  MpcFormulation formulation() const { return formulation_; }
+  /// The next solve also writes its QP (matrices and bounds) as JSON, see takeQpExport().
+  void requestQpExport() { export_requested_ = true; }
+  /// The exported QP of the last solve that was asked for one (empty if none); format:
+  /// {"formulation", "n", "objective": "1/2 x^T H x + g^T x", "H", "g", "A_eq", "b_eq",
+  ///  "A_in", "b_in", "x"} with matrices as {"rows", "cols", "triplets": [[i, j, value]...]}
+  /// (0-based, every stored entry; H holds both triangles) and constraints
+  /// A_eq x = b_eq, A_in x >= b_in; "x" is trotlab's solution.
+  std::string takeQpExport() { return std::move(exported_); }
+  double getSamplingTime() const;
+
+  struct SparseImpl;
+
+ private:
+  MpcResult solveCondensed(const MpcProblem& p);
+  MpcResult solveSparse(const MpcProblem& p);
+  double mass_;
+  Mat3 I_B_;
+  double com_height_;
+  std::array<Vec3, kNumLegs> p_nom_H_;
+  GaitSchedule gait_;
+  MpcSettings s_;
+  MpcFormulation formulation_;
+  std::unique_ptr<SparseImpl> sparse_;
+  bool export_requested_ = false;
+  std::string exported_;
+};
+
+/// (5.23) w_MPC from the first input: [sum F; sum (p_i - r) x F_i], World, about the CoM.
+Wrench calcMpcWrench(const std::array<Vec3, kNumLegs>& F, const std::array<Vec3, kNumLegs>& p,
+                     const Vec3& p_WC);
+
+}  // namespace trotlab

@@ -1,0 +1,106 @@
+#pragma once
+// Sparse convex QPs and a primal-dual interior-point solver for them.
+//   minimise  1/2 x^T H x + g^T x
+//   s.t.      A_eq x  = b_eq
+//             A_in x >= b_in
+// H symmetric positive semidefinite. Meant for the sparse ("states kept as variables") MPC
+// formulation, whose KKT matrix is banded; the dense Goldfarb-Idnani solver (qp/qp.hpp)
+// solves the same problems through QpProblem.
+//
+// Method: Mehrotra's predictor-corrector primal-dual interior-point method (S. Mehrotra,
+// "On the implementation of a primal-dual interior point method", SIAM J. Optim. 2(4), 1992;
+// in the QP form of Nocedal & Wright, Numerical Optimization, 2nd ed., Sec. 16.6). With the
+// slacks s = A_in x - b_in >= 0, multipliers z >= 0 of the inequalities and y of the
+// equalities, each iteration solves the reduced (quasi-definite) Newton system
+//   [ H + A_in^T diag(z/s) A_in + rho I    A_eq^T   ] [ dx ]   [ r1 ]
+//   [ A_eq                                -delta I  ] [ -dy] = [ r2 ]
+// twice (predictor and corrector) with one sparse LDL^T factorisation (SuiteSparse CHOLMOD,
+// simplicial, AMD ordering). Quasi-definite matrices (Vanderbei 1995) have an LDL^T
+// factorisation for every symmetric permutation, so no pivoting is needed; the small static
+// regularisations rho, delta are removed again by iterative refinement against the
+// unregularised system.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+
+#include "qp/qp.hpp"
+
+namespace trotlab {
+
+struct SparseQpProblem {
+  Eigen::SparseMatrix<double> H;  ///< n x n, symmetric PSD, full storage (both triangles;
+                                  ///< the solver reads the upper one)
+  Eigen::VectorXd g;
+  Eigen::SparseMatrix<double> A_eq;  ///< m_eq x n (m_eq may be 0). All-zero rows are allowed
+  Eigen::VectorXd b_eq;              ///< (their b_eq must be 0, else the QP is infeasible)
+  Eigen::SparseMatrix<double> A_in;  ///< m_in x n, rows of A_in x >= b_in (m_in may be 0)
+  Eigen::VectorXd b_in;
+  int numVariables() const { return static_cast<int>(g.size()); }
+  /// Throws std::invalid_argument on inconsistent sizes or non-finite data.
+  void validate() const;
+  /// The same problem with dense matrices (for the dense solver and the KKT residuals).
+  QpProblem toDense() const;
+};
+
+/// KKT residuals of a candidate solution, as calcKktResiduals(QpProblem, ...) (infinity
+/// norms, absolute), computed with sparse products.
+KktResiduals calcKktResiduals(const SparseQpProblem& p, const QpSolution& s);
+
+struct SparseQpSettings {
+  /// Interior-point iterations; each costs one numeric factorisation and two or three
+  /// triangular solves (more with refinement). 15-25 are typical for MPC problems.
+  int max_iterations = 50;
+  /// Relative KKT tolerance for "Solved": primal residuals <= tol (1 + data/iterate scale),
+  /// stationarity <= tol (1 + gradient scale), max_i z_i s_i <= tol (1 + |objective|).
+  double tolerance = 1e-10;
+  /// rho: static primal regularisation added to the (1,1) block (absolute). Makes the
+  /// block positive definite for PSD H; removed by iterative refinement.
+  double regularization = 1e-10;
+  /// delta: static dual regularisation, -delta I in the (2,2) block (absolute). Makes the
+  /// matrix quasi-definite even with dependent or all-zero equality rows.
+  double dual_regularization = 1e-10;
+  /// Iterative-refinement steps (at most) per linear solve, against the unregularised
+  /// reduced system; stops early once the residual is at rounding level.
+  int refinement_steps = 3;
+  /// Fraction of the step to the boundary of s, z >= 0 that is taken (tau in (0, 1)).
+  double step_fraction = 0.99;
+  /// Relative tolerance of the infeasibility certificates (Farkas: A_eq^T y + A_in^T z ~ 0
+  /// with b_eq^T y + b_in^T z > 0, z >= 0; unboundedness: H d ~ 0, A_eq d ~ 0,
+  /// A_in d >= ~0 with g^T d < 0).
+  double infeasibility_tolerance = 1e-8;
+};
+
+/// Reusable sparse interior-point QP solver. Keeps the CHOLMOD workspace and the symbolic
+/// analysis (AMD ordering, elimination tree, pattern of L) between calls. Not thread-safe:
+/// use one solver per thread.
+class SparseQpSolver {
+ public:
+  SparseQpSolver();
+  ~SparseQpSolver();
+  SparseQpSolver(const SparseQpSolver&) = delete;
+  SparseQpSolver& operator=(const SparseQpSolver&) = delete;
+
+  /// Solves p. If the sparsity pattern of H, A_eq and A_in (stored entries, explicit zeros
+  /// included) equals the previous call's, the symbolic analysis is reused and only numeric
+  /// factorisations are done. warm_x (optional, size n) initialises x; slacks and
+  /// multipliers are still pushed into the interior, so it changes little for an IPM but
+  /// never the answer. Returns Solved, Infeasible (primal infeasible, or dual infeasible,
+  /// i.e. unbounded below), NotConvex (the reduced Hessian has the wrong inertia even
+  /// with raised regularisation: H not PSD) or MaxIterations. Throws std::invalid_argument
+  /// on invalid data.
+  QpSolution solve(const SparseQpProblem& p, const SparseQpSettings& s = {},
+                   const Eigen::VectorXd* warm_x = nullptr);
+
+  /// Symbolic analyses done so far (one per new sparsity pattern).
+  int analyses() const;
+  /// Numeric factorisations done so far (about one per IPM iteration).
+  int factorizations() const;
+  /// Wall-clock seconds spent in the numeric factorisations so far.
+  double factorizationSeconds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace trotlab

@@ -1,0 +1,207 @@
+#!/usr/bin/env bash
+# End-to-end checks of the trotlab command line: smoke runs of every subcommand, byte-level
+# determinism of the outputs, and bad input (exit 2, one "trotlab: error:" line on stderr,
+# nothing written).
+#
+# usage: cli_test.sh TROTLAB_BINARY SCRATCH_DIR MODELS_DIR
+set -u
+
+TROTLAB=${1:?usage: cli_test.sh TROTLAB_BINARY SCRATCH_DIR MODELS_DIR}
+SCRATCH=${2:?scratch dir}
+MODELS=${3:?models dir}
+
+rm -rf "$SCRATCH"
+mkdir -p "$SCRATCH"
+T=$SCRATCH
+
+passed=0
+failed=0
+LAST_OUT=$T/last.stdout
+LAST_ERR=$T/last.stderr
+
+pass() { passed=$((passed + 1)); }
+fail() {
+  failed=$((failed + 1))
+  echo "FAIL: $*"
+}
+
+# expect_exit CODE cmd...: runs cmd (stdout/stderr kept in $LAST_OUT/$LAST_ERR), checks the
+# exit code and, for code 2, that stderr is a single line starting with "trotlab: error:".
+expect_exit() {
+  local want=$1
+  shift
+  "$@" >"$LAST_OUT" 2>"$LAST_ERR"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    fail "exit $got (want $want): $*"
+    sed 's/^/    stderr: /' "$LAST_ERR" | head -5
+    return 1
+  fi
+  if [ "$want" -eq 2 ]; then
+    local lines
+    lines=$(wc -l <"$LAST_ERR")
+    if [ "$lines" -ne 1 ] || ! head -n 1 "$LAST_ERR" | grep -q '^trotlab: error:'; then
+      fail "stderr is not one 'trotlab: error:' line ($lines lines): $*"
+      sed 's/^/    stderr: /' "$LAST_ERR" | head -5
+      return 1
+    fi
+  fi
+  pass
+  return 0
+}
+
+# check DESCRIPTION test-args...: one assertion with the shell's test.
+check() {
+  local what=$1
+  shift
+  if "$@"; then pass; else fail "$what"; fi
+}
+
+# expect_rejected OUT cmd...: exit 2 (as expect_exit) and the path OUT does not exist after.
+expect_rejected() {
+  local out=$1
+  shift
+  rm -rf "$out"
+  expect_exit 2 "$@"
+  if [ -e "$out" ]; then fail "output $out was created by: $*"; else pass; fi
+}
+
+contains() { grep -q -- "$2" "$1"; }
+
+# ------------------------------------------------------------------------------------------
+# Smoke: help, and each subcommand's outputs.
+expect_exit 0 "$TROTLAB" --help
+for sub in dynamics gait leg-inertia rollout; do
+  expect_exit 0 "$TROTLAB" "$sub" --help
+  check "$sub --help prints usage" contains "$LAST_OUT" "Usage"
+done
+
+if expect_exit 0 "$TROTLAB" dynamics --robot hyq; then
+  for key in '"M"' '"h"' '"J_feet"' '"foot_positions"' '"joint_names"'; do
+    check "dynamics JSON has $key" contains "$LAST_OUT" "$key"
+  done
+  check "dynamics without --qdd has no w_l" bash -c "! grep -q '\"w_l\"' '$LAST_OUT'"
+  if command -v python3 >/dev/null; then
+    check "dynamics prints valid JSON with an 18x18 M" python3 -c "
+import json, sys
+d = json.load(open('$LAST_OUT'))
+M = d['M']
+sys.exit(0 if len(M) == 18 and all(len(r) == 18 for r in M) and len(d['joint_names']) == 12 else 1)"
+  fi
+fi
+if expect_exit 0 "$TROTLAB" dynamics --robot hyq --qdd 1,2,3,4,5,6,7,8,9,10,11,12; then
+  check "dynamics --qdd adds w_l" contains "$LAST_OUT" '"w_l"'
+fi
+expect_exit 0 "$TROTLAB" dynamics --robot hyqreal --out "$T/dyn.json"
+check "dynamics --out writes the file" test -s "$T/dyn.json"
+
+D=$T/gait
+expect_exit 0 "$TROTLAB" gait --fs 1.4 --df 0.65 --cycles 2 --out "$D"
+check "gait writes gait_events.csv" test -s "$D/gait_events.csv"
+check "gait writes stance_changes.csv" test -s "$D/stance_changes.csv"
+check "gait prints the tables" contains "$LAST_OUT" "Stance changes"
+
+HAVE_GNUPLOT=0
+command -v gnuplot >/dev/null && HAVE_GNUPLOT=1
+
+D=$T/li1
+expect_exit 0 "$TROTLAB" leg-inertia --robot hyq --cycles 1 --out "$D"
+check "leg-inertia writes leg_inertia_hyq.csv" test -s "$D/leg_inertia_hyq.csv"
+check "leg-inertia writes leg_inertia_summary.csv" test -s "$D/leg_inertia_summary.csv"
+if [ $HAVE_GNUPLOT -eq 1 ]; then
+  check "leg-inertia writes leg_inertia.png (gnuplot present)" test -s "$D/leg_inertia.png"
+fi
+
+D=$T/ro1
+expect_exit 0 "$TROTLAB" rollout --robot hyqreal --duration 1 --out "$D"
+for f in rollout.csv touchdowns.csv summary.yaml; do
+  check "rollout writes $f" test -s "$D/$f"
+done
+check "rollout summary says ok" contains "$D/summary.yaml" "status: ok"
+if [ $HAVE_GNUPLOT -eq 1 ]; then
+  check "rollout writes rollout.png (gnuplot present)" test -s "$D/rollout.png"
+fi
+
+# ------------------------------------------------------------------------------------------
+# Determinism: the same command twice gives byte-identical files.
+D2=$T/ro2
+expect_exit 0 "$TROTLAB" rollout --robot hyqreal --duration 1 --out "$D2"
+for f in rollout.csv touchdowns.csv; do
+  check "rollout $f identical across runs" cmp -s "$T/ro1/$f" "$D2/$f"
+done
+expect_exit 0 "$TROTLAB" leg-inertia --robot hyq --cycles 1 --out "$T/li2"
+for f in leg_inertia_hyq.csv leg_inertia_summary.csv; do
+  check "leg-inertia $f identical across runs" cmp -s "$T/li1/$f" "$T/li2/$f"
+done
+
+# ------------------------------------------------------------------------------------------
+# Bad input: exit 2, one error line, no output created.
+N=$T/no_out  # must never appear
+
+# Robots: unknown name, missing file, malformed URDF, three legs.
+echo '<robot name="broken"><link name="trunk">' >"$T/broken.urdf"
+if [ -f "$MODELS/hyq.urdf" ]; then
+  # Drop the RH leg: everything from its comment up to (not including) </robot>.
+  sed '/<!-- RH leg -->/,/<\/robot>/{/<\/robot>/!d;}' "$MODELS/hyq.urdf" >"$T/three_legs.urdf"
+  check "three-leg URDF has no RH links" bash -c "! grep -q 'rh_' '$T/three_legs.urdf'"
+  check "three-leg URDF still has LH links" contains "$T/three_legs.urdf" "lh_foot"
+else
+  fail "models dir $MODELS has no hyq.urdf"
+fi
+for robot in nosuchrobot "$T/does_not_exist.urdf" "$T/broken.urdf" "$T/three_legs.urdf"; do
+  expect_rejected "$N" "$TROTLAB" dynamics --robot "$robot" --out "$N"
+  expect_rejected "$N" "$TROTLAB" leg-inertia --robot "$robot" --cycles 1 --out "$N"
+  expect_rejected "$N" "$TROTLAB" rollout --robot "$robot" --duration 1 --out "$N"
+done
+
+# Gait timing values.
+for bad in "--fs 0" "--fs -1" "--df 0" "--df 1" "--df 1.5" "--fs abc" "--cycles 0"; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" gait $bad --out "$N"
+done
+for bad in "--fs 0" "--fs -1" "--df 0" "--df 1" "--df 1.5"; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq $bad --out "$N"
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" rollout --duration 1 $bad --out "$N"
+done
+
+# dynamics state vectors.
+Q11=0,0.7,-1.4,0,0.7,-1.4,0,-0.7,1.4,0,-0.7
+U17=0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0
+expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --q "$Q11" --out "$N"
+expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --u "$U17" --out "$N"
+expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --q "0,0.7,-1.4,0,0.7,-1.4,0,-0.7,1.4,0,-0.7,x" \
+  --out "$N"
+expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --base-quat 1,1,0,0 --out "$N"
+expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --qdd 1,2,3 --out "$N"
+
+# rollout options.
+for bad in "--controller C9" "--controller C5" "--duration -1" "--duration 0" "--rate 0" \
+  "--dt 0" "--push 700@20+0.1" "--push 700" "--vf 99"; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" rollout --duration 1 $bad --out "$N"
+done
+
+# Config files.
+printf 'robot: hyqreal\nbogus_key: 1\n' >"$T/unknown_key.yaml"
+printf 'rollout:\n  duration: -3\n' >"$T/out_of_range.yaml"
+printf 'rollout:\n  durration: 3\n' >"$T/unknown_field.yaml"
+printf 'rollout: {duration: [1, 2\n' >"$T/not_yaml.yaml"
+printf 'just a string\n' >"$T/scalar.yaml"
+for cfg in unknown_key out_of_range unknown_field not_yaml scalar; do
+  expect_rejected "$N" "$TROTLAB" rollout --config "$T/$cfg.yaml" --duration 1 --out "$N"
+done
+expect_rejected "$N" "$TROTLAB" rollout --config "$T/missing.yaml" --duration 1 --out "$N"
+printf 'leg_inertia:\n  cycles: 0\n' >"$T/li_bad.yaml"
+expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --config "$T/li_bad.yaml" --out "$N"
+expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --config "$T/missing.yaml" --out "$N"
+expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --config "$T/not_yaml.yaml" --out "$N"
+
+# A good config file is accepted (control for the rejections above).
+printf 'robot: hyqreal\ncontroller: C1\nrollout:\n  duration: 0.5\n  vf: 0.3\n' >"$T/good.yaml"
+expect_exit 0 "$TROTLAB" rollout --config "$T/good.yaml" --out "$T/ro_cfg"
+check "rollout from a config writes summary.yaml" test -s "$T/ro_cfg/summary.yaml"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,340 @@
+// The simulation plant (sim/plant.hpp): free-flight conservation laws, quasi-static standing
+// under the controller, energy bookkeeping of the contact model at impact, and determinism
+// of closed-loop rollouts. Initial states come from fixed-seed std::mt19937. Tolerances are
+// stated, with their reason (and the measured values they were set from), next to each check.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "control/configuration.hpp"
+#include "control/gait.hpp"
+#include "control/locomotion_controller.hpp"
+#include "sim/plant.hpp"
+#include "sim/rollout.hpp"
+#include "terrain/terrain.hpp"
+#include "test_util.hpp"
+
+namespace trotlab {
+namespace {
+
+class PlantTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { model_ = test::robot(GetParam()); }
+  const Model& model() const { return *model_; }
+  std::unique_ptr<Plant> makePlant(PlantSettings s = {}) const {
+    return std::make_unique<Plant>(model_, std::make_shared<FlatTerrain>(), s);
+  }
+  std::shared_ptr<const Model> model_;
+};
+
+INSTANTIATE_TEST_SUITE_P(Robots, PlantTest, ::testing::ValuesIn(test::robotNames()),
+                         [](const auto& info) { return info.param; });
+
+bool anyContact(const Plant& p) {
+  for (const auto& c : p.getContacts())
+    if (c.active) return true;
+  return false;
+}
+
+// 6. Free fall: no contact, zero joint torques. Only gravity acts (uniform, through the
+// CoM), so in the exact dynamics the linear momentum changes by -m g t along z only, the
+// angular momentum about the CoM is constant and the CoM is a parabola.
+//
+// The plant's semi-implicit Euler step (u += h udot, then q from the new u) conserves these
+// exactly only when the momenta are linear in the configuration update, i.e. for a pure
+// translation of the rigid robot. With trunk rotation or joint motion, P = m J_C(q) u and
+// H_C = A_C(q) u change with q at fixed u, and the step leaves an O(h^2) error per step,
+// O(h) after a fixed time (measured below: halving h halves the drift). So:
+//   a) pure translation: exact to rounding (1e-9 relative, as conservation should be);
+//   b) random speeds: drift within a bound proportional to h, and first order in h.
+
+struct FreeFall {
+  double dP_xy = 0, dP_z = 0, dH = 0, P_scale = 1, H_scale = 1;  // drift and scales
+  double dz_cont = 0, dz_disc = 0, dxy = 0;  // CoM vs the parabola (continuous, discrete)
+  double h = 0, t = 0;
+};
+
+FreeFall runFreeFall(const std::shared_ptr<const Model>& model, const RobotState& x0,
+                     double h, double duration) {
+  PlantSettings ps;
+  if (h > 0) ps.time_step = h;
+  Plant plant(model, std::make_shared<FlatTerrain>(), ps);
+  FreeFall r;
+  r.h = plant.settings().time_step;
+  const double m = model->getTotalMass();
+  plant.reset(x0);
+  plant.setJointTorques(Vec12::Zero());
+  const Vec6 mom0 = plant.calcMomentum();
+  const Vec3 c0 = plant.calcCenterOfMass();
+  const int n = static_cast<int>(std::lround(duration / r.h));
+  for (int k = 0; k < n; ++k) {
+    plant.advance(r.h);
+    if (anyContact(plant)) {
+      ADD_FAILURE() << "contact in free fall at step " << k;
+      return r;
+    }
+    // Largest angular-momentum deviation over the flight.
+    r.dH = std::max(r.dH, (plant.calcMomentum().tail<3>() - mom0.tail<3>()).norm());
+  }
+  r.t = plant.getTime();
+  const double t = r.t, g = kGravity;
+  const Vec6 mom = plant.calcMomentum();
+  const Vec3 c = plant.calcCenterOfMass();
+  r.P_scale = std::max(mom0.head<3>().norm(), m * 1.0);  // at least m * 1 m/s
+  r.H_scale = std::max(mom0.tail<3>().norm(), 1.0);      // at least 1 N m s
+  r.dP_xy = (mom.head<2>() - mom0.head<2>()).norm();
+  r.dP_z = std::abs(mom[2] - (mom0[2] - m * g * t));
+  const double vz0 = mom0[2] / m;
+  // Continuous parabola; the semi-implicit Euler sequence z_n = z0 + n h v0 - g h^2
+  // n (n + 1) / 2 lies exactly g h t / 2 below it.
+  r.dz_cont = c.z() - (c0.z() + vz0 * t - 0.5 * g * t * t);
+  r.dz_disc = c.z() - (c0.z() + vz0 * t - 0.5 * g * t * t - 0.5 * g * r.h * t);
+  r.dxy = (c.head<2>() - (c0.head<2>() + t * mom0.head<2>() / m)).norm();
+  return r;
+}
+
+TEST_P(PlantTest, FreeFallPureTranslationIsExact) {
+  RobotState x0 = standingState(model());
+  x0.p_WB.z() += 1.0;  // feet 1 m above the ground
+  x0.u.segment<3>(3) = Vec3(0.4, -0.3, 0.8);  // translation only: the robot stays rigid
+  const FreeFall r = runFreeFall(model_, x0, 0.0, 0.3);
+  ASSERT_NEAR(r.t, 0.3, 1e-12);
+  std::printf("[ info ] %s pure translation: dP_xy/P %.3g, dP_z/P %.3g, |dH| %.3g N m s, "
+              "CoM z vs discrete parabola %.3g m, vs continuous %.3g m (h %g s)\n",
+              GetParam().c_str(), r.dP_xy / r.P_scale, r.dP_z / r.P_scale, r.dH, r.dz_disc,
+              r.dz_cont, r.h);
+  // Every step adds exactly h * (-m g) to P (the speeds of a rigid translation enter
+  // linearly): rounding over 300 steps ~1e-13 relative; 1e-9 as for a conservation law.
+  EXPECT_LE(r.dP_xy, 1e-9 * r.P_scale);
+  EXPECT_LE(r.dP_z, 1e-9 * r.P_scale);
+  EXPECT_LE(r.dH, 1e-9);  // H0 = 0 and stays 0 (rounding ~1e-15 N m s)
+  // The CoM moves exactly on the discrete (semi-implicit Euler) parabola: rounding on
+  // O(1 m) positions, 1e-9 m; the continuous one is g h t / 2 (O(dt)) above it.
+  EXPECT_LE(std::abs(r.dz_disc), 1e-9);
+  EXPECT_LE(r.dxy, 1e-9);
+  EXPECT_NEAR(r.dz_cont, -0.5 * kGravity * r.h * r.t, 1e-9);
+}
+
+TEST_P(PlantTest, FreeFallConservesMomentumToFirstOrder) {
+  std::mt19937 rng(GetParam() == "hyq" ? 601 : 602);
+  for (int trial = 0; trial < 3; ++trial) {
+    RobotState x0 = standingState(model());
+    x0.p_WB.z() += 1.0;  // feet 1 m above the ground
+    for (int i = 0; i < 3; ++i) x0.u[i] = test::uniform(rng, -1.0, 1.0);  // rad/s
+    for (int i = 3; i < 5; ++i) x0.u[i] = test::uniform(rng, -0.5, 0.5);  // m/s
+    x0.u[5] = test::uniform(rng, 0.0, 1.0);  // upwards, so the feet stay well clear
+    for (int j = 6; j < kNumDofs; ++j) x0.u[j] = test::uniform(rng, -2.0, 2.0);  // rad/s
+    const FreeFall a = runFreeFall(model_, x0, 0.0, 0.3);        // default step h
+    const FreeFall b = runFreeFall(model_, x0, 0.5 * a.h, 0.3);  // h / 2
+    ASSERT_NEAR(a.t, 0.3, 1e-12);
+    ASSERT_NEAR(b.t, 0.3, 1e-12);
+    const double pa = std::hypot(a.dP_xy, a.dP_z) / a.P_scale;
+    const double pb = std::hypot(b.dP_xy, b.dP_z) / b.P_scale;
+    const double ha = a.dH / a.H_scale, hb = b.dH / b.H_scale;
+    std::printf("[ info ] %s free fall %d (h %g s): dP/P %.3g (h/2: %.3g), max |dH|/|H0| "
+                "%.3g (h/2: %.3g), |H0| %.3g N m s, CoM z vs continuous %.3g m, vs discrete "
+                "%.3g m, xy %.3g m\n",
+                GetParam().c_str(), trial, a.h, pa, pb, ha, hb, a.H_scale, a.dz_cont,
+                a.dz_disc, a.dxy);
+    // Drift bounds proportional to h (t = 0.3 s): measured dP/P <= 8e-5 and
+    // |dH|/|H0| <= 4e-4 at h = 1e-3 s over both robots and all trials (speeds up to
+    // 1 rad/s trunk, 2 rad/s joints). Bounds: 0.25 h/s and 1.0 h/s, i.e. ~3x the largest
+    // measurement; a missing force, a wrong frame or a first-order-wrong update would give
+    // O(1e-2..1) relative errors.
+    EXPECT_LE(pa, 0.25 * a.h) << "trial " << trial;
+    EXPECT_LE(ha, 1.0 * a.h) << "trial " << trial;
+    // First order in h: halving the step halves the drift (ratio 2 within 25%: the O(h^2)
+    // remainder and the chaotic joint motion shift it slightly).
+    EXPECT_NEAR(pa / pb, 2.0, 0.5) << "trial " << trial;
+    EXPECT_NEAR(ha / hb, 2.0, 0.5) << "trial " << trial;
+    // CoM height: O(dt) off the continuous parabola, dominated by the integrator's exact
+    // -g h t / 2 (1.5e-3 m at h = 1e-3 s); what the rotation and joint motion add
+    // (measured < 2e-5 m at h = 5e-4) stays below 10% of it.
+    EXPECT_LE(std::abs(a.dz_cont), kGravity * a.h * a.t) << "trial " << trial;
+    EXPECT_LE(std::abs(a.dz_disc), 0.1 * 0.5 * kGravity * a.h * a.t) << "trial " << trial;
+    EXPECT_LE(a.dxy, 0.1 * 0.5 * kGravity * a.h * a.t) << "trial " << trial;
+  }
+}
+
+// 7. Standing under the controller (C1, walking = false): the feet carry the weight and
+// the trunk holds its nominal height.
+TEST_P(PlantTest, StandingCarriesTheWeight) {
+  auto plant = makePlant();
+  LocomotionController ctrl(model_, findConfiguration("C1"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  const RobotState x0 = standingState(model());
+  plant->reset(x0);
+  ctrl.reset(x0);
+  constexpr double kRate = 250.0, kDuration = 2.0, kWindow = 0.5;
+  const int n = static_cast<int>(std::lround(kDuration * kRate));
+  double sum_fz = 0.0, sum_z = 0.0, max_dz = 0.0;
+  int samples = 0;
+  for (int k = 0; k < n; ++k) {
+    ControllerInput in;
+    in.t = k / kRate;
+    in.walking = false;
+    in.x = plant->getState();
+    for (int leg = 0; leg < kNumLegs; ++leg) in.contact[leg] = plant->getContacts()[leg].active;
+    const ControllerOutput& out = ctrl.update(in);
+    plant->setJointTorques(out.tau);
+    plant->advance(1.0 / kRate);
+    ASSERT_TRUE(plant->isFinite());
+    if (plant->getTime() > kDuration - kWindow - 1e-9) {
+      double fz = 0.0;
+      for (const auto& c : plant->getContacts()) fz += c.force_W.z();
+      sum_fz += fz;
+      const double z = plant->getState().p_WB.z();
+      sum_z += z;
+      max_dz = std::max(max_dz, std::abs(z - model().getNominalTrunkHeight()));
+      ++samples;
+    }
+  }
+  ASSERT_GT(samples, 100);
+  const double mg = model().getTotalMass() * kGravity;
+  const double fz = sum_fz / samples, z = sum_z / samples;
+  const double z_nom = model().getNominalTrunkHeight();
+  std::printf("[ info ] %s standing: mean sum F_z / m g - 1 = %.3g, mean trunk height - "
+              "nominal = %.3g m (max %.3g m)\n",
+              GetParam().c_str(), fz / mg - 1.0, z - z_nom, max_dz);
+  // After 1.5 s the robot is at rest (PD trunk control settles in ~0.3 s), so the mean
+  // vertical ground force balances gravity: its error is the residual vertical
+  // acceleration, zero in the mean. 1% as in the brief; measured ~1e-4.
+  EXPECT_NEAR(fz, mg, 0.01 * mg);
+  // The trunk holds the nominal height to the contact spring's sag (m g / (4 k_n) ~ 1 mm)
+  // and the controller's steady-state error; 2 cm as in the brief.
+  EXPECT_NEAR(z, z_nom, 0.02);
+  EXPECT_LE(max_dz, 0.02);
+  for (const auto& c : plant->getContacts()) EXPECT_TRUE(c.active);
+}
+
+// 8. Drop test: the level robot at rest with the feet 5 cm above the ground, zero joint
+// torques. The contact model may store energy (springs) and dissipate it (dampers, sliding)
+// but must not create it: E = mechanical + contact-spring energy never exceeds E(0) by more
+// than the integrator's own error.
+struct DropRun {
+  std::vector<double> E;  // every step
+  double E0 = 0.0, E_max = 0.0, E_end = 0.0, E_min = 0.0;
+  double impact_energy = 0.0;  // kinetic energy at the first contact [J]
+  double t_first_contact = -1.0;
+  double h = 0.0;
+};
+
+DropRun runDrop(const std::shared_ptr<const Model>& model, const ContactSettings& cs,
+                double duration) {
+  PlantSettings ps;
+  ps.contact = cs;
+  Plant plant(model, std::make_shared<FlatTerrain>(), ps);
+  RobotState x0 = standingState(*model);
+  x0.p_WB.z() += 0.05;
+  plant.reset(x0);
+  plant.setJointTorques(Vec12::Zero());
+  DropRun r;
+  r.h = plant.settings().time_step;
+  auto energy = [&] { return plant.calcMechanicalEnergy() + plant.calcContactEnergy(); };
+  r.E0 = energy();
+  r.E.push_back(r.E0);
+  const double z0 = plant.calcCenterOfMass().z();
+  const int n = static_cast<int>(std::lround(duration / r.h));
+  for (int k = 0; k < n; ++k) {
+    plant.advance(r.h);
+    if (r.t_first_contact < 0.0 && anyContact(plant)) {
+      r.t_first_contact = plant.getTime();
+      // Free fall until now: the kinetic energy is the potential energy lost.
+      r.impact_energy = model->getTotalMass() * kGravity * (z0 - plant.calcCenterOfMass().z());
+    }
+    r.E.push_back(energy());
+    if (!plant.isFinite()) {
+      ADD_FAILURE() << "non-finite state at step " << k;
+      break;
+    }
+  }
+  r.E_max = *std::max_element(r.E.begin(), r.E.end());
+  r.E_min = *std::min_element(r.E.begin(), r.E.end());
+  r.E_end = r.E.back();
+  return r;
+}
+
+TEST_P(PlantTest, DropDoesNotCreateEnergy) {
+  constexpr double kDuration = 0.4;
+  const ContactSettings def;  // default contact: dampers on
+  ContactSettings undamped = def;
+  undamped.damping = 0.0;
+  undamped.tangential_damping = 0.0;
+  const DropRun d = runDrop(model_, def, kDuration);
+  const DropRun u = runDrop(model_, undamped, kDuration);
+  ASSERT_GT(d.t_first_contact, 0.0);
+  ASSERT_GT(u.t_first_contact, 0.0);
+  ASSERT_GT(d.impact_energy, 0.0);
+  std::printf("[ info ] %s drop (h %g s): impact energy %.4g J at t %.3f s; default contact: "
+              "max E - E0 = %+.3g J (%.3g of impact), E_end - E0 = %+.4g J; undamped: max "
+              "E - E0 = %+.3g J (%.3g of impact), min E - E0 = %+.3g J, E_end - E0 = %+.4g J\n",
+              GetParam().c_str(), d.h, d.impact_energy, d.t_first_contact, d.E_max - d.E0,
+              (d.E_max - d.E0) / d.impact_energy, d.E_end - d.E0, u.E_max - u.E0,
+              (u.E_max - u.E0) / u.impact_energy, u.E_min - u.E0, u.E_end - u.E0);
+  // Before the first contact the flight is a free fall: E is conserved by the step to
+  // O(h) of the kinetic energy gained (semi-implicit Euler: dE ~ m g^2 h t / 2 ~ 1e-2 J
+  // at most here); tol below covers it.
+  //
+  // Default contact: E may only decrease. The integrator's own error, measured as the
+  // largest rise of E without any dampers (the undamped run below), is a fraction of a
+  // percent of the impact energy; 1% of the impact energy is the bound for both runs.
+  const double tol = 0.01 * d.impact_energy;
+  EXPECT_LE(d.E_max, d.E0 + tol);
+  // ... and the dampers dissipate a clear share of the impact (measured: most of it).
+  EXPECT_LT(d.E_end, d.E0 - 0.2 * d.impact_energy);
+  // Undamped: E stays within a bounded fluctuation around E0 above (it can still lose
+  // energy when a foot slides: the stiction anchor moves, releasing its spring energy).
+  EXPECT_LE(u.E_max, u.E0 + 0.01 * u.impact_energy);
+}
+
+// 9. Determinism: the same rollout twice gives bit-identical samples.
+bool sameBits(const double* a, const double* b, std::size_t n) {
+  return std::memcmp(a, b, n * sizeof(double)) == 0;
+}
+
+TEST(PlantDeterminism, RolloutIsBitIdentical) {
+  const auto model = test::robot("hyqreal");
+  RolloutSettings rs;
+  rs.duration = 2.0;
+  rs.command.v_H.x() = 0.5;
+  auto run = [&] {
+    Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                              findGaitSequence("trot"));
+    return runRollout(plant, ctrl, rs);
+  };
+  const RolloutResult a = run(), b = run();
+  ASSERT_EQ(a.status, "ok") << a.reason;
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  ASSERT_GT(a.samples.size(), 600u);  // 2.5 s at 250 Hz
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    const RolloutSample &p = a.samples[k], &q = b.samples[k];
+    ASSERT_EQ(p.t, q.t);
+    ASSERT_TRUE(sameBits(p.x.p_WB.data(), q.x.p_WB.data(), 3)) << "sample " << k;
+    ASSERT_TRUE(sameBits(p.x.quat_WB.coeffs().data(), q.x.quat_WB.coeffs().data(), 4))
+        << "sample " << k;
+    ASSERT_TRUE(sameBits(p.x.q.data(), q.x.q.data(), kNumJoints)) << "sample " << k;
+    ASSERT_TRUE(sameBits(p.x.u.data(), q.x.u.data(), kNumDofs)) << "sample " << k;
+    ASSERT_TRUE(sameBits(p.tau_applied.data(), q.tau_applied.data(), kNumJoints))
+        << "sample " << k;
+    ASSERT_TRUE(sameBits(p.ctrl.tau.data(), q.ctrl.tau.data(), kNumJoints)) << "sample " << k;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      ASSERT_EQ(p.contact[leg].active, q.contact[leg].active);
+      ASSERT_TRUE(sameBits(p.contact[leg].force_W.data(), q.contact[leg].force_W.data(), 3));
+    }
+  }
+  ASSERT_EQ(a.touchdowns.size(), b.touchdowns.size());
+  EXPECT_GT(a.touchdowns.size(), 4u);  // it did walk
+  // The robot actually moved: the check compares trajectories, not a robot at rest.
+  EXPECT_GT(a.samples.back().x.p_WB.x() - a.samples.front().x.p_WB.x(), 0.3);
+}
+
+}  // namespace
+}  // namespace trotlab

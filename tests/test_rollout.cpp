@@ -1,0 +1,163 @@
+// Closed-loop acceptance: the locomotion controller trotting on the Simbody plant
+// (sim/rollout.hpp), pushes, the other QP configurations, and the push parser. Rollouts are
+// deterministic (no random input at all), so each check sees the same trajectory every run.
+// Thresholds are acceptance criteria, stated with the measured values they were set against.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "analysis/rollout_report.hpp"
+#include "control/configuration.hpp"
+#include "control/gait.hpp"
+#include "control/locomotion_controller.hpp"
+#include "core/error.hpp"
+#include "sim/plant.hpp"
+#include "sim/rollout.hpp"
+#include "terrain/terrain.hpp"
+#include "test_util.hpp"
+
+namespace trotlab {
+namespace {
+
+struct Run {
+  RolloutResult result;
+  RolloutMetrics metrics;
+  double max_roll = 0.0, max_pitch = 0.0;  // over the metrics window, from the samples
+};
+
+Run rollout(const std::string& robot, const std::string& config, double vf, double duration,
+            const std::vector<Push>& pushes = {}, double fs = 1.4, double df = 0.6) {
+  const auto model = test::robot(robot);
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  ControllerSettings cs;
+  cs.gait.step_frequency = fs;
+  cs.gait.duty_factor = df;
+  LocomotionController ctrl(model, findConfiguration(config), cs, findGaitSequence("trot"));
+  RolloutSettings rs;
+  rs.duration = duration;
+  rs.command.v_H.x() = vf;
+  rs.pushes = pushes;
+  Run r;
+  r.result = runRollout(plant, ctrl, rs);
+  r.metrics = calcRolloutMetrics(r.result, model->getNominalTrunkHeight(),
+                                 r.result.metrics_start, r.result.end_time);
+  for (const RolloutSample& s : r.result.samples) {
+    if (s.t < r.result.metrics_start) continue;
+    r.max_roll = std::max(r.max_roll, std::abs(s.rpy.x()));
+    r.max_pitch = std::max(r.max_pitch, std::abs(s.rpy.y()));
+  }
+  std::printf("[ info ] %s %s vf %.2f: status %s%s%s, end %.2f s, mean vx %.4f m/s, max |roll| "
+              "%.4f rad, max |pitch| %.4f rad, rms height err %.4f m, mapper failures %ld, "
+              "torque clips %ld\n",
+              robot.c_str(), config.c_str(), vf, r.result.status.c_str(),
+              r.result.reason.empty() ? "" : ": ", r.result.reason.c_str(), r.result.end_time,
+              r.metrics.mean_vx, r.max_roll, r.max_pitch, r.metrics.rms_height_error,
+              r.result.mapper_failures, r.result.torque_clips);
+  return r;
+}
+
+class Acceptance : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(Robots, Acceptance, ::testing::ValuesIn(test::robotNames()),
+                         [](const auto& info) { return info.param; });
+
+// 10. C1 trot at 0.5 m/s for 10 s.
+TEST_P(Acceptance, C1TrotsAtCommandedSpeed) {
+  const Run r = rollout(GetParam(), "C1", 0.5, 10.0, {}, 1.4, 0.6);
+  ASSERT_EQ(r.result.status, "ok") << r.result.reason;
+  // The whole rollout was simulated: settle 0.5 s + 10 s.
+  EXPECT_NEAR(r.result.end_time, 10.5, 1e-9);
+  // Velocity tracking: the default window starts after settle and ramp, so the mean of
+  // v_x should be the command; 10% (0.05 m/s) is the acceptance bound from the brief.
+  EXPECT_NEAR(r.metrics.mean_vx, 0.5, 0.05);
+  // Attitude: measured ~0.005-0.03 rad; 0.05 rad is the acceptance bound.
+  EXPECT_LT(r.max_roll, 0.05);
+  EXPECT_LT(r.max_pitch, 0.05);
+  // The report's metrics agree with the samples (same window, max of |angle|).
+  EXPECT_NEAR(r.metrics.max_roll, r.max_roll, 1e-12);
+  EXPECT_NEAR(r.metrics.max_pitch, r.max_pitch, 1e-12);
+  // It walked: every leg touched down repeatedly (1.4 Hz over 9 s of metrics window).
+  for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_GE(r.metrics.prediction[leg].touchdowns, 10);
+  EXPECT_EQ(r.result.mapper_failures, 0);
+}
+
+// 11. Three 700 N, 0.1 s pushes along body x.
+TEST(Acceptance, HyqRealC1RecoversFromPushes) {
+  std::vector<Push> pushes;
+  for (double t : {3.0, 5.0, 7.0}) pushes.push_back(parsePush("700@" + std::to_string(t) + "+0.1"));
+  const Run r = rollout("hyqreal", "C1", 0.5, 10.0, pushes);
+  ASSERT_EQ(r.result.status, "ok") << r.result.reason;
+  EXPECT_NEAR(r.result.end_time, 10.5, 1e-9);
+  // The pushes were applied: 0.1 s at 250 Hz = 25 ticks each with |f| = 700 N.
+  int pushed = 0;
+  for (const RolloutSample& s : r.result.samples) {
+    if (s.push_W.norm() > 0.0) {
+      ++pushed;
+      EXPECT_NEAR(s.push_W.norm(), 700.0, 1e-9);
+    }
+  }
+  EXPECT_EQ(pushed, 75);
+}
+
+// 12. C2 and C3 walk 5 s without falling.
+TEST_P(Acceptance, C2AndC3Walk) {
+  for (const char* c : {"C2", "C3"}) {
+    const Run r = rollout(GetParam(), c, 0.5, 5.0);
+    EXPECT_EQ(r.result.status, "ok") << c << ": " << r.result.reason;
+    EXPECT_NEAR(r.result.end_time, 5.5, 1e-9) << c;
+  }
+}
+
+// 13. The push parser and the push time check.
+TEST(Push, ParsesValidSpecifications) {
+  const Push a = parsePush("700@2.0+0.1");
+  EXPECT_EQ(a.magnitude, 700.0);
+  EXPECT_EQ(a.start, 2.0);
+  EXPECT_EQ(a.duration, 0.1);
+  EXPECT_TRUE(a.body_frame);
+  EXPECT_EQ(a.direction, Vec3::UnitX());
+  const Push b = parsePush("700@2+0.1@world:0,1,0");
+  EXPECT_EQ(b.magnitude, 700.0);
+  EXPECT_EQ(b.start, 2.0);
+  EXPECT_EQ(b.duration, 0.1);
+  EXPECT_FALSE(b.body_frame);
+  EXPECT_EQ(b.direction, Vec3::UnitY());
+  const Push c = parsePush("50@1.5+0.25@body:3,0,4");
+  EXPECT_TRUE(c.body_frame);
+  // The direction is normalised (rounding only).
+  EXPECT_LE((c.direction - Vec3(0.6, 0.0, 0.8)).norm(), 1e-15);
+}
+
+TEST(Push, RejectsMalformedSpecifications) {
+  for (const char* bad : {"700", "x@1+1", "700@1+-1", "700@1+1@foo:1,0,0", "", "700@1",
+                          "700@-1+1", "-5@1+1", "700@1+0", "700@1+1@world:0,0,0",
+                          "700@1+1@world:1,0", "700@1+1@world", "700@1+1x"}) {
+    EXPECT_THROW(parsePush(bad), InputError) << "'" << bad << "'";
+  }
+}
+
+TEST(Push, OutsideTheRolloutIsAnInputError) {
+  const auto model = test::robot("hyqreal");
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  RolloutSettings rs;
+  rs.duration = 1.0;  // rollout spans [0, settle + duration] = [0, 1.5] s
+  for (const char* bad : {"700@20+0.1", "700@1.45+0.1", "700@1.5+0.1"}) {
+    rs.pushes = {parsePush(bad)};
+    EXPECT_THROW(runRollout(plant, ctrl, rs), InputError) << bad;
+  }
+  Push neg = parsePush("700@0.5+0.1");
+  neg.start = -0.1;  // parsePush rejects this; the rollout must too
+  rs.pushes = {neg};
+  EXPECT_THROW(runRollout(plant, ctrl, rs), InputError);
+  // Inside (ends exactly at the end): accepted. Short rollout, no walking needed.
+  rs.duration = 0.2;
+  rs.pushes = {parsePush("10@0.6+0.1")};
+  EXPECT_NO_THROW(runRollout(plant, ctrl, rs));
+}
+
+}  // namespace
+}  // namespace trotlab
