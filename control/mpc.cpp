@@ -292,11 +292,29 @@ QpProblem MpcController::buildCondensedQp(const MpcProblem& pb,
     for (int j = 0; j < N; ++j)
       for (int c : cols[j]) var_map->push_back({j, c});
   }
-  std::vector<Eigen::MatrixXd> Bs(N);  // B_j restricted to the kept inputs
+  // The g rows of every G and B are zero (no input drives g) and A_d = I + A dt + A^2 dt^2/2
+  // has only the blocks (Theta, omega), (r, r_dot), (r_dot, g), (r, g) off the identity, so
+  // products are done on the 12 rows [Theta; r; omega; r_dot] with those blocks alone.
+  using Blk = Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, kMpcInputs>;
+  std::vector<Blk> Bs(N);  // B_j restricted to the kept inputs (12 rows)
   for (int j = 0; j < N; ++j) {
-    Bs[j].resize(kMpcStates, cols[j].size());
-    for (std::size_t c = 0; c < cols[j].size(); ++c) Bs[j].col(c) = pb.B[j].col(cols[j][c]);
+    Bs[j].resize(12, cols[j].size());
+    for (std::size_t c = 0; c < cols[j].size(); ++c)
+      Bs[j].col(c) = pb.B[j].col(cols[j][c]).head<12>();
   }
+  auto applyA = [&](int j, const Blk& G) {  // A_d[j] G
+    Blk out = G;
+    out.middleRows<3>(kTheta).noalias() += pb.A[j].block<3, 3>(kTheta, kOmega) * G.middleRows<3>(kOmega);
+    out.middleRows<3>(kPos).noalias() += pb.A[j].block<3, 3>(kPos, kVel) * G.middleRows<3>(kVel);
+    return out;
+  };
+  auto applyAT = [&](int j, const Blk& Y) {  // (A_d[j]^T Y) on the 12 rows
+    Blk out = Y;
+    out.middleRows<3>(kOmega).noalias() += pb.A[j].block<3, 3>(kTheta, kOmega).transpose() * Y.middleRows<3>(kTheta);
+    out.middleRows<3>(kVel).noalias() += pb.A[j].block<3, 3>(kPos, kVel).transpose() * Y.middleRows<3>(kPos);
+    return out;
+  };
+  const Eigen::Matrix<double, 12, 1> L12 = Lw.head<12>();
   // Free response e_j = x_j(u = 0) - x_ref_j, and the gradient recursion.
   std::vector<MpcState> e(N + 1);
   MpcState x = pb.x0;
@@ -308,36 +326,36 @@ QpProblem MpcController::buildCondensedQp(const MpcProblem& pb,
   qp.H = Eigen::MatrixXd::Zero(n, n);
   qp.g = Eigen::VectorXd::Zero(n);
   {
-    MpcState y = MpcState::Zero();  // y[j] = L e_j + A_j^T y[j+1]
+    Blk y = Blk::Zero(12, 1);  // y[j] = L e_j + A_j^T y[j+1]
     for (int j = N; j >= 1; --j) {
-      y = Lw.asDiagonal() * e[j] + (j < N ? MpcState(pb.A[j].transpose() * y) : MpcState::Zero());
-      // input k = j - 1 influences x_j onwards: g_k = 2 B_k^T y[k+1]
-      const int k = j - 1;
+      Blk le(12, 1);
+      le.col(0) = L12.cwiseProduct(e[j].head<12>());
+      y = (j < N ? Blk(applyAT(j, y) + le) : le);
+      const int k = j - 1;  // input k influences x_j onwards: g_k = 2 B_k^T y[k+1]
       if (Bs[k].cols()) qp.g.segment(offset[k], Bs[k].cols()) = 2.0 * Bs[k].transpose() * y;
     }
   }
+  std::vector<Blk> G(N + 1);
   for (int k = 0; k < N; ++k) {
     const int mk = static_cast<int>(Bs[k].cols());
     if (!mk) continue;
-    // G[j][k] for j = k+1..N, then Y[j][k] backwards; H_ik = 2 B_i^T Y[i+1][k], i >= k.
-    std::vector<Eigen::MatrixXd> G(N + 2);
+    // G[j] = d x_j / d u_k for j = k+1..N, then Y[j] backwards; H_ik = 2 B_i^T Y[i+1].
     G[k + 1] = Bs[k];
-    for (int j = k + 1; j < N; ++j) G[j + 1] = pb.A[j] * G[j];
-    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(kMpcStates, mk);
+    for (int j = k + 1; j < N; ++j) G[j + 1] = applyA(j, G[j]);
+    Blk Y(12, mk);
     for (int j = N; j >= k + 1; --j) {
-      Y = Lw.asDiagonal() * G[j] + (j < N ? Eigen::MatrixXd(pb.A[j].transpose() * Y)
-                                           : Eigen::MatrixXd::Zero(kMpcStates, mk));
-      const int i = j - 1;  // input whose B multiplies Y[i+1] = Y[j]
+      if (j < N) Y = applyAT(j, Y) + L12.asDiagonal() * G[j];
+      else Y = L12.asDiagonal() * G[j];
+      const int i = j - 1;  // the input whose B multiplies Y[i+1] = Y[j]
       const int mi = static_cast<int>(Bs[i].cols());
       if (i >= k && mi) {
-        const Eigen::MatrixXd Hik = 2.0 * Bs[i].transpose() * Y;
-        qp.H.block(offset[i], offset[k], mi, mk) = Hik;
-        if (i != k) qp.H.block(offset[k], offset[i], mk, mi) = Hik.transpose();
+        qp.H.block(offset[i], offset[k], mi, mk).noalias() = 2.0 * Bs[i].transpose() * Y;
+        if (i != k)
+          qp.H.block(offset[k], offset[i], mk, mi) = qp.H.block(offset[i], offset[k], mi, mk).transpose();
       }
     }
   }
   qp.H.diagonal().array() += 2.0 * s_.weight_input;
-  qp.H = 0.5 * (qp.H + qp.H.transpose()).eval();
   // Friction pyramid and bounds per stance force.
   const int m_feet = n / 3;
   qp.A_in = Eigen::MatrixXd::Zero(6 * m_feet, n);

@@ -53,117 +53,169 @@ KktResiduals calcKktResiduals(const QpProblem& p, const QpSolution& s) {
 
 namespace {
 
-// Active set: constraint indices (equalities first: index i < 0 means equality -i-1).
-struct ActiveSet {
-  std::vector<int> ids;
-  Eigen::VectorXd u;  // their multipliers
-};
-
+// Goldfarb-Idnani dual active-set method with the factor updates of the original paper:
+// with H = L L^T and the active normals N, L^-1 N = Q [R; 0] and J = L^-T Q. Adding a
+// constraint rotates d = J^T n (Givens) and appends a column to R; dropping one removes a
+// column of R and restores its triangular form by Givens rotations, applied to J as well.
+// Each active-set change costs O(n^2). J is formed only once a constraint is violated at the
+// unconstrained minimum (the common case in the MPC needs just one Cholesky solve).
 class GoldfarbIdnani {
  public:
-  GoldfarbIdnani(const QpProblem& p, const DenseQpSettings& s) : p_(p), s_(s) {
-    n_ = p.numVariables();
-  }
+  GoldfarbIdnani(const QpProblem& p, const DenseQpSettings& s)
+      : p_(p), s_(s), n_(p.numVariables()) {}
 
   QpSolution solve() {
     QpSolution sol;
-    const Eigen::LLT<Eigen::MatrixXd> llt(p_.H);
-    if (llt.info() != Eigen::Success) {
+    llt_.compute(p_.H);
+    if (llt_.info() != Eigen::Success || !(llt_.matrixLLT().diagonal().array() > 0.0).all()) {
       sol.status = QpStatus::NotConvex;
       return sol;
     }
-    Linv_ = llt.matrixL().solve(Eigen::MatrixXd::Identity(n_, n_));  // L^-1
-    // Unconstrained minimum.
-    x_ = -llt.solve(p_.g);
-    updateFactors();
+    x_ = -llt_.solve(p_.g);  // unconstrained minimum
     const int n_eq = static_cast<int>(p_.A_eq.rows());
-    const int n_in = static_cast<int>(p_.A_in.rows());
     int iter = 0;
-    // Equalities first, each by a full step (never dropped).
     for (int e = 0; e < n_eq; ++e) {
       if (!addConstraint(-e - 1, iter)) return finish(sol, iter, QpStatus::Infeasible);
     }
     while (true) {
       if (iter >= s_.max_iterations) return finish(sol, iter, QpStatus::MaxIterations);
-      // Most violated inequality (scaled by its row norm).
-      int p = -1;
-      double worst = -s_.feasibility_tol;
-      for (int i = 0; i < n_in; ++i) {
-        if (isActive(i)) continue;
-        const double norm = std::max(1.0, p_.A_in.row(i).norm());
-        const double viol = (p_.A_in.row(i).dot(x_) - p_.b_in[i]) / norm;
-        if (viol < worst) {
-          worst = viol;
-          p = i;
-        }
-      }
+      const int p = mostViolated();
       if (p < 0) return finish(sol, iter, QpStatus::Solved);
       if (!addConstraint(p, iter)) return finish(sol, iter, QpStatus::Infeasible);
     }
   }
 
  private:
+  int mostViolated() const {
+    int p = -1;
+    double worst = -s_.feasibility_tol;
+    const Eigen::Index m = p_.A_in.rows();
+    if (m == 0) return -1;
+    const Eigen::VectorXd slack = p_.A_in * x_ - p_.b_in;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (slack[i] >= -s_.feasibility_tol) continue;  // satisfied (before the row norm)
+      const double viol = slack[i] / std::max(1.0, p_.A_in.row(i).norm());
+      if (viol < worst && !isActive(static_cast<int>(i))) {
+        worst = viol;
+        p = static_cast<int>(i);
+      }
+    }
+    return p;
+  }
   Eigen::VectorXd normal(int id) const {
     return id < 0 ? Eigen::VectorXd(p_.A_eq.row(-id - 1).transpose())
                   : Eigen::VectorXd(p_.A_in.row(id).transpose());
   }
   double rhs(int id) const { return id < 0 ? p_.b_eq[-id - 1] : p_.b_in[id]; }
   bool isActive(int id) const {
-    for (int a : act_.ids)
+    for (int a : ids_)
       if (a == id) return true;
     return false;
   }
 
-  // J = L^-T Q with L^-1 N = Q [R; 0] for the active normals N.
-  void updateFactors() {
-    const int q = static_cast<int>(act_.ids.size());
-    if (q == 0) {
-      J_ = Linv_.transpose();
-      R_.resize(0, 0);
-      return;
+  void formJ() {
+    if (have_J_) return;
+    // J = L^-T, by column-wise forward substitution for L^-1 (lower triangular).
+    const Eigen::MatrixXd& LLT = llt_.matrixLLT();  // lower triangle holds L
+    Eigen::MatrixXd Li = Eigen::MatrixXd::Zero(n_, n_);
+    for (int j = 0; j < n_; ++j) {
+      Li(j, j) = 1.0 / LLT(j, j);
+      for (int i = j + 1; i < n_; ++i) {
+        double acc = 0.0;
+        for (int k = j; k < i; ++k) acc += LLT(i, k) * Li(k, j);
+        Li(i, j) = -acc / LLT(i, i);
+      }
     }
-    Eigen::MatrixXd N(n_, q);
-    for (int k = 0; k < q; ++k) N.col(k) = normal(act_.ids[k]);
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Linv_ * N);
-    const Eigen::MatrixXd Q = qr.householderQ();
-    J_ = Linv_.transpose() * Q;
-    R_ = qr.matrixQR().topLeftCorner(q, q).triangularView<Eigen::Upper>();
+    J_ = Li.transpose();
+    R_ = Eigen::MatrixXd::Zero(n_, n_);
+    have_J_ = true;
+  }
+
+  // Appends normal `d = J^T n` to the factors; false if n depends on the active normals.
+  bool appendFactor(Eigen::VectorXd& d) {
+    const int q = static_cast<int>(ids_.size());
+    for (int j = n_ - 1; j > q; --j) {
+      const double a = d[j - 1], b = d[j];
+      if (b == 0.0) continue;
+      const double h = std::hypot(a, b);
+      const double c = a / h, s = b / h;
+      d[j - 1] = h;
+      d[j] = 0.0;
+      for (int k = 0; k < n_; ++k) {
+        const double u = J_(k, j - 1), v = J_(k, j);
+        J_(k, j - 1) = c * u + s * v;
+        J_(k, j) = -s * u + c * v;
+      }
+    }
+    if (std::abs(d[q]) <= 1e-12 * std::max(1.0, d.norm())) return false;
+    R_.col(q).head(q + 1) = d.head(q + 1);
+    return true;
+  }
+
+  // Removes the active constraint at position k and restores R's triangular form.
+  void removeFactor(int k) {
+    const int q = static_cast<int>(ids_.size());
+    for (int c = k; c < q - 1; ++c) R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
+    R_.col(q - 1).setZero();
+    for (int i = k; i < q - 1; ++i) {
+      const double a = R_(i, i), b = R_(i + 1, i);
+      if (b == 0.0) continue;
+      const double h = std::hypot(a, b);
+      const double c = a / h, s = b / h;
+      for (int col = i; col < q - 1; ++col) {
+        const double u = R_(i, col), v = R_(i + 1, col);
+        R_(i, col) = c * u + s * v;
+        R_(i + 1, col) = -s * u + c * v;
+      }
+      for (int r = 0; r < n_; ++r) {
+        const double u = J_(r, i), v = J_(r, i + 1);
+        J_(r, i) = c * u + s * v;
+        J_(r, i + 1) = -s * u + c * v;
+      }
+    }
+    ids_.erase(ids_.begin() + k);
+    Eigen::VectorXd u(q - 1);
+    for (int i = 0, m = 0; i < q; ++i)
+      if (i != k) u[m++] = u_[i];
+    u_ = u;
   }
 
   // One constraint into the active set, dropping others as needed (Goldfarb-Idnani step 2).
   // Returns false when the problem is infeasible.
   bool addConstraint(int p, int& iter) {
+    formJ();
     const Eigen::VectorXd np = normal(p);
     const double inf = std::numeric_limits<double>::infinity();
     double u_p = 0.0;
     while (true) {
       ++iter;
-      const int q = static_cast<int>(act_.ids.size());
-      const Eigen::VectorXd d = J_.transpose() * np;
+      const int q = static_cast<int>(ids_.size());
+      Eigen::VectorXd d = J_.transpose() * np;
       const Eigen::VectorXd z = J_.rightCols(n_ - q) * d.tail(n_ - q);  // primal direction
       Eigen::VectorXd r(q);
-      if (q > 0) r = R_.triangularView<Eigen::Upper>().solve(d.head(q));  // dual direction
+      if (q > 0) {
+        r = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solve(d.head(q));
+      }
       const double zn = z.dot(np);  // = |J2^T n|^2 >= 0
       const double slack = np.dot(x_) - rhs(p);
       const bool z_zero = zn <= 1e-14 * std::max(1.0, np.squaredNorm());
       if (p < 0) {
-        // Equalities are added first (no inequality is active yet) with a full step of
-        // either sign; a dependent equality must already hold.
-        if (z_zero) {
-          return std::abs(slack) <= s_.feasibility_tol * std::max(1.0, np.norm());
-        }
+        // Equalities come first (no inequality is active yet): a full step of either sign;
+        // a dependent equality must already hold.
+        if (z_zero) return std::abs(slack) <= s_.feasibility_tol * std::max(1.0, np.norm());
         const double t = -slack / zn;
         x_ += t * z;
-        if (q > 0) act_.u -= t * r;
+        if (q > 0) u_ -= t * r;
+        if (!appendFactor(d)) return false;
         push(p, u_p + t);
         return true;
       }
-      // Partial step: largest step keeping the active inequality multipliers >= 0.
+      // Partial step: the largest step keeping the active inequality multipliers >= 0.
       double t1 = inf;
       int drop = -1;
       for (int k = 0; k < q; ++k) {
-        if (act_.ids[k] < 0 || r[k] <= 0.0) continue;
-        const double t = act_.u[k] / r[k];
+        if (ids_[k] < 0 || r[k] <= 0.0) continue;
+        const double t = u_[k] / r[k];
         if (t < t1) {
           t1 = t;
           drop = k;
@@ -173,31 +225,25 @@ class GoldfarbIdnani {
       if (t1 == inf && t2 == inf) return false;     // no feasible point
       const double t = std::min(t1, t2);
       if (t2 < inf) x_ += t * z;
-      if (q > 0) act_.u -= t * r;
+      if (q > 0) u_ -= t * r;
       u_p += t;
       if (t2 <= t1) {
+        if (!appendFactor(d)) return false;
         push(p, u_p);
         return true;
       }
-      // Partial step: constraint `drop` leaves the active set; try again.
-      act_.ids.erase(act_.ids.begin() + drop);
-      Eigen::VectorXd u(q - 1);
-      for (int k = 0, m = 0; k < q; ++k)
-        if (k != drop) u[m++] = act_.u[k];
-      act_.u = u;
-      updateFactors();
-      if (iter >= s_.max_iterations) return true;  // caller reports MaxIterations
+      removeFactor(drop);  // partial step: `drop` leaves the active set; try again
+      if (iter >= s_.max_iterations) return true;  // the caller reports MaxIterations
     }
   }
 
   void push(int id, double u_id) {
-    const int q = static_cast<int>(act_.ids.size());
-    act_.ids.push_back(id);
+    const int q = static_cast<int>(ids_.size());
+    ids_.push_back(id);
     Eigen::VectorXd u(q + 1);
-    u.head(q) = act_.u;
+    u.head(q) = u_;
     u[q] = u_id;
-    act_.u = u;
-    updateFactors();
+    u_ = u;
   }
 
   QpSolution& finish(QpSolution& sol, int iter, QpStatus status) {
@@ -206,10 +252,10 @@ class GoldfarbIdnani {
     sol.x = x_;
     sol.lambda_eq = Eigen::VectorXd::Zero(p_.A_eq.rows());
     sol.lambda_in = Eigen::VectorXd::Zero(p_.A_in.rows());
-    for (std::size_t k = 0; k < act_.ids.size(); ++k) {
-      const int id = act_.ids[k];
-      if (id < 0) sol.lambda_eq[-id - 1] = act_.u[k];
-      else sol.lambda_in[id] = act_.u[k];
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      const int id = ids_[k];
+      if (id < 0) sol.lambda_eq[-id - 1] = u_[k];
+      else sol.lambda_in[id] = u_[k];
     }
     sol.objective = 0.5 * x_.dot(p_.H * x_) + p_.g.dot(x_);
     return sol;
@@ -218,9 +264,12 @@ class GoldfarbIdnani {
   const QpProblem& p_;
   const DenseQpSettings& s_;
   int n_ = 0;
-  Eigen::MatrixXd Linv_, J_, R_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  bool have_J_ = false;
+  Eigen::MatrixXd J_, R_;
   Eigen::VectorXd x_;
-  ActiveSet act_;
+  std::vector<int> ids_;  // active constraints (equality e as -e-1)
+  Eigen::VectorXd u_;     // their multipliers
 };
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -321,6 +322,11 @@ bool SparseQpSolver::Impl::factorize(const VectorXd& w) {
       throw std::runtime_error("sparse QP: CHOLMOD factorisation failed (status " +
                                std::to_string(cc.status) + ")");
     if (cc.status == CHOLMOD_OK && static_cast<int>(L->minor) == N && inertiaOk()) return true;
+    if (getenv("DBG")) { const int* Lp = static_cast<const int*>(L->p);
+      const int* perm = static_cast<const int*>(L->Perm);
+      const double* Lx = static_cast<const double*>(L->x); int bad=0; double worst=0;
+      for (int k = 0; k < N; ++k) { const double d = Lx[Lp[k]]; if (perm[k] < n ? !(d > 0.0) : !(d < 0.0)) { ++bad; if (bad<4) std::printf("   bad k %d perm %d d %g\n", k, perm[k], d);} }
+      std::printf("  factor fail attempt %d rho %g status %d minor %d/%d bad %d wmax %g wmin %g\n", attempt, rho, cc.status, (int)L->minor, N, bad, w.size()?w.maxCoeff():0., w.size()?w.minCoeff():0.); (void)worst; }
     rho = std::max(100.0 * rho, 1e-12);
     delta = std::max(100.0 * delta, 1e-12);
   }
