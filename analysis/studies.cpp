@@ -137,7 +137,7 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
       for (std::size_t i = 0; i < configs.size(); ++i) {
         const double t0 = run.rollout.settle + s.segment * i +
                           (i == 0 ? std::max(run.rollout.ramp, s.transition) : s.transition);
-        addRow(run, configs[i], "protocol", t0, run.rollout.settle + s.segment * (i + 1));
+        addRow(run, configs[i], "protocol", t0, run.rollout.settle + s.segment * (i + 1) - 1e-6);
       }
     }
   }

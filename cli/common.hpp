@@ -13,7 +13,10 @@ namespace trotlab::cli {
 YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::string>& allowed);
 
 /// True if the option was given on the command line.
-inline bool given(const CLI::App& app, const std::string& name) { return app.count(name) > 0; }
+inline bool given(const CLI::App& app, const std::string& name) {
+  const CLI::Option* o = app.get_option_no_throw(name);
+  return o != nullptr && o->count() > 0;
+}
 
 /// Adds a double option with unit and default in its help text.
 CLI::Option* addNumber(CLI::App& app, const std::string& name, double& value,
