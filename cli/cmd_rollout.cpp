@@ -78,6 +78,8 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   if (given(app, "--mpc-samples")) cs.mpc.samples = a.mpc.samples;
   if (given(app, "--mpc-cycles")) cs.mpc.horizon_cycles = a.mpc.horizon_cycles;
   if (given(app, "--mpc-weight-input")) cs.mpc.weight_input = a.mpc.weight_input;
+  if (given(app, "--mpc-dt")) cs.mpc.sample_time = a.mpc.sample_time;
+  checkRange("--mpc-dt", cs.mpc.sample_time, "s", Range::closed(0.0, 100.0));
   checkRange("--mpc-samples", cs.mpc.samples, "", Range::closed(1, 1000));
   checkRange("--mpc-rate", cs.mpc.rate, "Hz", Range::openLow(0.0, 1e4));
   checkRange("--mpc-weight-input", cs.mpc.weight_input, "1/N^2", Range::openLow(0.0, 1e3));
@@ -148,6 +150,8 @@ void addRolloutCommand(CLI::App& app) {
   addNumber(*sub, "--mpc-rate", a->mpc.rate, "Hz", "MPC solves per second (divides --rate)");
   addInteger(*sub, "--mpc-samples", a->mpc.samples, "-", "MPC horizon samples N, >= 1");
   addInteger(*sub, "--mpc-cycles", a->mpc.horizon_cycles, "-", "MPC horizon in gait cycles");
+  addNumber(*sub, "--mpc-dt", a->mpc.sample_time, "s",
+            "MPC sampling time dt_s; > 0 overrides --mpc-samples (N = horizon / dt_s)");
   addNumber(*sub, "--mpc-weight-input", a->mpc.weight_input, "1/N^2", "MPC input weight K");
   sub->add_option("--mpc-formulation", a->formulation, "condensed (dense) or sparse (CHOLMOD)")
       ->capture_default_str();

@@ -131,7 +131,16 @@ MpcController::MpcController(double mass, const Mat3& I_B, double nominal_com_he
       formulation_(formulation) {
   checkSettings(s_, "mpc.");
   require(s_.f_min < s_.f_max, "mpc.f_min must be below mpc.f_max");
-  require(getSamplingTime() > 0.0, "mpc: the horizon is shorter than one sample");
+  const double horizon = s_.horizon_cycles * gait_.getPeriod();
+  if (s_.sample_time > 0.0) {
+    if (horizon < s_.sample_time) {
+      throw InputError("mpc: the horizon (" + fmt(horizon) + " s = " +
+                       std::to_string(s_.horizon_cycles) + " gait cycles) is shorter than one "
+                       "sample (mpc.sample_time = " + fmt(s_.sample_time) + " s)");
+    }
+    s_.samples = static_cast<int>(std::lround(horizon / s_.sample_time));
+    checkRange("mpc samples (horizon / sample_time)", s_.samples, "", Range::closed(1, 1000));
+  }
 }
 
 double MpcController::getSamplingTime() const {

@@ -32,6 +32,7 @@ std::string toString(MpcFormulation f);
 struct MpcSettings {
   int horizon_cycles = 2;   ///< gait cycles in the horizon (5.3): 2 = 8 footholds
   int samples = 20;         ///< N, constant sampling dt_s = horizon / N
+  double sample_time = 0.0; ///< [s] dt_s; > 0 overrides samples: N = round(horizon / dt_s)
   double rate = 25.0;       ///< [Hz] solves per second (divides the task rate)
   double weight_orientation = 1.0;  ///< L on Theta [1/rad^2]
   double weight_position = 1.0;     ///< L on r [1/m^2]
@@ -46,6 +47,8 @@ struct MpcSettings {
   void visit(V& v) {
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
     v.field("samples", samples, "-", Range::closed(1, 1000), "horizon samples N");
+    v.field("sample_time", sample_time, "s", Range::closed(0, 100),
+            "sampling time dt_s (0: horizon / N)");
     v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4), "MPC rate (divides the task rate)");
     v.field("weight_orientation", weight_orientation, "1/rad^2", Range::closed(0, 1e9), "L_Theta");
     v.field("weight_position", weight_position, "1/m^2", Range::closed(0, 1e9), "L_r");

@@ -1,0 +1,15 @@
+# Push study (thesis 5.5): HyQReal trotting at 0.5 m/s, three pushes of 700 N for 0.1 s
+# along trunk x at 3, 5 and 7 s, C1 against C5:
+#   trotlab study push --config examples/study_push.yaml --out out/push
+robot: hyqreal
+controllers: [C1, C5]
+study:
+  vf: 0.5
+  fs: 1.4
+  df: 0.6
+  duration: 10.0
+  push_force: 700
+  push_duration: 0.1
+  push_first: 3.0
+  push_interval: 2.0
+  pushes: 3
