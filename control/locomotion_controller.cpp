@@ -279,7 +279,12 @@ void LocomotionController::updateMpc(const ControllerInput& in,
   bool ok = have_solution_;
   if (ok) {
     const int j = static_cast<int>(std::floor((in.t - t_solution_) / mpc_->getSamplingTime() + 1e-9));
-    if (j >= static_cast<int>(last_.forces.size())) ok = false;
+    // An open-loop plan goes stale: it is used for two MPC periods at most.
+    const double age = in.t - t_solution_;
+    if (j >= static_cast<int>(last_.forces.size()) ||
+        age > 2.0 / settings_.mpc.rate + 1e-9) {
+      ok = false;
+    }
     else {
       F = last_.forces[j];
       if (j > 0 || (solve_now && mpc_log_.back().fallback)) out_.trunk_source = 2;

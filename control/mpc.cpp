@@ -261,7 +261,8 @@ MpcProblem MpcController::buildProblem(const MpcInput& in) const {
 namespace {
 Eigen::Matrix<double, kMpcStates, 1> stateWeights(const MpcSettings& s) {
   Eigen::Matrix<double, kMpcStates, 1> L;
-  L << Vec3::Constant(s.weight_orientation), Vec3::Constant(s.weight_position),
+  L << Vec3::Constant(s.weight_orientation),
+      Vec3(s.weight_position, s.weight_position, s.weight_height),
       Vec3::Constant(s.weight_angular_velocity), Vec3::Constant(s.weight_velocity),
       Vec3::Zero();  // g is constant: no cost
   return L;
@@ -388,7 +389,9 @@ MpcResult MpcController::solve(const MpcProblem& p) {
 MpcResult MpcController::solveCondensed(const MpcProblem& pb) {
   std::vector<std::pair<int, int>> map;
   const QpProblem qp = buildCondensedQp(pb, &map);
-  const QpSolution sol = solveDenseQp(qp);
+  DenseQpSettings ds;
+  ds.max_iterations = s_.max_qp_iterations;
+  const QpSolution sol = solveDenseQp(qp, ds);
   if (export_requested_) {
     exported_ = qpToJson("condensed", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
     export_requested_ = false;
@@ -504,7 +507,9 @@ MpcResult MpcController::solveSparse(const MpcProblem& pb) {
     warm.tail(nb) = sparse_->last_z.tail(nb);
     warm_ptr = &warm;
   }
-  const QpSolution sol = sparse_->solver.solve(qp, SparseQpSettings{}, warm_ptr);
+  SparseQpSettings ss;
+  ss.max_iterations = std::min(s_.max_qp_iterations, 200);
+  const QpSolution sol = sparse_->solver.solve(qp, ss, warm_ptr);
   if (export_requested_) {
     exported_ = qpToJson("sparse", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
     export_requested_ = false;

@@ -35,7 +35,8 @@ struct MpcSettings {
   double sample_time = 0.0; ///< [s] dt_s; > 0 overrides samples: N = round(horizon / dt_s)
   double rate = 25.0;       ///< [Hz] solves per second (divides the task rate)
   double weight_orientation = 1.0;  ///< L on Theta [1/rad^2]
-  double weight_position = 1.0;     ///< L on r [1/m^2]
+  double weight_position = 1.0;     ///< L on r_x, r_y [1/m^2]
+  double weight_height = 1.0;       ///< L on r_z [1/m^2]
   double weight_angular_velocity = 1.0;  ///< L on omega [s^2/rad^2]
   double weight_velocity = 1.0;     ///< L on r_dot [s^2/m^2]
   double weight_input = 1e-9;       ///< K [1/N^2]
@@ -43,6 +44,7 @@ struct MpcSettings {
   double f_min = 10.0;              ///< u_min on F_z [N]
   double f_max = 2000.0;            ///< u_max on F_z [N]
   double height_offset = -1.0;      ///< Delta z [m] CoM above the foothold plane; < 0: nominal
+  int max_qp_iterations = 2000;     ///< active-set changes / IPM iterations (<= 200) per solve
   template <class V>
   void visit(V& v) {
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
@@ -51,7 +53,8 @@ struct MpcSettings {
             "sampling time dt_s (0: horizon / N)");
     v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4), "MPC rate (divides the task rate)");
     v.field("weight_orientation", weight_orientation, "1/rad^2", Range::closed(0, 1e9), "L_Theta");
-    v.field("weight_position", weight_position, "1/m^2", Range::closed(0, 1e9), "L_r");
+    v.field("weight_position", weight_position, "1/m^2", Range::closed(0, 1e9), "L_r (x, y)");
+    v.field("weight_height", weight_height, "1/m^2", Range::closed(0, 1e9), "L_r (z)");
     v.field("weight_angular_velocity", weight_angular_velocity, "s^2/rad^2",
             Range::closed(0, 1e9), "L_omega");
     v.field("weight_velocity", weight_velocity, "s^2/m^2", Range::closed(0, 1e9), "L_rdot");
@@ -61,6 +64,8 @@ struct MpcSettings {
     v.field("f_max", f_max, "N", Range::openLow(0, 1e5), "u_max");
     v.field("height_offset", height_offset, "m", Range::closed(-1, 5),
             "Delta z (negative: the nominal CoM height)");
+    v.field("max_qp_iterations", max_qp_iterations, "-", Range::closed(1, 10000),
+            "QP iterations per solve (beyond: failed solve, fallback)");
   }
 };
 

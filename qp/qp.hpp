@@ -44,7 +44,7 @@ struct KktResiduals {
 KktResiduals calcKktResiduals(const QpProblem& p, const QpSolution& s);
 
 struct DenseQpSettings {
-  int max_iterations = 200;     ///< active-set changes
+  int max_iterations = 2000;    ///< active-set changes (adds and drops)
   double feasibility_tol = 1e-10;  ///< constraint violation accepted at the optimum
 };
 

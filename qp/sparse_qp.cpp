@@ -453,7 +453,12 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
   VectorXd b_eq = p.b_eq;
   maskEq(b_eq);
   const VectorXd& g = p.g;
-  const VectorXd& b_in = p.b_in;
+  // Bound relaxation (as Ipopt's bound_relax_factor): A_in x >= b_in - eps (1 + |b_in|).
+  // Constraints that are tight at every feasible point (friction cones of a leg whose force
+  // is fixed to zero by equalities) have no interior otherwise: their slacks go to zero with
+  // the primal residual while z stays O(1), and z / s overflows the factorisation.
+  const double relax = getenv("RELAX") ? atof(getenv("RELAX")) : s.bound_relaxation;
+  const VectorXd b_in = p.b_in - relax * (VectorXd::Ones(m_in) + p.b_in.cwiseAbs());
 
   // ---- Initial point (as CVXOPT's coneqp): with W = I solve
   //   min 1/2 x^T H x + g^T x + 1/2 |A_in x - b_in|^2  s.t.  A_eq x = b_eq,
@@ -474,10 +479,19 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
   if (m_in) {
     s_ = Ain * x - b_in;
     z = -s_;
+    static const int init = getenv("INIT") ? atoi(getenv("INIT")) : 0;
+    if (init == 0) {
+      s_ = s_.cwiseMax(1.0);
+      z = z.cwiseMax(1.0);
+    } else if (init == 1) {
+      s_ = s_.cwiseAbs().cwiseMax(1.0);
+      z = z.cwiseAbs().cwiseMax(1.0);
+    } else {
     const double alpha_p = -s_.minCoeff();
     if (alpha_p >= 0.0) s_.array() += 1.0 + alpha_p;
     const double alpha_d = -z.minCoeff();
     if (alpha_d >= 0.0) z.array() += 1.0 + alpha_d;
+    }
   }
 
   // Scale of the data for the relative tests.
@@ -529,10 +543,20 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
         1.0 + std::max({b_scale, infNorm(Aeq_x), infNorm(Ain_x), infNorm(s_)});
     const double dual_scale = 1.0 + std::max({g_scale, infNorm(Hx), infNorm(AeqT_y),
                                               infNorm(AinT_z)});
-    const bool finite = x.allFinite() && y.allFinite() && z.allFinite() && s_.allFinite();
-    if (finite && std::max(infNorm(r_e), infNorm(r_i)) <= s.tolerance * prim_scale &&
-        infNorm(r_d) <= s.tolerance * dual_scale &&
-        comp <= s.tolerance * (1.0 + std::abs(objective))) {
+    // Converged: residuals and the largest complementarity product at the tolerance...
+    const bool converged = std::max(infNorm(r_e), infNorm(r_i)) <= s.tolerance * prim_scale &&
+                           infNorm(r_d) <= s.tolerance * dual_scale &&
+                           comp <= s.tolerance * (1.0 + std::abs(objective));
+    // ...and every pair (s_i, z_i) decided: min(s_i, z_i) <= tol (1 + max(s_i, z_i)). The
+    // product test alone leaves weakly active constraints (small z_i) with slacks up to
+    // tol |f| / z_i, i.e. x off by ~1e-6; this costs one or two more iterations. Degenerate
+    // pairs (s_i, z_i -> 0 together) may never pass; the loop then ends at the numerical
+    // limit (factorisation breakdown, no progress, max_iterations) with `converged`.
+    if (getenv("DBG") && atoi(getenv("DBG")) > 1) std::printf("   it %2d: r_e %.1e r_i %.1e (%.1e) r_d %.1e (%.1e) comp %.1e (%.1e) mu %.1e conv %d\n", it, infNorm(r_e), infNorm(r_i), s.tolerance * prim_scale, infNorm(r_d), s.tolerance * dual_scale, comp, s.tolerance * (1.0 + std::abs(objective)), mu, 0);
+    bool decided = true;
+    for (int i = 0; i < m_in && decided; ++i)
+      decided = std::min(s_[i], z[i]) <= s.tolerance * (1.0 + std::max(s_[i], z[i]));
+    if (converged && decided) {
       out.status = QpStatus::Solved;
       break;
     }
@@ -541,7 +565,7 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
     // Primal (Farkas): A_eq^T y + A_in^T z ~ 0 with z >= 0 and b_eq^T y + b_in^T z > 0;
     // for a feasible x_f, b^T (y, z) <= |x_f|_1 |A^T (y, z)|_inf, so this cannot fire on
     // feasible problems with |x_f|_1 < 1 / eps_inf.
-    if (finite) {
+    {
       const double c = b_eq.dot(y) + b_in.dot(z);
       if (c > 0.0 && infNorm(AeqT_y + AinT_z) <= eps_inf * c) {
         out.status = QpStatus::Infeasible;
@@ -564,15 +588,23 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
       }
       if (out.status == QpStatus::Infeasible) break;
     }
-    if (!finite || it >= s.max_iterations) {
-      out.status = QpStatus::MaxIterations;
+    // The status when the loop has to stop short of `decided`.
+    const QpStatus stop_status = converged ? QpStatus::Solved : QpStatus::MaxIterations;
+    if (it >= s.max_iterations) {
+      out.status = stop_status;
       break;
     }
 
     // ---- One Mehrotra predictor-corrector iteration.
-    if (m_in) w = z.cwiseQuotient(s_);
+    if (m_in) {
+      static const double wcap = getenv("WCAP") ? atof(getenv("WCAP")) : 1e300;
+      w = z.cwiseQuotient(s_).cwiseMin(wcap);
+    }
     if (!factorize(w)) {
-      out.status = QpStatus::NotConvex;
+      // Breakdown (zero or wrong-sign pivots even with raised regularisation): with huge
+      // z_i / s_i the pivots cancel in rounding, the numerical limit of the method.
+      out.status = stop_status;
+      if (getenv("DBG")) std::printf("  breakdown it %d converged %d: r_e %g r_i %g (%g) r_d %g (%g) comp %g (%g)\n", it, converged, infNorm(r_e), infNorm(r_i), s.tolerance * prim_scale, infNorm(r_d), s.tolerance * dual_scale, comp, s.tolerance * (1.0 + std::abs(objective)));
       break;
     }
     double alpha = 1.0;
@@ -587,10 +619,25 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
       r_sz += ds.cwiseProduct(dz);
       r_sz.array() -= sigma * mu;
       newtonStep(r_sz);
-      alpha = std::min(1.0, s.step_fraction * maxStep());
+      static const int tau = getenv("TAU") ? atoi(getenv("TAU")) : 0;
+      double frac = s.step_fraction;
+      if (tau == 1) frac = std::max(frac, 1.0 - 10 * mu);
+      if (tau == 2) frac = std::max(frac, 1.0 - mu);
+      if (tau == 3) frac = 0.995;
+      alpha = std::min(1.0, frac * maxStep());
     } else {
       newtonStep(r_sz);  // equality-constrained QP: one Newton step solves it
     }
+    // Stop at the current iterate when the step is unusable (non-finite) or, once
+    // converged, when x no longer moves (the pairs left undecided are degenerate).
+    const bool step_finite = std::isfinite(alpha) && dx.allFinite() && dy.allFinite() &&
+                             ds.allFinite() && dz.allFinite();
+    if (!step_finite ||
+        (converged && alpha * infNorm(dx) <= 1e-2 * s.tolerance * (1.0 + infNorm(x)))) {
+      out.status = stop_status;
+      break;
+    }
+    if (getenv("DBG") && atoi(getenv("DBG")) > 1) std::printf("   alpha %.3g\n", alpha);
     x += alpha * dx;
     y += alpha * dy;
     if (m_in) {

@@ -64,6 +64,11 @@ struct SparseQpSettings {
   int refinement_steps = 3;
   /// Fraction of the step to the boundary of s, z >= 0 that is taken (tau in (0, 1)).
   double step_fraction = 0.99;
+  /// The inequalities are relaxed to A_in x >= b_in - bound_relaxation (1 + |b_in|), which
+  /// gives constraints without interior (tight at every feasible point, e.g. the friction
+  /// cone of a swing leg whose force is fixed to zero) room for their slacks; the returned
+  /// x may violate active inequalities by that much. Keep it below `tolerance`.
+  double bound_relaxation = 1e-11;
   /// Relative tolerance of the infeasibility certificates (Farkas: A_eq^T y + A_in^T z ~ 0
   /// with b_eq^T y + b_in^T z > 0, z >= 0; unboundedness: H d ~ 0, A_eq d ~ 0,
   /// A_in d >= ~0 with g^T d < 0).

@@ -1,0 +1,345 @@
+// MPC (thesis 5.3-5.4): discretisation, formulations, reference construction, standing.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "control/locomotion_controller.hpp"
+#include "control/mpc.hpp"
+#include "sim/rollout.hpp"
+
+namespace trotlab {
+namespace {
+
+std::shared_ptr<const Model> hyqreal() {
+  static const auto m = Model::load("hyqreal");
+  return m;
+}
+
+// A trotting situation at gait time t with some state noise.
+MpcInput trotInput(const Model& model, double t, std::mt19937& rng, double noise) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const GaitSchedule gait(findGaitSequence("trot"), 1.4, 0.6);
+  RobotState x = standingState(model);
+  Data data(model);
+  setState(model, data, x);
+  calcFootKinematics(model, data);
+  MpcInput in;
+  in.gait_time = t;
+  in.rpy = noise * Vec3(0.05 * U(rng), 0.05 * U(rng), 0.3 * U(rng));
+  in.p_WC = data.p_WC + noise * Vec3(0.02 * U(rng), 0.02 * U(rng), 0.02 * U(rng));
+  in.p_WB = x.p_WB;
+  in.v_WC = Vec3(0.5, 0, 0) + noise * Vec3(0.1 * U(rng), 0.1 * U(rng), 0.05 * U(rng));
+  in.v_WB = in.v_WC;
+  in.w_WB = noise * Vec3(0.2 * U(rng), 0.2 * U(rng), 0.2 * U(rng));
+  in.v_cmd_H = Vec3(0.5, 0.1 * noise * U(rng), 0);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    in.stance[leg] = !gait.findLegPhase(leg, t).swing;
+    in.p_contact[leg] = data.p_WF[leg] - Vec3(0, 0, model.description().legs[leg].foot_radius);
+  }
+  return in;
+}
+
+MpcController makeMpc(const Model& model, MpcFormulation f, MpcSettings s = {}) {
+  ControllerSettings cs;
+  LocomotionController lc(hyqreal(), findConfiguration("C5"), cs, findGaitSequence("trot"));
+  const GaitSchedule gait(findGaitSequence("trot"), 1.4, 0.6);
+  return MpcController(model.getTotalMass(), lc.getCentroidalInertia(), 0.45,
+                       model.getNominalFootPositions(), gait, s, f);
+}
+
+// The ZOH discretisation (closed form) equals RK4 integration of x_dot = A x + B u over dt
+// with u held: tolerance 1e-9 relative (RK4 with 2000 steps has error ~1e-14 here).
+TEST(Mpc, DiscretisationMatchesIntegration) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const Mat3 I_B = Vec3(3.0, 12.0, 13.0).asDiagonal();
+  for (int trial = 0; trial < 10; ++trial) {
+    const Vec3 rpy(0.2 * U(rng), 0.2 * U(rng), 3.0 * U(rng));
+    std::array<Vec3, kNumLegs> p;
+    for (auto& v : p) v = Vec3(0.5 * U(rng), 0.3 * U(rng), -0.45);
+    MpcA A, Ad;
+    MpcB B, Bd;
+    calcMpcContinuousModel(130.0, I_B, rpy, p, A, B);
+    const double dt = 0.07;
+    discretizeMpcModel(A, B, dt, Ad, Bd);
+    MpcState x = MpcState::Random();
+    x.tail<3>() = Vec3(0, 0, -kGravity);
+    Eigen::Matrix<double, kMpcInputs, 1> u;
+    for (int i = 0; i < kMpcInputs; ++i) u[i] = 300.0 * U(rng);
+    MpcState xi = x;
+    const int steps = 2000;
+    const double h = dt / steps;
+    auto f = [&](const MpcState& s) -> MpcState { return A * s + B * u; };
+    for (int k = 0; k < steps; ++k) {
+      const MpcState k1 = f(xi), k2 = f(xi + 0.5 * h * k1), k3 = f(xi + 0.5 * h * k2),
+                     k4 = f(xi + h * k3);
+      xi += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    const MpcState xd = Ad * x + Bd * u;
+    EXPECT_LE((xd - xi).norm(), 1e-9 * (1.0 + xi.norm())) << "trial " << trial;
+  }
+}
+
+// The condensed (dense Goldfarb-Idnani) and sparse (interior point, CHOLMOD) formulations
+// return the same optimal forces: 1e-6 relative to the largest force, on random states,
+// references and gait phases. The condensed QP's KKT residuals are below 1e-8 (scaled).
+TEST(Mpc, CondensedAndSparseAgree) {
+  const Model& model = *hyqreal();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> T(0.0, 1.5);
+  MpcController dense = makeMpc(model, MpcFormulation::Condensed);
+  MpcController sparse = makeMpc(model, MpcFormulation::Sparse);
+  for (int trial = 0; trial < 8; ++trial) {
+    const MpcInput in = trotInput(model, T(rng), rng, 1.0);
+    const MpcProblem pb = dense.buildProblem(in);
+    const MpcResult a = dense.solve(pb);
+    const MpcResult b = sparse.solve(pb);
+    ASSERT_EQ(a.status, QpStatus::Solved);
+    ASSERT_EQ(b.status, QpStatus::Solved);
+    double fmax = 0.0, diff = 0.0;
+    for (std::size_t j = 0; j < a.forces.size(); ++j)
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        fmax = std::max(fmax, a.forces[j][leg].cwiseAbs().maxCoeff());
+        diff = std::max(diff, (a.forces[j][leg] - b.forces[j][leg]).cwiseAbs().maxCoeff());
+      }
+    EXPECT_LE(diff, 1e-6 * fmax) << "trial " << trial << " fmax " << fmax;
+    const QpProblem qp = dense.buildCondensedQp(pb);
+    const QpSolution sol = solveDenseQp(qp);
+    const KktResiduals k = calcKktResiduals(qp, sol);
+    const double scale = 1.0 + qp.g.lpNorm<Eigen::Infinity>() + sol.lambda_in.lpNorm<Eigen::Infinity>();
+    EXPECT_LE(k.max(), 1e-8 * scale) << "trial " << trial;
+  }
+}
+
+// A problem with active constraints (a low friction coefficient and a tight f_max) still
+// agrees between the formulations.
+TEST(Mpc, FormulationsAgreeWithActiveConstraints) {
+  const Model& model = *hyqreal();
+  MpcSettings s;
+  s.friction = 0.2;
+  s.f_max = 900.0;
+  MpcController dense = makeMpc(model, MpcFormulation::Condensed, s);
+  MpcController sparse = makeMpc(model, MpcFormulation::Sparse, s);
+  std::mt19937 rng(5);
+  const MpcInput in = trotInput(model, 0.2, rng, 3.0);
+  const MpcProblem pb = dense.buildProblem(in);
+  const QpSolution sol = solveDenseQp(dense.buildCondensedQp(pb));
+  ASSERT_TRUE(sol.ok()) << toString(sol.status) << " after " << sol.iterations;
+  EXPECT_GT((sol.lambda_in.array() > 1e-9).count(), 0) << "no active constraint: weak test";
+  const MpcResult a = dense.solve(pb), b = sparse.solve(pb);
+  ASSERT_TRUE(a.status == QpStatus::Solved && b.status == QpStatus::Solved);
+  double diff = 0.0;
+  for (std::size_t j = 0; j < a.forces.size(); ++j)
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      diff = std::max(diff, (a.forces[j][leg] - b.forces[j][leg]).cwiseAbs().maxCoeff());
+  EXPECT_LE(diff, 1e-6 * s.f_max);
+}
+
+// Contact sequence and reference against hand-computed values for Tables 5.1/5.2
+// (f_s = 1.4 Hz, D_f = 0.65, 2 cycles, trot from t = 0).
+TEST(Mpc, ContactSequenceAndReferenceMatchHandComputation) {
+  const Model& model = *hyqreal();
+  ControllerSettings cs;
+  cs.gait.step_frequency = 1.4;
+  cs.gait.duty_factor = 0.65;
+  LocomotionController lc(hyqreal(), findConfiguration("C5"), cs, findGaitSequence("trot"));
+  const GaitSchedule gait(findGaitSequence("trot"), 1.4, 0.65);
+  MpcController mpc(model.getTotalMass(), lc.getCentroidalInertia(), 0.45,
+                    model.getNominalFootPositions(), gait, MpcSettings{},
+                    MpcFormulation::Condensed);
+  std::mt19937 rng(1);
+  MpcInput in = trotInput(model, 0.0, rng, 0.0);
+  in.stance = {false, true, true, false};  // LF, RH lift off at t = 0
+  const MpcProblem pb = mpc.buildProblem(in);
+  // Table 5.2: 16 stance changes with these Delta t (0.01 s: the thesis rounds).
+  const double dts[16] = {0, 0, 0.25, 0.25, 0.36, 0.36, 0.61, 0.61,
+                          0.72, 0.72, 0.97, 0.97, 1.07, 1.07, 1.32, 1.32};
+  const char* labels[16] = {"L_LF", "L_RH", "T_LF", "T_RH", "L_RF", "L_LH", "T_RF", "T_LH",
+                            "L_LF", "L_RH", "T_LF", "T_RH", "L_RF", "L_LH", "T_RF", "T_LH"};
+  ASSERT_EQ(pb.changes.size(), 16u);
+  for (int k = 0; k < 16; ++k) {
+    EXPECT_NEAR(pb.changes[k].dt, dts[k], 0.01) << k;
+    EXPECT_EQ(pb.changes[k].label(), labels[k]) << k;
+  }
+  // Sampling: dt_s = 2 cycles / N; stance of interval j from the schedule at its middle.
+  const double dt = 2.0 / 1.4 / 20;
+  EXPECT_NEAR(pb.dt, dt, 1e-12);
+  for (int j = 1; j < 20; ++j) {
+    const double tau = (j + 0.5) * dt;
+    const double ph_lf = std::fmod(1.4 * tau, 1.0);
+    const bool lf_swing = ph_lf < 0.35;
+    EXPECT_EQ(pb.stance[j][LF], !lf_swing) << j;
+    EXPECT_EQ(pb.stance[j][RH], !lf_swing) << j;
+  }
+  // Predicted touchdown of LF at 0.25 s (5.4): ellipse centre + l_s/2 + 0.25 s * r_dot.
+  const Vec3 v(0.5, 0, 0);
+  const Vec3 expected = in.p_WB + model.getNominalFootPositions()[LF] +
+                        0.5 * (0.65 / 1.4) * v + 0.25 * v;
+  EXPECT_NEAR(pb.change_footholds[2][LF].x(), expected.x(), 1e-12);
+  EXPECT_NEAR(pb.change_footholds[2][LF].y(), expected.y(), 1e-12);
+  EXPECT_NEAR(pb.change_footholds[2][LF].z(), 0.0, 1e-12);
+  // CoM reference (5.5)-(5.7): x advances at V_f, flat ground: height = Delta z, no tilt.
+  for (int j = 1; j <= 20; ++j) {
+    const MpcState& x = pb.x_ref[j - 1];
+    EXPECT_NEAR(x[3], in.p_WC.x() + j * dt * 0.5, 1e-12);
+    EXPECT_NEAR(x[5], 0.45, 1e-9);
+    EXPECT_NEAR(x[0], 0.0, 1e-9);
+    EXPECT_NEAR(x[1], 0.0, 1e-9);
+    EXPECT_NEAR(x[9], 0.5, 1e-12);
+    EXPECT_NEAR(x[14], -kGravity, 1e-12);
+  }
+}
+
+// With zero weights on everything but the height, the MPC holds a standing robot: at rest
+// at the reference height over four feet placed symmetrically about the CoM, the optimum
+// is the minimum-norm support: equal forces on the four feet (1e-8 relative), together m g
+// and no tangential force, and the predicted height stays put. K = 1e-9 trades height for
+// force norm where few samples are left to pay for a height error, i.e. at the horizon's
+// end, so the first half (which holds the applied input u[0]) is checked tightly (support
+// 1e-4 relative, height 1e-5 m) and the whole horizon loosely (height 1 cm: the last inputs
+// barely move the sampled heights, so with K > 0 the optimum lets them drop). (Attitude has no weight then, so in
+// closed loop the CoM offset of the real robot pitches it over: tested with default weights
+// below.)
+TEST(Mpc, HeightOnlyWeightsHoldAStandingRobot) {
+  const Model& model = *hyqreal();
+  MpcSettings s;
+  s.weight_orientation = s.weight_position = s.weight_angular_velocity = s.weight_velocity = 0.0;
+  s.weight_height = 1.0;
+  for (MpcFormulation f : {MpcFormulation::Condensed, MpcFormulation::Sparse}) {
+    MpcController mpc = makeMpc(model, f, s);
+    MpcInput in;
+    in.walking = false;
+    in.p_WC = Vec3(0.1, -0.2, 0.45);  // = the height reference Delta z above the ground
+    in.p_WB = in.p_WC;
+    in.stance = {true, true, true, true};
+    const double hx = 0.45, hy = 0.25;
+    in.p_contact = {Vec3(0.1 + hx, -0.2 + hy, 0), Vec3(0.1 + hx, -0.2 - hy, 0),
+                    Vec3(0.1 - hx, -0.2 + hy, 0), Vec3(0.1 - hx, -0.2 - hy, 0)};
+    const MpcProblem pb = mpc.buildProblem(in);
+    const MpcResult r = mpc.solve(pb);
+    ASSERT_EQ(r.status, QpStatus::Solved);
+    const double mg = model.getTotalMass() * kGravity;
+    for (std::size_t j = 0; j < r.forces.size(); ++j) {
+      double fz = 0.0;
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        fz += r.forces[j][leg].z();
+        EXPECT_NEAR(r.forces[j][leg].z(), r.forces[j][0].z(), 1e-8 * mg) << j << " " << leg;
+        EXPECT_NEAR(r.forces[j][leg].head<2>().norm(), 0.0, 1e-6 * mg);
+      }
+      const bool early = 2 * j < r.forces.size();
+      if (early) {
+        EXPECT_NEAR(fz, mg, 1e-4 * mg) << j;
+      }
+      EXPECT_NEAR(r.x_pred[j][5], 0.45, early ? 1e-5 : 1e-2) << j;
+    }
+  }
+}
+
+// Closed loop with the default weights, the MPC (C6) holds the robot standing for 3 s:
+// height within 2 cm of nominal, roll and pitch below 0.03 rad, no fallback.
+TEST(Mpc, DefaultWeightsHoldTheRobotStanding) {
+  const auto model = hyqreal();
+  LocomotionController ctrl(model, findConfiguration("C6"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.settle = 3.0;
+  rs.duration = 0.004;  // stand only
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_EQ(r.status, "ok") << r.reason;
+  const RolloutSample& last = r.samples.back();
+  EXPECT_NEAR(last.x.p_WB.z(), model->getNominalTrunkHeight(), 0.02);
+  EXPECT_LT(std::abs(last.rpy.x()), 0.03);
+  EXPECT_LT(std::abs(last.rpy.y()), 0.03);
+  long fallbacks = 0;
+  for (const auto& rec : r.mpc_solves) fallbacks += rec.fallback;
+  EXPECT_EQ(fallbacks, 0);
+}
+
+// Acceptance: both robots trot 10 s under C5 and C6 without falling.
+TEST(Mpc, RobotsTrotUnderC5AndC6) {
+  for (const char* robot : {"hyq", "hyqreal"}) {
+    for (const char* config : {"C5", "C6"}) {
+      const auto model = Model::load(robot);
+      LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
+                                findGaitSequence("trot"));
+      Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+      RolloutSettings rs;
+      rs.command.v_H = Vec3(0.5, 0, 0);
+      rs.duration = 10.0;
+      const RolloutResult r = runRollout(plant, ctrl, rs);
+      EXPECT_EQ(r.status, "ok") << robot << " " << config << ": " << r.reason;
+    }
+  }
+}
+
+// Acceptance: HyQReal survives the push study under C5.
+TEST(Mpc, HyQRealSurvivesPushesUnderC5) {
+  const auto model = hyqreal();
+  LocomotionController ctrl(model, findConfiguration("C5"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.command.v_H = Vec3(0.5, 0, 0);
+  rs.duration = 10.0;
+  for (double t : {3.0, 5.0, 7.0}) rs.pushes.push_back({700.0, t, 0.1, Vec3::UnitX(), true});
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  EXPECT_EQ(r.status, "ok") << r.reason;
+}
+
+// Failed solves (QP iteration cap of 1 with a low friction coefficient, so most solves need
+// more) fall back to the shifted last solution / PD controller: the robot keeps trotting,
+// and the torque change between ticks stays within twice that of a run without failures.
+TEST(Mpc, FailedSolvesFallBackSmoothly) {
+  auto run = [](int max_iterations, double mu) {
+    const auto model = hyqreal();
+    ControllerSettings cs;
+    cs.mpc.max_qp_iterations = max_iterations;
+    cs.mpc.friction = mu;
+    LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
+    Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    RolloutSettings rs;
+    rs.command.v_H = Vec3(0.5, 0, 0);
+    rs.duration = 4.0;
+    return runRollout(plant, ctrl, rs);
+  };
+  const RolloutResult good = run(2000, 0.3), bad = run(1, 0.3);
+  long failures = 0;
+  for (const auto& rec : bad.mpc_solves) failures += rec.fallback;
+  ASSERT_GT(failures, 0) << "no failed solve: weak test";
+  EXPECT_EQ(bad.status, "ok") << bad.reason;
+  auto maxJump = [](const RolloutResult& r) {
+    double m = 0.0;
+    for (std::size_t k = 1; k + 1 < r.samples.size(); ++k)
+      m = std::max(m, (r.samples[k].tau_applied - r.samples[k - 1].tau_applied)
+                          .lpNorm<Eigen::Infinity>());
+    return m;
+  };
+  EXPECT_LE(maxJump(bad), 2.0 * maxJump(good));
+}
+
+TEST(Mpc, BadSettingsAreInputErrors) {
+  const Model& model = *hyqreal();
+  MpcSettings s;
+  s.samples = 0;
+  EXPECT_THROW(makeMpc(model, MpcFormulation::Condensed, s), InputError);
+  s = MpcSettings{};
+  s.weight_position = -1.0;
+  EXPECT_THROW(makeMpc(model, MpcFormulation::Condensed, s), InputError);
+  s = MpcSettings{};
+  s.sample_time = 2.0;  // horizon of 2 cycles = 1.43 s
+  EXPECT_THROW(makeMpc(model, MpcFormulation::Condensed, s), InputError);
+  ControllerSettings cs;
+  cs.mpc.rate = 300.0;
+  EXPECT_THROW(LocomotionController(hyqreal(), findConfiguration("C5"), cs,
+                                    findGaitSequence("trot")),
+               InputError);
+  cs.mpc.rate = 30.0;  // does not divide 250 Hz
+  EXPECT_THROW(LocomotionController(hyqreal(), findConfiguration("C5"), cs,
+                                    findGaitSequence("trot")),
+               InputError);
+  EXPECT_THROW(findMpcFormulation("dense"), InputError);
+}
+
+}  // namespace
+}  // namespace trotlab
