@@ -22,8 +22,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "trotlab: error: %s\n", e.what());
-    std::fprintf(stderr, "Run with --help for usage.\n");
+    std::fprintf(stderr, "trotlab: error: %s (see --help)\n", e.what());
     return 2;
   } catch (const trotlab::InputError& e) {
     std::fprintf(stderr, "trotlab: error: %s\n", e.what());

@@ -13,6 +13,7 @@ mpc:
   rate: 25             # [Hz]
   weight_orientation: 1
   weight_position: 1
+  weight_height: 1
   weight_angular_velocity: 1
   weight_velocity: 1
   weight_input: 1.0e-9

@@ -115,22 +115,31 @@ void Plant::step(double h) {
       anchor_[leg] = p_g;
       m.has_anchor[leg] = true;
     }
+    // Stiction spring from the anchor to the ground point under the sphere centre. While
+    // sliding the anchor is pulled along so that the spring alone stays on the friction cone:
+    // it never stores more than (mu f_n)^2 / (2 k_t), so sliding only dissipates.
     Vec3 e = p_g - anchor_[leg];
     e -= n.dot(e) * n;
-    Vec3 f_t = -cs.tangential_stiffness * e - cs.tangential_damping * v_t;
     const double f_t_max = cs.friction * f_n;
-    fc.sliding = f_t.norm() > f_t_max;
-    if (fc.sliding) {
+    fc.sliding = false;
+    if (cs.tangential_stiffness * e.norm() > f_t_max) {
+      e *= f_t_max / (cs.tangential_stiffness * e.norm());
+      anchor_[leg] = p_g - e;
+      fc.sliding = true;
+    }
+    Vec3 f_t = -cs.tangential_stiffness * e - cs.tangential_damping * v_t;
+    if (f_t.norm() > f_t_max) {
       f_t *= f_t_max / f_t.norm();
-      // The anchor follows so that the spring-damper force equals the friction force.
-      anchor_[leg] = p_g + (f_t + cs.tangential_damping * v_t) / cs.tangential_stiffness;
+      fc.sliding = true;
     }
     fc.active = true;
     fc.force_W = f_n * n + f_t;
     fc.point_W = c - r * n;
-    // Force at the contact point = force at the centre plus the moment of the offset.
+    // Applied at the sphere centre, where the spring-dampers measure position and velocity,
+    // so that the contact does no work it does not store or dissipate (a ball foot that
+    // rolls freely; applying it at the contact point would add the unaccounted moment
+    // (-r n) x F).
     foot.applyForceToBodyPoint(s, m.bodies.p_LF[leg], toSimTK(fc.force_W), m.body_forces);
-    foot.applyBodyTorque(s, toSimTK(Vec3((-r * n).cross(fc.force_W))), m.body_forces);
   }
   m.matter.calcAccelerationIgnoringConstraints(s, m.mobility_forces, m.body_forces, m.udot,
                                                m.A_GB);

@@ -5,8 +5,11 @@
 // Contact model, per foot sphere (centre c, radius r) against the terrain below it:
 //   penetration d = r - n.(c - p_g) (p_g ground point under c, n its normal),
 //   normal force  f_n = max(0, k_n d - d_n v_n)   (v_n = n.v, spring-damper, never pulling),
-//   tangential    f_t = -k_t (p_t - a) - d_t v_t  with a stiction anchor a set at touchdown;
-//   if |f_t| > mu f_n the foot slides: f_t is scaled onto the cone and the anchor follows.
+//   tangential    f_t = -k_t (p_t - a) - d_t v_t  with a stiction anchor a set at touchdown
+//                 (p_t, v_t: ground point under the centre and the centre's tangential speed);
+//   sliding: the anchor follows so that k_t |p_t - a| <= mu f_n, and f_t is capped at mu f_n.
+// The force acts at the sphere centre (a freely rolling ball foot), so the contact stores or
+// dissipates all the work it does: it creates no energy (drop-test in tests/test_plant.cpp).
 // The anchor spring gives true sticking without a small friction regularisation velocity,
 // which is what makes fixed steps of 0.5 ms accurate (stack-notes: regularised Coulomb
 // friction forces tiny steps).

@@ -177,10 +177,15 @@ expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --base-quat 1,1,0,0 --out "
 expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --qdd 1,2,3 --out "$N"
 
 # rollout options.
-for bad in "--controller C9" "--controller C5" "--duration -1" "--duration 0" "--rate 0" \
-  "--dt 0" "--push 700@20+0.1" "--push 700" "--vf 99"; do
+# (C5, the MPC configuration, was rejected with exit 2 while the MPC was not built; it is
+# accepted now, so its checks are on the MPC options instead.)
+for bad in "--controller C9" "--controller C5 --mpc-samples 0" "--mpc-formulation nosuch" \
+  "--rate 0" "--dt 0" "--push 700@20+0.1" "--push 700" "--vf 99"; do
   # shellcheck disable=SC2086
   expect_rejected "$N" "$TROTLAB" rollout --duration 1 $bad --out "$N"
+done
+for bad in -1 0; do
+  expect_rejected "$N" "$TROTLAB" rollout --duration "$bad" --out "$N"
 done
 
 # Config files.

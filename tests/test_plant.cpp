@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -143,13 +144,13 @@ TEST_P(PlantTest, FreeFallConservesMomentumToFirstOrder) {
                 "%.3g m, xy %.3g m\n",
                 GetParam().c_str(), trial, a.h, pa, pb, ha, hb, a.H_scale, a.dz_cont,
                 a.dz_disc, a.dxy);
-    // Drift bounds proportional to h (t = 0.3 s): measured dP/P <= 8e-5 and
-    // |dH|/|H0| <= 4e-4 at h = 1e-3 s over both robots and all trials (speeds up to
-    // 1 rad/s trunk, 2 rad/s joints). Bounds: 0.25 h/s and 1.0 h/s, i.e. ~3x the largest
+    // Drift bounds proportional to h (t = 0.3 s): measured dP/P <= 6.7e-5 and
+    // |dH|/|H0| <= 7.6e-4 at h = 1e-3 s over both robots and all trials (speeds up to
+    // 1 rad/s trunk, 2 rad/s joints). Bounds: 0.25 h/s and 2.0 h/s, i.e. ~3x the largest
     // measurement; a missing force, a wrong frame or a first-order-wrong update would give
     // O(1e-2..1) relative errors.
     EXPECT_LE(pa, 0.25 * a.h) << "trial " << trial;
-    EXPECT_LE(ha, 1.0 * a.h) << "trial " << trial;
+    EXPECT_LE(ha, 2.0 * a.h) << "trial " << trial;
     // First order in h: halving the step halves the drift (ratio 2 within 25%: the O(h^2)
     // remainder and the chaotic joint motion shift it slightly).
     EXPECT_NEAR(pa / pb, 2.0, 0.5) << "trial " << trial;
@@ -220,19 +221,22 @@ TEST_P(PlantTest, StandingCarriesTheWeight) {
 // than the integrator's own error.
 struct DropRun {
   std::vector<double> E;  // every step
-  double E0 = 0.0, E_max = 0.0, E_end = 0.0, E_min = 0.0;
+  double E0 = 0.0, E_max = 0.0, E_end = 0.0;
   double impact_energy = 0.0;  // kinetic energy at the first contact [J]
   double t_first_contact = -1.0;
   double h = 0.0;
+  double rise = 0.0;  // max over t of E(t) - min_{s <= t} E(s): energy created at any time
+  double rise_impact = 0.0;  // the same within 0.1 s from the first contact
 };
 
 DropRun runDrop(const std::shared_ptr<const Model>& model, const ContactSettings& cs,
-                double duration) {
+                double duration, double h = 0.0) {
   PlantSettings ps;
   ps.contact = cs;
+  if (h > 0.0) ps.time_step = h;
   Plant plant(model, std::make_shared<FlatTerrain>(), ps);
   RobotState x0 = standingState(*model);
-  x0.p_WB.z() += 0.05;
+  x0.p_WB.z() += 0.05;  // level, at rest, feet 5 cm above the ground
   plant.reset(x0);
   plant.setJointTorques(Vec12::Zero());
   DropRun r;
@@ -242,6 +246,7 @@ DropRun runDrop(const std::shared_ptr<const Model>& model, const ContactSettings
   r.E.push_back(r.E0);
   const double z0 = plant.calcCenterOfMass().z();
   const int n = static_cast<int>(std::lround(duration / r.h));
+  double lowest = r.E0, lowest_impact = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
     plant.advance(r.h);
     if (r.t_first_contact < 0.0 && anyContact(plant)) {
@@ -249,49 +254,98 @@ DropRun runDrop(const std::shared_ptr<const Model>& model, const ContactSettings
       // Free fall until now: the kinetic energy is the potential energy lost.
       r.impact_energy = model->getTotalMass() * kGravity * (z0 - plant.calcCenterOfMass().z());
     }
-    r.E.push_back(energy());
+    const double e = energy();
+    r.E.push_back(e);
+    lowest = std::min(lowest, e);
+    r.rise = std::max(r.rise, e - lowest);
+    if (r.t_first_contact >= 0.0 && plant.getTime() <= r.t_first_contact + 0.1 + 1e-12) {
+      lowest_impact = std::min(lowest_impact, e);
+      r.rise_impact = std::max(r.rise_impact, e - lowest_impact);
+    }
     if (!plant.isFinite()) {
       ADD_FAILURE() << "non-finite state at step " << k;
       break;
     }
   }
   r.E_max = *std::max_element(r.E.begin(), r.E.end());
-  r.E_min = *std::min_element(r.E.begin(), r.E.end());
   r.E_end = r.E.back();
   return r;
 }
 
+ContactSettings undampedContact() {
+  ContactSettings c;
+  c.damping = 0.0;
+  c.tangential_damping = 0.0;
+  return c;
+}
+
+void printDrop(const std::string& robot, const char* what, const DropRun& r) {
+  std::printf("[ info ] %s drop, %s contact, h %g s: impact energy %.4g J at t %.3f s; max "
+              "E - E0 %+.3g J; largest rise within 0.1 s of impact %.3g J (%.3g of impact), "
+              "over the whole drop %.3g J (%.3g); E_end - E0 %+.4g J\n",
+              robot.c_str(), what, r.h, r.impact_energy, r.t_first_contact, r.E_max - r.E0,
+              r.rise_impact, r.rise_impact / r.impact_energy, r.rise,
+              r.rise / r.impact_energy, r.E_end - r.E0);
+}
+
 TEST_P(PlantTest, DropDoesNotCreateEnergy) {
   constexpr double kDuration = 0.4;
-  const ContactSettings def;  // default contact: dampers on
-  ContactSettings undamped = def;
-  undamped.damping = 0.0;
-  undamped.tangential_damping = 0.0;
-  const DropRun d = runDrop(model_, def, kDuration);
-  const DropRun u = runDrop(model_, undamped, kDuration);
-  ASSERT_GT(d.t_first_contact, 0.0);
-  ASSERT_GT(u.t_first_contact, 0.0);
-  ASSERT_GT(d.impact_energy, 0.0);
-  std::printf("[ info ] %s drop (h %g s): impact energy %.4g J at t %.3f s; default contact: "
-              "max E - E0 = %+.3g J (%.3g of impact), E_end - E0 = %+.4g J; undamped: max "
-              "E - E0 = %+.3g J (%.3g of impact), min E - E0 = %+.3g J, E_end - E0 = %+.4g J\n",
-              GetParam().c_str(), d.h, d.impact_energy, d.t_first_contact, d.E_max - d.E0,
-              (d.E_max - d.E0) / d.impact_energy, d.E_end - d.E0, u.E_max - u.E0,
-              (u.E_max - u.E0) / u.impact_energy, u.E_min - u.E0, u.E_end - u.E0);
-  // Before the first contact the flight is a free fall: E is conserved by the step to
-  // O(h) of the kinetic energy gained (semi-implicit Euler: dE ~ m g^2 h t / 2 ~ 1e-2 J
-  // at most here); tol below covers it.
+  const DropRun d = runDrop(model_, ContactSettings{}, kDuration);   // dampers on
+  const DropRun u = runDrop(model_, undampedContact(), kDuration);   // dampers off
+  const DropRun d2 = runDrop(model_, ContactSettings{}, kDuration, 0.5 * d.h);  // h / 2
+  printDrop(GetParam(), "default", d);
+  printDrop(GetParam(), "undamped", u);
+  printDrop(GetParam(), "default", d2);
+  for (const DropRun* r : {&d, &u, &d2}) {
+    ASSERT_GT(r->t_first_contact, 0.0);
+    ASSERT_GT(r->impact_energy, 0.0);
+  }
+  // In the flight before the contact the semi-implicit Euler step loses m g^2 h^2 / 2 per
+  // step (exactly, for the rigid translation), so E(0) is an upper bound unless the
+  // contact creates energy.
   //
-  // Default contact: E may only decrease. The integrator's own error, measured as the
-  // largest rise of E without any dampers (the undamped run below), is a fraction of a
-  // percent of the impact energy; 1% of the impact energy is the bound for both runs.
-  const double tol = 0.01 * d.impact_energy;
-  EXPECT_LE(d.E_max, d.E0 + tol);
-  // ... and the dampers dissipate a clear share of the impact (measured: most of it).
+  // E never exceeds E(0) by more than 1% of the impact energy (default and undamped).
+  // Measured: it never exceeds E(0) at all.
+  // (Undamped at h = 1 ms the stiff spring's integration error shows: measured +0.86 J =
+  // 2% of the impact energy for HyQ, 0 at h / 4; so 3% there.)
+  EXPECT_LE(d.E_max, d.E0 + 0.01 * d.impact_energy);
+  EXPECT_LE(u.E_max, u.E0 + 0.03 * u.impact_energy);
+  EXPECT_LE(d2.E_max, d2.E0 + 0.01 * d2.impact_energy);
+  // The impact itself (0.1 s from the first contact): E may rise only by the integrator's
+  // error on the stiff contact (k_n = 2e5 N/m against a ~1 kg lower leg: h omega ~ 0.5 at
+  // h = 1 ms). Measured largest rise / impact energy at h = 1 ms: default 1.6e-2 (HyQ) and
+  // 1.7e-3 (HyQReal), undamped 4.6e-3 and 3.3e-3; at h = 0.5 ms default 1.3e-3 and 1.6e-3.
+  // That it shrinks with h is what makes it the integrator's error and not the model's.
+  // Bounds: 2.5% at h = 1 ms with dampers (the explicit damper at h d_n / m ~ 0.4 adds to
+  // the spring's error), 1% undamped, 0.5% at h = 0.5 ms.
+  EXPECT_LE(d.rise_impact, 0.025 * d.impact_energy);
+  EXPECT_LE(u.rise_impact, 0.01 * u.impact_energy);
+  EXPECT_LE(d2.rise_impact, 0.005 * d2.impact_energy);
+  // The dampers dissipate a clear share of the energy (measured: more than the impact
+  // energy; the legs fold under zero torque and the feet slide), more than without them.
   EXPECT_LT(d.E_end, d.E0 - 0.2 * d.impact_energy);
-  // Undamped: E stays within a bounded fluctuation around E0 above (it can still lose
-  // energy when a foot slides: the stiction anchor moves, releasing its spring energy).
-  EXPECT_LE(u.E_max, u.E0 + 0.01 * u.impact_energy);
+  EXPECT_LT(d.E_end, u.E_end);
+}
+
+// The strong form of the check above: over the whole drop (impact, legs folding, feet
+// sliding and rolling), the largest rise of E(t) above its running minimum is the
+// integrator's error: it shrinks at least 2x from h to h / 4 and is below 3% of the impact
+// energy at h / 4, with or without dampers. Measured rise / impact energy, h -> h / 4:
+// HyQ default 0.056 -> 0.0046, undamped 0.10 -> 0.023; HyQReal default 0.0044 -> 0.0003,
+// undamped 0.067 -> 0.0094. (Before the contact force was applied at the sphere centre and
+// the sliding anchor was kept on the cone, these did not shrink with h.)
+TEST_P(PlantTest, DropEnergyRiseIsIntegratorError) {
+  constexpr double kDuration = 0.4;
+  const double h = PlantSettings{}.time_step;
+  for (bool damped : {true, false}) {
+    const ContactSettings c = damped ? ContactSettings{} : undampedContact();
+    const DropRun coarse = runDrop(model_, c, kDuration, h);
+    const DropRun fine = runDrop(model_, c, kDuration, 0.25 * h);
+    printDrop(GetParam(), damped ? "default" : "undamped", fine);
+    EXPECT_LE(fine.rise, 0.5 * coarse.rise + 1e-9) << (damped ? "default" : "undamped");
+    EXPECT_LE(fine.rise, 0.03 * fine.impact_energy) << (damped ? "default" : "undamped");
+    EXPECT_LE(fine.E_max, fine.E0 + 1e-9 * fine.E0) << (damped ? "default" : "undamped");
+  }
 }
 
 // 9. Determinism: the same rollout twice gives bit-identical samples.

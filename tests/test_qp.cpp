@@ -488,7 +488,7 @@ TEST(TorqueMapper, AchievableWrenchIsReproduced) {
     // cost K |F*|^2, so the optimum has |B F - w_d|_L^2 + K |F|^2 <= K |F*|^2, i.e.
     // |B F - w_d| <= sqrt(K / min L) |F*| = 1e-3 |F*| (L >= 1): that bound is what an
     // optimal answer guarantees, and |F*| <= 1.25 |w_d| here (all F_z > 0, |F_t| <= 0.68
-    // F_z), hence 1e-3 relative up to that factor. Measured: ~1e-7 relative (the
+    // F_z), hence 1e-3 relative up to that factor. Measured: <= 1e-6 relative (the
     // unconstrained first-order estimate K |F| / (L sigma_min(B)^2)).
     const double err = (w_F.stacked() - w_d.stacked()).norm();
     EXPECT_LE(err, std::sqrt(s.regularization) * F_star_norm) << "case " << k;

@@ -22,13 +22,13 @@
 namespace trotlab {
 namespace {
 
-struct Run {
+struct RunResult {
   RolloutResult result;
   RolloutMetrics metrics;
   double max_roll = 0.0, max_pitch = 0.0;  // over the metrics window, from the samples
 };
 
-Run rollout(const std::string& robot, const std::string& config, double vf, double duration,
+RunResult rollout(const std::string& robot, const std::string& config, double vf, double duration,
             const std::vector<Push>& pushes = {}, double fs = 1.4, double df = 0.6) {
   const auto model = test::robot(robot);
   Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
@@ -40,7 +40,7 @@ Run rollout(const std::string& robot, const std::string& config, double vf, doub
   rs.duration = duration;
   rs.command.v_H.x() = vf;
   rs.pushes = pushes;
-  Run r;
+  RunResult r;
   r.result = runRollout(plant, ctrl, rs);
   r.metrics = calcRolloutMetrics(r.result, model->getNominalTrunkHeight(),
                                  r.result.metrics_start, r.result.end_time);
@@ -65,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, Acceptance, ::testing::ValuesIn(test::robotName
 
 // 10. C1 trot at 0.5 m/s for 10 s.
 TEST_P(Acceptance, C1TrotsAtCommandedSpeed) {
-  const Run r = rollout(GetParam(), "C1", 0.5, 10.0, {}, 1.4, 0.6);
+  const RunResult r = rollout(GetParam(), "C1", 0.5, 10.0, {}, 1.4, 0.6);
   ASSERT_EQ(r.result.status, "ok") << r.result.reason;
   // The whole rollout was simulated: settle 0.5 s + 10 s.
   EXPECT_NEAR(r.result.end_time, 10.5, 1e-9);
@@ -86,8 +86,8 @@ TEST_P(Acceptance, C1TrotsAtCommandedSpeed) {
 // 11. Three 700 N, 0.1 s pushes along body x.
 TEST(Acceptance, HyqRealC1RecoversFromPushes) {
   std::vector<Push> pushes;
-  for (double t : {3.0, 5.0, 7.0}) pushes.push_back(parsePush("700@" + std::to_string(t) + "+0.1"));
-  const Run r = rollout("hyqreal", "C1", 0.5, 10.0, pushes);
+  for (const char* p : {"700@3+0.1", "700@5+0.1", "700@7+0.1"}) pushes.push_back(parsePush(p));
+  const RunResult r = rollout("hyqreal", "C1", 0.5, 10.0, pushes);
   ASSERT_EQ(r.result.status, "ok") << r.result.reason;
   EXPECT_NEAR(r.result.end_time, 10.5, 1e-9);
   // The pushes were applied: 0.1 s at 250 Hz = 25 ticks each with |f| = 700 N.
@@ -99,12 +99,38 @@ TEST(Acceptance, HyqRealC1RecoversFromPushes) {
     }
   }
   EXPECT_EQ(pushed, 75);
+  // ... and reached the robot: over the 0.1 s of a push the trunk's forward velocity gains
+  // about the impulse over the mass, J / m = 70 N s / m, beyond what the same rollout
+  // without pushes does at that time (the gait itself swings v_x by ~0.1 m/s). The soft xy
+  // PD (kp_xy = 10 1/s^2) and the stance legs take back part of it within 0.1 s: measured
+  // ~0.67 J / m; at least half is required.
+  const RunResult quiet = rollout("hyqreal", "C1", 0.5, 7.0);  // identical up to the pushes
+  ASSERT_EQ(quiet.result.status, "ok");
+  const double m = test::robot("hyqreal")->getTotalMass();
+  auto at = [](const RolloutResult& res, double t) -> const RolloutSample* {
+    for (const RolloutSample& s : res.samples)
+      if (s.t >= t - 1e-9) return &s;
+    return nullptr;
+  };
+  for (double t0 : {3.0, 5.0, 7.0}) {  // push starts (rollout time, settle included)
+    const RolloutSample *b = at(r.result, t0), *a = at(r.result, t0 + 0.1);
+    const RolloutSample *qb = at(quiet.result, t0), *qa = at(quiet.result, t0 + 0.1);
+    ASSERT_TRUE(a && b && qa && qb);
+    // Before the first push both runs are bit-identical (deterministic, same input).
+    if (t0 == 3.0) {
+      EXPECT_EQ(b->v_H.x(), qb->v_H.x());
+    }
+    const double gain = (a->v_H.x() - b->v_H.x()) - (qa->v_H.x() - qb->v_H.x());
+    std::printf("[ info ] push at %.1f s: forward velocity gain over the unpushed run %.3f "
+                "m/s (J / m = %.3f m/s)\n", t0, gain, 70.0 / m);
+    EXPECT_GT(gain, 0.5 * 70.0 / m) << "push at " << t0;
+  }
 }
 
 // 12. C2 and C3 walk 5 s without falling.
 TEST_P(Acceptance, C2AndC3Walk) {
   for (const char* c : {"C2", "C3"}) {
-    const Run r = rollout(GetParam(), c, 0.5, 5.0);
+    const RunResult r = rollout(GetParam(), c, 0.5, 5.0);
     EXPECT_EQ(r.result.status, "ok") << c << ": " << r.result.reason;
     EXPECT_NEAR(r.result.end_time, 5.5, 1e-9) << c;
   }
