@@ -65,6 +65,7 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
     const Mat3 S = skew(b.p_WBcm - data_->p_WC);
     I_B_ += b.I_Bcm_W + b.mass * S.transpose() * S;
   }
+  terrain_ = std::make_shared<FlatTerrain>(0.0);
   mpc_ = std::make_unique<MpcController>(model_->getTotalMass(), I_B_, com_height_,
                                          model_->getNominalFootPositions(), gait_,
                                          settings_.mpc, settings_.mpc_formulation);
@@ -84,6 +85,79 @@ void LocomotionController::reset(const RobotState& x0) {
   tick_ = 0;
   have_solution_ = false;
   mpc_log_.clear();
+  // Footholds: where the feet stand now; the ground reference is their mean height.
+  ground_ = 0.0;
+  calcFootKinematics(*model_, *data_);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Vec3& p = data_->p_WF[leg];
+    adapt_[leg] = Adaptation{};
+    adapt_[leg].target_W = Vec3(p.x(), p.y(), terrain_->findHeight(p.x(), p.y()));
+    ground_ += 0.25 * adapt_[leg].target_W.z();
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    adapt_[leg].stance.z() = adapt_[leg].target_W.z() - ground_;
+    adapt_[leg].to = adapt_[leg].stance;
+  }
+  r_ref_.z() = ground_ + com_height_;
+}
+
+void LocomotionController::setTerrain(std::shared_ptr<const Terrain> terrain,
+                                      FootholdAdjuster adjuster) {
+  terrain_ = terrain ? std::move(terrain) : std::make_shared<FlatTerrain>(0.0);
+  adjuster_ = std::move(adjuster);
+  mpc_->setFootholdFunction([this](int leg, const Vec3& p) { return findFoothold(leg, p); });
+}
+
+Vec3 LocomotionController::findFoothold(int leg, const Vec3& p_nominal_W) const {
+  if (adjuster_) return adjuster_(leg, p_nominal_W);
+  return Vec3(p_nominal_W.x(), p_nominal_W.y(),
+              terrain_->findHeight(p_nominal_W.x(), p_nominal_W.y()));
+}
+
+void LocomotionController::updateAdaptation(const ControllerInput& in,
+                                            const std::array<LegPhase, kNumLegs>& phase,
+                                            const Mat3& R_WH) {
+  if (!in.walking) return;
+  const Model& model = *model_;
+  const Vec3 v_cmd_W = R_WH * Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0);
+  const Vec3 half_step = 0.5 * gait_.getStanceDuration() * v_cmd_W;  // l_s / 2
+  const Vec3 v_xy(in.x.u[3], in.x.u[4], 0.0);
+  double ground = 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Adaptation& a = adapt_[leg];
+    if (phase[leg].swing && !a.swing) {  // lift-off
+      a.from = a.stance;
+      a.frozen = false;
+      a.swing = true;
+    } else if (!phase[leg].swing && a.swing) {  // touchdown (schedule)
+      a.stance = a.to;
+      a.swing = false;
+    }
+    if (a.swing && !a.frozen) {
+      // (4.3) nominal touchdown, then the adjusted foothold (4.3.3); offsets in H.
+      Vec3 p_hat = in.x.p_WB + R_WH * model.getNominalFootPositions()[leg] + half_step +
+                   phase[leg].remaining * v_xy;
+      p_hat.z() = 0.0;
+      a.target_W = findFoothold(leg, p_hat);
+      const Vec3 d = R_WH.transpose() * (a.target_W - p_hat);
+      a.to = Vec3(d.x(), d.y(), a.to.z());
+      // The correction is collected from lift-off to the apex only (4.3.4).
+      if (phase[leg].progress >= 0.5) a.frozen = true;
+    }
+    ground += 0.25 * (a.swing ? a.target_W.z()
+                              : (out_.stance[leg] ? data_->p_WF[leg].z() -
+                                                        model.description().legs[leg].foot_radius
+                                                  : a.target_W.z()));
+  }
+  // Heights relative to the ground reference under the robot.
+  const double dg = ground - ground_;
+  ground_ = ground;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Adaptation& a = adapt_[leg];
+    a.stance.z() -= dg;
+    a.from.z() -= dg;
+    a.to.z() = a.target_W.z() - ground_;
+  }
 }
 
 const ControllerOutput& LocomotionController::update(const ControllerInput& in) {
@@ -103,17 +177,24 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
   const Vec3 v_cmd_H = in.walking ? Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0)
                                   : Vec3::Zero();
 
-  // --- Motion generation: references in H, then joint space through IK.
+  // --- Motion generation: references in H, adjusted footholds, joint space through IK.
   std::array<LegPhase, kNumLegs> phase;
+  std::array<FootReference, kNumLegs> refs;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    FootReference ref;
     const Vec3& p_nom = model.getNominalFootPositions()[leg];
     if (in.walking) {
-      ref = calcFootReference(gait_, s.gait.step_height, leg, in.gait_time, p_nom, v_cmd_H);
+      refs[leg] = calcFootReference(gait_, s.gait.step_height, leg, in.gait_time, p_nom, v_cmd_H);
     } else {
-      ref.p = p_nom;
+      refs[leg] = FootReference{};
+      refs[leg].p = p_nom;
     }
-    phase[leg] = ref.phase;
+    phase[leg] = refs[leg].phase;
+  }
+  updateAdaptation(in, phase, R_WH);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Adaptation& a = adapt_[leg];
+    FootReference ref =
+        offsetFootReference(refs[leg], gait_.getSwingDuration(), a.from, a.swing ? a.to : a.stance);
     ref.p = R_HB.transpose() * ref.p;  // trunk roll/pitch rates are neglected here
     ref.v = R_HB.transpose() * ref.v;
     ref.a = R_HB.transpose() * ref.a;
@@ -136,7 +217,7 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
     const bool late_swing = phase[leg].swing && phase[leg].progress >= s.legs.touchdown_progress;
     out_.stance[leg] = in.contact[leg] && (!phase[leg].swing || late_swing);
   }
-  predictFootholds(in, phase, R_WH, in.x.u.segment<3>(3));
+  predictFootholds(in, phase);
 
   // Contact points on the ground.
   std::array<Vec3, kNumLegs> p_contact, normals;
@@ -203,6 +284,7 @@ Wrench LocomotionController::calcPdWrench(const ControllerInput& in, double dt, 
   const Vec3 v_d_W = R_WH * (in.walking ? Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0)
                                         : Vec3::Zero());
   r_ref_.head<2>() += dt * v_d_W.head<2>();
+  r_ref_.z() = ground_ + com_height_;  // the trunk follows the ground under the feet
   const Vec2 lag = r_ref_.head<2>() - data.p_WC.head<2>();
   if (lag.norm() > s.trunk.max_position_error) {
     r_ref_.head<2>() = data.p_WC.head<2>() + lag.normalized() * s.trunk.max_position_error;
@@ -245,6 +327,8 @@ void LocomotionController::updateMpc(const ControllerInput& in,
     mi.p_WB = in.x.p_WB;
     mi.stance = out_.stance;
     mi.p_contact = p_contact;
+    for (int leg = 0; leg < kNumLegs; ++leg) mi.next_foothold[leg] = adapt_[leg].target_W;
+    mi.has_next_foothold = in.walking;
     mi.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
     mi.yaw_rate = in.walking ? in.command.yaw_rate : 0.0;
     const MpcProblem pb = mpc_->buildProblem(mi);
@@ -306,23 +390,17 @@ void LocomotionController::updateMpc(const ControllerInput& in,
 }
 
 void LocomotionController::predictFootholds(const ControllerInput& in,
-                                            const std::array<LegPhase, kNumLegs>& phase,
-                                            const Mat3& R_WH, const Vec3& v_W) {
+                                            const std::array<LegPhase, kNumLegs>& phase) {
   const Model& model = *model_;
-  const Vec3 v_cmd_W =
-      R_WH * Vec3(in.walking ? in.command.v_H.x() : 0.0, in.walking ? in.command.v_H.y() : 0.0, 0);
-  const Vec3 half_step = 0.5 * gait_.getStanceDuration() * v_cmd_W;  // l_s / 2
-  const Vec3 v_xy(v_W.x(), v_W.y(), 0.0);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     SwingTrack& tr = track_[leg];
     const Vec3 p_contact =
         data_->p_WF[leg] - model.description().legs[leg].foot_radius * Vec3::UnitZ();
     const bool swinging = in.walking && phase[leg].swing && !out_.stance[leg];
     if (swinging) {
-      // (4.3) p_hat = p_bar + l_s / 2 + Delta t_i r_dot, p_bar the ellipse centre now.
-      Vec3 p_bar = in.x.p_WB + R_WH * model.getNominalFootPositions()[leg];
-      p_bar.z() = 0.0;
-      Vec3 p_hat = p_bar + half_step + phase[leg].remaining * v_xy;
+      // The predicted touchdown (4.3), adjusted on the terrain (4.3.3) and frozen after the
+      // apex (4.3.4), as computed by updateAdaptation().
+      const Vec3 p_hat = adapt_[leg].target_W;
       if (!tr.in_swing) {
         tr = SwingTrack{};
         tr.in_swing = true;

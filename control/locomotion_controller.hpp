@@ -16,6 +16,9 @@
 #include "control/swing.hpp"
 #include "control/torque_mapper.hpp"
 #include "models/model.hpp"
+#include "terrain/terrain.hpp"
+
+#include <functional>
 
 namespace trotlab {
 
@@ -147,12 +150,19 @@ class LocomotionController {
   void setLogMpc(bool on) { log_mpc_ = on; }
   /// The MPC (null if the configuration has none).
   MpcController* mpc() { return mpc_.get(); }
+
+  /// Foothold adjustment (4.3.3-4.3.4, 5.3): given a leg and its predicted (nominal)
+  /// foothold in World, returns the foothold to use (World, on the terrain surface).
+  using FootholdAdjuster = std::function<Vec3(int leg, const Vec3& p_nominal_W)>;
+  /// The terrain the controller knows (perfect map). Without an adjuster, footholds keep
+  /// their nominal xy and take the terrain height; the trunk height follows the terrain.
+  void setTerrain(std::shared_ptr<const Terrain> terrain, FootholdAdjuster adjuster = {});
+  const Terrain& terrain() const { return *terrain_; }
   /// Centroidal inertia in the trunk frame at the nominal pose [kg m^2].
   const Mat3& getCentroidalInertia() const { return I_B_; }
 
  private:
-  void predictFootholds(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
-                        const Mat3& R_WH, const Vec3& v_W);
+  void predictFootholds(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase);
   Wrench calcPdWrench(const ControllerInput& in, double dt, const Mat3& R_WB, const Mat3& R_WH,
                       bool gravity);
   void updateMpc(const ControllerInput& in, const std::array<Vec3, kNumLegs>& p_contact);
@@ -178,6 +188,22 @@ class LocomotionController {
     std::vector<Vec3> history;
   };
   std::array<SwingTrack, kNumLegs> track_;
+  // Terrain and foothold adaptation (offsets from the nominal references, in H).
+  std::shared_ptr<const Terrain> terrain_;
+  FootholdAdjuster adjuster_;
+  struct Adaptation {
+    Vec3 stance = Vec3::Zero();  ///< offset of the current/last stance foothold
+    Vec3 from = Vec3::Zero();    ///< offset at lift-off
+    Vec3 to = Vec3::Zero();      ///< offset of the adjusted touchdown
+    Vec3 target_W = Vec3::Zero();  ///< adjusted touchdown in World
+    bool swing = false;
+    bool frozen = false;         ///< past the apex: the target no longer changes
+  };
+  std::array<Adaptation, kNumLegs> adapt_;
+  double ground_ = 0.0;  ///< reference ground height under the robot [m]
+  void updateAdaptation(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
+                        const Mat3& R_WH);
+  Vec3 findFoothold(int leg, const Vec3& p_nominal_W) const;
   // MPC state.
   std::unique_ptr<MpcController> mpc_;
   long tick_ = 0;

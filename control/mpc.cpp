@@ -162,14 +162,16 @@ MpcProblem MpcController::buildProblem(const MpcInput& in) const {
   auto predictFoothold = [&](int leg, double dt_k) {
     Vec3 p_bar = in.p_WB + R_WH * p_nom_H_[leg];  // ellipse centre now
     Vec3 p = p_bar + half_step + dt_k * v_xy;
-    p.z() = 0.0;  // flat ground: the terrain-aware task adjusts this
-    return p;
+    p.z() = 0.0;
+    // Terrain-aware contact sequence (5.3): the foothold evaluation adjusts p.
+    return foothold_fn_ ? foothold_fn_(leg, p) : p;
   };
   std::array<Vec3, kNumLegs> current;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const LegPhase ph = gait_.findLegPhase(leg, in.gait_time);
-    current[leg] = in.stance[leg] ? in.p_contact[leg]
-                                  : predictFoothold(leg, ph.swing ? ph.remaining : 0.0);
+    if (in.stance[leg]) current[leg] = in.p_contact[leg];
+    else if (in.has_next_foothold) current[leg] = in.next_foothold[leg];
+    else current[leg] = predictFoothold(leg, ph.swing ? ph.remaining : 0.0);
   }
   pb.changes = in.walking ? gait_.calcStanceChanges(in.gait_time, s_.horizon_cycles)
                           : std::vector<StanceChange>{};

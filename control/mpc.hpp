@@ -6,6 +6,7 @@
 // sparse (states kept as variables, banded KKT) solved by an interior-point method with
 // CHOLMOD. The first input gives w_MPC (5.23).
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,6 +82,10 @@ struct MpcInput {
   Vec3 p_WB = Vec3::Zero();     ///< trunk origin [m]
   std::array<bool, kNumLegs> stance{};  ///< legs in stance now
   std::array<Vec3, kNumLegs> p_contact; ///< current contact points (stance legs) [m]
+  /// Next touchdown of each swinging leg as the swing controller targets it (adjusted,
+  /// 4.3.4); used if has_next_foothold.
+  std::array<Vec3, kNumLegs> next_foothold;
+  bool has_next_foothold = false;
   Vec3 v_cmd_H = Vec3::Zero();  ///< commanded velocity, horizontal frame [m/s]
   double yaw_rate = 0.0;        ///< [rad/s]
 };
@@ -130,6 +135,9 @@ class MpcController {
                              std::vector<std::pair<int, int>>* var_map = nullptr) const;
   const MpcSettings& settings() const { return s_; }
   MpcFormulation formulation() const { return formulation_; }
+  /// Maps a predicted (nominal) foothold in World to the one used (terrain-aware contact
+  /// sequence, 5.3); default: same xy on flat ground z = 0.
+  void setFootholdFunction(std::function<Vec3(int, const Vec3&)> f) { foothold_fn_ = std::move(f); }
   /// The next solve also writes its QP (matrices and bounds) as JSON, see takeQpExport().
   void requestQpExport() { export_requested_ = true; }
   /// The exported QP of the last solve that was asked for one (empty if none); format:
@@ -153,6 +161,7 @@ class MpcController {
   MpcSettings s_;
   MpcFormulation formulation_;
   std::unique_ptr<SparseImpl> sparse_;
+  std::function<Vec3(int, const Vec3&)> foothold_fn_;
   bool export_requested_ = false;
   std::string exported_;
 };

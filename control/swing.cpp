@@ -48,6 +48,21 @@ FootReference calcFootReference(const GaitSchedule& gait, double step_height, in
   return r;
 }
 
+FootReference offsetFootReference(const FootReference& ref, double swing_duration,
+                                  const Vec3& from, const Vec3& to) {
+  FootReference r = ref;
+  if (!ref.phase.swing) {
+    r.p += to;
+    return r;
+  }
+  const TimeLaw law = quintic(ref.phase.progress);
+  const Vec3 d = to - from;
+  r.p += from + law.s * d;
+  r.v += law.d / swing_duration * d;
+  r.a += law.dd / (swing_duration * swing_duration) * d;
+  return r;
+}
+
 JointReference calcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
                                   const Vec3& q_seed, const Vec3& q_nominal, const IkSettings& ik) {
   const IkResult sol = solveLegIk(kin, ref.p, q_seed, q_nominal, ik);

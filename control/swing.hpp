@@ -31,6 +31,13 @@ struct FootReference {
 FootReference calcFootReference(const GaitSchedule& gait, double step_height, int leg, double t,
                                 const Vec3& p_nom_H, const Vec3& v_H);
 
+/// Moves a nominal foot reference onto an adjusted foothold (4.3.4): in stance by `to`; in
+/// swing by (1 - sigma(s)) from + sigma(s) to, with sigma the quintic time law, so the swing
+/// leaves the lift-off point (offset `from`) and lands on the new foothold (offset `to`)
+/// with the continuity of the nominal reference. Offsets in H [m].
+FootReference offsetFootReference(const FootReference& ref, double swing_duration,
+                                  const Vec3& from, const Vec3& to);
+
 struct JointReference {
   Vec3 q = Vec3::Zero();    ///< [rad]
   Vec3 qd = Vec3::Zero();   ///< [rad/s]
