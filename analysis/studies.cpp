@@ -1,6 +1,7 @@
 #include "analysis/studies.hpp"
 
 #include <cstdio>
+#include <cmath>
 #include <cstdarg>
 #include <functional>
 #include <mutex>
@@ -10,6 +11,10 @@
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
+#include "control/terrain_awareness.hpp"
+#include "terrain/scenario.hpp"
+
+#include <random>
 
 namespace trotlab {
 
@@ -21,6 +26,7 @@ struct Run {
   RolloutSettings rollout;
   std::vector<ConfigurationSwitch> switches;
   RolloutResult result;
+  std::shared_ptr<const Terrain> terrain;  ///< null: flat ground
 };
 
 void executeRun(Run& run, const StudyBase& base, const StudySettings& s) {
@@ -29,9 +35,12 @@ void executeRun(Run& run, const StudyBase& base, const StudySettings& s) {
   cs.gait.duty_factor = s.df;
   cs.gait.step_height = s.hs;
   cs.task_rate = run.rollout.control_rate;
-  Plant plant(run.model, std::make_shared<FlatTerrain>(), base.plant);
+  const std::shared_ptr<const Terrain> terrain =
+      run.terrain ? run.terrain : std::make_shared<FlatTerrain>();
+  Plant plant(run.model, terrain, base.plant);
   LocomotionController controller(run.model, findConfiguration(run.config), cs,
                                   findGaitSequence(base.sequence));
+  if (run.terrain) setupTerrainAwareness(controller, run.model, run.terrain);
   run.result = runRollout(plant, controller, run.rollout, run.switches);
 }
 
@@ -90,12 +99,13 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   for (const auto& robot : robots) {
     const auto model = Model::load(robot);
     for (const auto& c : configs) {
-      Run r{model->name(), c, model->name() + "_" + c, model, baseRollout(s, s.duration), {}, {}};
+      Run r{model->name(), c, model->name() + "_" + c, model, baseRollout(s, s.duration), {}, {},
+            nullptr};
       runs.push_back(std::move(r));
     }
     // The thesis' protocol: one continuous trot switching C1 -> C2 -> ... -> C6.
     Run p{model->name(), "C1", model->name() + "_protocol", model,
-          baseRollout(s, s.segment * configs.size()), {}, {}};
+          baseRollout(s, s.segment * configs.size()), {}, {}, nullptr};
     for (std::size_t i = 1; i < configs.size(); ++i) {
       p.switches.push_back({p.rollout.settle + s.segment * i, findConfiguration(configs[i])});
     }
@@ -160,6 +170,70 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   return text;
 }
 
+std::string runTerrainStudy(const std::vector<std::string>& robots,
+                            const std::vector<std::string>& configs,
+                            const std::filesystem::path& scenario, int trials, unsigned seed,
+                            const StudySettings& s, const StudyBase& base,
+                            const std::filesystem::path& dir) {
+  const std::shared_ptr<const Terrain> terrain = loadScenario(scenario);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<Vec3> starts;
+  for (int k = 0; k < trials; ++k) starts.push_back(Vec3(0.0, 0.05 * U(rng), 0.05 * U(rng)));
+  std::vector<Run> runs;
+  for (const auto& robot : robots) {
+    const auto model = Model::load(robot);
+    for (const auto& c : configs) {
+      for (int k = 0; k < trials; ++k) {
+        Run r{model->name(), c, model->name() + "_terrain_" + c + "_" + std::to_string(k),
+              model, baseRollout(s, s.duration), {}, {}, terrain};
+        r.rollout.start = starts[k];
+        runs.push_back(std::move(r));
+      }
+    }
+  }
+  executeAll(runs, base, s);
+  ensureOutputDirectory(dir);
+  CsvWriter csv(dir / "terrain_summary.csv",
+                {"robot", "configuration", "trial", "status", "end_time[s]", "distance[m]",
+                 "mean_vx[m/s]", "rms_pitch[rad]", "max_pitch[rad]", "height_std[m]",
+                 "max_prediction_error[m]", "reason"});
+  std::string text = tableRow("%-8s %-4s %5s %-8s %8s %8s %8s %9s %9s %9s\n", "robot", "cfg",
+                              "trial", "status", "dist[m]", "vx", "rmsPitch", "maxPitch",
+                              "heightStd", "maxPred");
+  for (Run& run : runs) {
+    const RolloutResult& r = run.result;
+    const RolloutMetrics m = calcRolloutMetrics(r, run.model->getNominalTrunkHeight(),
+                                                r.metrics_start, r.end_time);
+    // Trunk height above the terrain: its spread over the crossing.
+    double sum = 0.0, sum2 = 0.0;
+    long n = 0;
+    for (const RolloutSample& smp : r.samples) {
+      if (smp.t < r.metrics_start) continue;
+      const double h = smp.x.p_WB.z() - terrain->findHeight(smp.x.p_WB.x(), smp.x.p_WB.y());
+      sum += h;
+      sum2 += h * h;
+      ++n;
+    }
+    const double height_std = n ? std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))) : 0.0;
+    double max_pred = 0.0;
+    for (const auto& p : m.prediction) max_pred = std::max(max_pred, p.max_apex);
+    const double dist = r.samples.empty() ? 0.0
+                                          : r.samples.back().x.p_WB.x() - run.rollout.start.x();
+    const int trial = std::stoi(run.label.substr(run.label.rfind('_') + 1));
+    csv.rowCells({run.robot, run.config, std::to_string(trial), r.status,
+                  formatNumber(r.end_time, 6), formatNumber(dist, 6), formatNumber(m.mean_vx, 6),
+                  formatNumber(m.rms_pitch, 6), formatNumber(m.max_pitch, 6),
+                  formatNumber(height_std, 6), formatNumber(max_pred, 6), r.reason});
+    text += tableRow("%-8s %-4s %5d %-8s %8.3f %8.3f %9.4f %9.4f %9.4f %9.4f\n",
+                     run.robot.c_str(), run.config.c_str(), trial, r.status.c_str(), dist,
+                     m.mean_vx, m.rms_pitch, m.max_pitch, height_std, max_pred);
+    writeRolloutOutputs(dir, run.label + "_", *run.model, r, run.rollout, run.config);
+  }
+  csv.commit();
+  return text;
+}
+
 std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
                          const StudySettings& s, const StudyBase& base,
                          const std::filesystem::path& dir) {
@@ -167,7 +241,7 @@ std::string runPushStudy(const std::string& robot, const std::vector<std::string
   std::vector<Run> runs;
   for (const auto& c : configs) {
     Run r{model->name(), c, model->name() + "_push_" + c, model, baseRollout(s, s.duration), {},
-          {}};
+          {}, nullptr};
     for (int k = 0; k < s.pushes; ++k) {
       Push p;
       p.magnitude = s.push_force;

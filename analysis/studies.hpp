@@ -52,6 +52,15 @@ struct StudyBase {
 /// Compensation study: returns the printed table; writes into dir.
 std::string runCompensationStudy(const std::vector<std::string>& robots, const StudySettings& s,
                                  const StudyBase& base, const std::filesystem::path& dir);
+/// Terrain study: crossing a scenario (`trials` runs per robot and configuration with
+/// seeded lateral/yaw start offsets); success, velocity, pitch, height variation, foothold
+/// prediction error.
+std::string runTerrainStudy(const std::vector<std::string>& robots,
+                            const std::vector<std::string>& configs,
+                            const std::filesystem::path& scenario, int trials, unsigned seed,
+                            const StudySettings& s, const StudyBase& base,
+                            const std::filesystem::path& dir);
+
 /// Push study (HyQReal by default, C1 and C5).
 std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
                          const StudySettings& s, const StudyBase& base,

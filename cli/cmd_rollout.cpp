@@ -6,6 +6,8 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
+#include "control/terrain_awareness.hpp"
+#include "terrain/scenario.hpp"
 
 namespace trotlab::cli {
 
@@ -20,6 +22,7 @@ struct RolloutArgs {
   std::vector<std::string> pushes;
   std::vector<std::string> switches;
   std::string formulation = "condensed";
+  std::string scenario;
   double export_qp_at = -1.0;
   bool mpc_log = false;
   MpcSettings mpc;
@@ -37,11 +40,13 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
     const YAML::Node cfg =
         loadConfig(a.config, {"robot", "controller", "gait", "rollout", "gait_timing", "trunk",
                               "mapper", "legs", "ik", "plant", "pushes", "mpc", "switches",
-                              "mpc_formulation"});
+                              "mpc_formulation", "scenario"});
     if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
     if (cfg["controller"] && !given(app, "--controller"))
       a.controller = cfg["controller"].as<std::string>();
     if (cfg["gait"] && !given(app, "--gait")) a.sequence = cfg["gait"].as<std::string>();
+    if (cfg["scenario"] && !given(app, "--scenario"))
+      a.scenario = cfg["scenario"].as<std::string>();
     const std::string w = a.config + ": ";
     readSettings(cfg["rollout"], w + "rollout", rs);
     readSettings(cfg["gait_timing"], w + "gait_timing", cs.gait);
@@ -106,8 +111,11 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   }
   const GaitSequence seq = findGaitSequence(a.sequence);
   const auto model = Model::load(a.robot);
-  Plant plant(model, std::make_shared<FlatTerrain>(), ps);
+  std::shared_ptr<const Terrain> terrain = std::make_shared<FlatTerrain>();
+  if (!a.scenario.empty()) terrain = loadScenario(a.scenario);
+  Plant plant(model, terrain, ps);
   LocomotionController controller(model, config, cs, seq);
+  if (!a.scenario.empty()) setupTerrainAwareness(controller, model, terrain);
   const RolloutResult r = runRollout(plant, controller, rs, switches);
   ensureOutputDirectory(a.out);
   const std::string summary = writeRolloutOutputs(a.out, "", *model, r, rs, a.controller);
@@ -144,6 +152,9 @@ void addRolloutCommand(CLI::App& app) {
   sub->add_option("--push", a->pushes,
                   "push FORCE@START+DURATION [N@s+s], body-x by default, e.g. 700@2.0+0.1; "
                   "append @body:x,y,z or @world:x,y,z for another direction; repeatable");
+  sub->add_option("--scenario", a->scenario,
+                  "terrain scenario YAML (examples/scenario_*.yaml): foot contact on it and "
+                  "terrain-aware footholds (4.2-4.3, 5.3); default flat ground");
   sub->add_option("--switch", a->switches,
                   "switch configuration at a time, CONFIG@TIME [s], e.g. C2@3.0; repeatable "
                   "(the thesis' C1 -> C2 -> ... protocol)");

@@ -4,6 +4,7 @@
 #include "analysis/studies.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
+#include "terrain/scenario.hpp"
 
 namespace trotlab::cli {
 
@@ -14,6 +15,9 @@ struct StudyArgs {
   std::vector<std::string> controllers;
   std::string config, out;
   std::string formulation = "condensed";
+  std::string scenario;
+  int trials = 3;
+  int seed = 1;
   StudySettings flags;
 };
 
@@ -21,7 +25,8 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
   if (!a.config.empty()) {
     const YAML::Node cfg = loadConfig(a.config, {"robot", "controllers", "study", "gait",
                                                  "trunk", "mapper", "legs", "ik", "mpc",
-                                                 "plant", "mpc_formulation"});
+                                                 "plant", "mpc_formulation", "scenario",
+                                                 "trials", "seed"});
     const std::string w = a.config + ": ";
     if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
     if (cfg["controllers"] && !given(app, "--controllers")) {
@@ -29,6 +34,9 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
       for (const auto& c : cfg["controllers"]) a.controllers.push_back(c.as<std::string>());
     }
     if (cfg["gait"]) base.sequence = cfg["gait"].as<std::string>();
+    if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = cfg["scenario"].as<std::string>();
+    if (cfg["trials"] && !given(app, "--trials")) a.trials = cfg["trials"].as<int>();
+    if (cfg["seed"] && !given(app, "--seed")) a.seed = cfg["seed"].as<int>();
     if (cfg["mpc_formulation"] && !given(app, "--mpc-formulation"))
       a.formulation = cfg["mpc_formulation"].as<std::string>();
     readSettings(cfg["study"], w + "study", s);
@@ -94,6 +102,42 @@ void addStudyCommand(CLI::App& app) {
     else robots.push_back(a.robot);
     for (const auto& r : robots) Model::load(r);  // bad robots fail before any work
     std::cout << runCompensationStudy(robots, s, base, a.out);
+  });
+
+  auto t = std::make_shared<StudyArgs>();
+  t->robot = "all";
+  t->controllers = {"C1", "C5"};
+  t->scenario = "examples/scenario_beams.yaml";
+  t->flags.vf = 0.4;
+  t->flags.duration = 14.0;
+  CLI::App* terr = study->add_subcommand(
+      "terrain",
+      "Terrain crossing: trot across a scenario (default the beam scenario of Fig. 5.7) at "
+      "0.4 m/s, f_s = 1.4 Hz, D_f = 0.6 with C1 and C5 on both robots, several trials with "
+      "seeded start offsets; success, distance, velocity, pitch, height variation and max "
+      "foothold prediction error per trial; CSV per run.");
+  terr->add_option("--robot", t->robot, "hyq, hyqreal, all or a URDF path")->capture_default_str();
+  terr->add_option("--controllers", t->controllers, "configurations")->capture_default_str();
+  terr->add_option("--scenario", t->scenario, "scenario YAML")->capture_default_str();
+  addInteger(*terr, "--trials", t->trials, "-", "trials per robot and configuration, >= 1");
+  addInteger(*terr, "--seed", t->seed, "-", "seed of the start offsets");
+  addCommonFlags(*terr, *t);
+  terr->callback([t, terr] {
+    StudyArgs a = *t;
+    StudySettings s;
+    s.vf = 0.4;
+    s.duration = 14.0;
+    StudyBase base;
+    loadStudyConfig(*terr, a, s, base);
+    checkRange("--trials", a.trials, "", Range::closed(1, 1000));
+    for (const auto& c : a.controllers) findConfiguration(c);
+    std::vector<std::string> robots;
+    if (a.robot == "all") robots = shippedRobotNames();
+    else robots.push_back(a.robot);
+    for (const auto& r : robots) Model::load(r);
+    loadScenario(a.scenario);  // bad scenarios fail before any work
+    std::cout << runTerrainStudy(robots, a.controllers, a.scenario, a.trials,
+                                 static_cast<unsigned>(a.seed), s, base, a.out);
   });
 
   auto p = std::make_shared<StudyArgs>();

@@ -55,11 +55,24 @@ FootReference offsetFootReference(const FootReference& ref, double swing_duratio
     r.p += to;
     return r;
   }
-  const TimeLaw law = quintic(ref.phase.progress);
+  const double s = ref.phase.progress, T = swing_duration;
+  // Horizontal: the quintic law over the whole swing.
+  const TimeLaw law = quintic(s);
   const Vec3 d = to - from;
-  r.p += from + law.s * d;
-  r.v += law.d / swing_duration * d;
-  r.a += law.dd / (swing_duration * swing_duration) * d;
+  r.p.head<2>() += from.head<2>() + law.s * d.head<2>();
+  r.v.head<2>() += law.d / T * d.head<2>();
+  r.a.head<2>() += law.dd / (T * T) * d.head<2>();
+  // Vertical: stepping up, reach the new height in the first half (the apex then clears it
+  // by the step height); stepping down, hold the old height through the first half.
+  const bool up = d.z() > 0.0;
+  const double u = up ? std::min(1.0, 2.0 * s) : std::max(0.0, 2.0 * s - 1.0);
+  const bool moving = up ? s < 0.5 : s > 0.5;
+  const TimeLaw lz = quintic(u);
+  r.p.z() += from.z() + lz.s * d.z();
+  if (moving) {
+    r.v.z() += 2.0 * lz.d / T * d.z();
+    r.a.z() += 4.0 * lz.dd / (T * T) * d.z();
+  }
   return r;
 }
 

@@ -32,9 +32,11 @@ FootReference calcFootReference(const GaitSchedule& gait, double step_height, in
                                 const Vec3& p_nom_H, const Vec3& v_H);
 
 /// Moves a nominal foot reference onto an adjusted foothold (4.3.4): in stance by `to`; in
-/// swing by (1 - sigma(s)) from + sigma(s) to, with sigma the quintic time law, so the swing
-/// leaves the lift-off point (offset `from`) and lands on the new foothold (offset `to`)
-/// with the continuity of the nominal reference. Offsets in H [m].
+/// swing horizontally by (1 - sigma(s)) from + sigma(s) to (sigma the quintic time law), and
+/// vertically by the same blend compressed into the first half of the swing when stepping
+/// up (the apex then clears the new height by h_s) or into the second half when stepping
+/// down. The swing leaves the lift-off point (offset `from`) and lands on the new foothold
+/// (offset `to`) with the C2 continuity of the nominal reference. Offsets in H [m].
 FootReference offsetFootReference(const FootReference& ref, double swing_duration,
                                   const Vec3& from, const Vec3& to);
 

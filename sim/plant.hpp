@@ -81,6 +81,8 @@ class Plant {
   const std::array<FootContact, kNumLegs>& getContacts() const { return contacts_; }
   const Vec12& getAppliedTorques() const { return tau_; }
   const Model& model() const { return *model_; }
+  const Terrain& terrain() const { return *terrain_; }
+  std::shared_ptr<const Terrain> terrainPtr() const { return terrain_; }
   const PlantSettings& settings() const { return settings_; }
   /// Kinetic + gravitational potential energy [J] (contact springs excluded).
   double calcMechanicalEnergy() const;

@@ -76,7 +76,17 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
   RolloutResult res;
   res.metrics_start = s.settle + s.ramp;
   const auto wall0 = std::chrono::steady_clock::now();
-  const RobotState x0 = standingState(model);
+  RobotState x0 = standingState(model);
+  x0.p_WB.x() = s.start.x();
+  x0.p_WB.y() = s.start.y();
+  x0.quat_WB = Quat(Eigen::AngleAxisd(s.start.z(), Vec3::UnitZ()));
+  // Stand on the highest ground under the feet (the feet settle onto it).
+  double ground = plant.terrain().findHeight(x0.p_WB.x(), x0.p_WB.y());
+  for (const Vec3& p : model.getNominalFootPositions()) {
+    const Vec3 f = x0.p_WB + x0.quat_WB * p;
+    ground = std::max(ground, plant.terrain().findHeight(f.x(), f.y()));
+  }
+  x0.p_WB.z() += ground;
   plant.reset(x0);
   controller.reset(x0);
   const double dt = 1.0 / s.control_rate;
@@ -101,18 +111,20 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     // Failure detection.
     if (!plant.isFinite()) {
       res.status = "diverged";
-      res.reason = "non-finite state";
+      res.reason = "non-finite state at t = " + fmt(t) + " s";
       break;
     }
-    if (smp.x.p_WB.z() < s.fall_height_ratio * h_nom) {
+    const double above =
+        smp.x.p_WB.z() - plant.terrain().findHeight(smp.x.p_WB.x(), smp.x.p_WB.y());
+    if (above < s.fall_height_ratio * h_nom) {
       res.status = "fell";
-      res.reason = "trunk height " + fmt(smp.x.p_WB.z()) + " m below " +
-                   fmt(s.fall_height_ratio * h_nom) + " m";
+      res.reason = "trunk " + fmt(above) + " m above the ground at t = " + fmt(t) +
+                   " s, below " + fmt(s.fall_height_ratio * h_nom) + " m";
       break;
     }
     if (std::abs(smp.rpy.x()) > s.max_tilt || std::abs(smp.rpy.y()) > s.max_tilt) {
       res.status = "fell";
-      res.reason = "tilt above " + fmt(s.max_tilt) + " rad";
+      res.reason = "tilt above " + fmt(s.max_tilt) + " rad at t = " + fmt(t) + " s";
       break;
     }
     ControllerInput in;

@@ -32,6 +32,7 @@ struct RolloutSettings {
   VelocityCommand command;
   std::vector<Push> pushes;
   double export_qp_at = -1.0;  ///< [s] export the first MPC QP solved at or after this time
+  Vec3 start = Vec3::Zero();   ///< start pose on the terrain: x [m], y [m], yaw [rad]
   bool log_mpc = false;        ///< keep each MPC solve's reference and prediction
   template <class V>
   void visit(V& v) {
@@ -82,8 +83,8 @@ struct ConfigurationSwitch {
   ControlConfiguration configuration;
 };
 
-/// Runs a rollout from the nominal standing pose. Pushes outside [0, settle + duration]
-/// are InputErrors.
+/// Runs a rollout from the nominal standing pose on the plant's terrain at (0, 0). Pushes
+/// outside [0, settle + duration] are InputErrors.
 RolloutResult runRollout(Plant& plant, LocomotionController& controller,
                          const RolloutSettings& settings,
                          const std::vector<ConfigurationSwitch>& switches = {});
