@@ -81,7 +81,7 @@ std::shared_ptr<const Model> Model::load(const std::string& name_or_path) {
   return std::make_shared<const Model>(loadRobotDescription(findRobotUrdf(name_or_path)));
 }
 
-Model::Model(RobotDescription desc) : desc_(std::move(desc)), impl_(std::make_unique<Impl>()) {
+Model::Model(RobotDescription desc) : desc_(std::move(desc)) {
   for (int leg = 0; leg < kNumLegs; ++leg) legs_[leg] = LegKinematics(desc_.legs[leg]);
   total_mass_ = desc_.totalMass();
 
@@ -111,12 +111,11 @@ Model::Model(RobotDescription desc) : desc_(std::move(desc)), impl_(std::make_un
   }
   nominal_height_ = -lowest;
 
-  impl_->bodies = addRobotBodies(desc_, impl_->matter);
+  impl_ = std::make_unique<Impl>(desc_);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     impl_->foot_index.push_back(impl_->bodies.foot_bodies[leg]);
     impl_->foot_station.push_back(impl_->bodies.p_LF[leg]);
   }
-  impl_->system.realizeTopology();
   const SimTK::State& s = impl_->system.getDefaultState();
   if (s.getNQ() != 7 + kNumJoints || s.getNU() != kNumDofs) {
     throw std::logic_error("unexpected Simbody coordinate count");

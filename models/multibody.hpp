@@ -28,12 +28,21 @@ void calcGravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const Si
 /// Writes x into a Simbody state (q: quaternion, position, joints; u as given).
 void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::State& state);
 
-struct Model::Impl {
+/// A Simbody system holding one robot under gravity (the model's and the plant's). The
+/// subsystem handles live as long as the system (stack-notes pitfall 3).
+struct RobotSystem {
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, kGravity};
   RobotBodies bodies;
+  explicit RobotSystem(const RobotDescription& desc) : bodies(addRobotBodies(desc, matter)) {
+    system.realizeTopology();
+  }
+};
+
+struct Model::Impl : RobotSystem {
+  using RobotSystem::RobotSystem;
   // Foot bodies and stations, for Simbody station queries (tests compare with them).
   SimTK::Array_<SimTK::MobilizedBodyIndex> foot_index;
   SimTK::Array_<SimTK::Vec3> foot_station;

@@ -7,12 +7,42 @@
 
 namespace trotlab {
 
-struct Plant::Impl {
-  SimTK::MultibodySystem system;
-  SimTK::SimbodyMatterSubsystem matter{system};
-  SimTK::GeneralForceSubsystem forces{system};
-  SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, kGravity};
-  RobotBodies bodies;
+namespace {
+
+struct ContactPoint {
+  bool hit = false;
+  double penetration = 0.0;       // [m] along the normal
+  Vec3 normal = Vec3::UnitZ();
+  Vec3 p_ground = Vec3::Zero();   // closest point of the tangent plane to the centre
+};
+
+// Contact of a sphere (centre c, radius r) with the local tangent plane of the terrain,
+// sampled under the centre and at 0.7 r around it (so that edges and steps are found); a
+// sample counts only if its plane's closest point to the centre lies on the actual terrain
+// (within r / 4), which rejects the far extensions of steep cell ramps. The deepest valid
+// sample wins.
+ContactPoint findContactPoint(const Terrain& terrain, const Vec3& c, double r) {
+  ContactPoint best;
+  const double off = 0.7 * r;
+  const Vec2 samples[5] = {{0, 0}, {off, 0}, {-off, 0}, {0, off}, {0, -off}};
+  for (const Vec2& o : samples) {
+    const double xs = c.x() + o.x(), ys = c.y() + o.y();
+    const Vec3 P(xs, ys, terrain.findHeight(xs, ys));
+    const Vec3 ns = terrain.findNormal(xs, ys);
+    const double ds = ns.dot(c - P);
+    const double ps = r - ds;
+    if (!(ps > best.penetration)) continue;
+    const Vec3 q = c - ds * ns;
+    if (std::abs(q.z() - terrain.findHeight(q.x(), q.y())) > 0.25 * r) continue;
+    best = {true, ps, ns, q};
+  }
+  return best;
+}
+
+}  // namespace
+
+struct Plant::Impl : RobotSystem {
+  using RobotSystem::RobotSystem;
   SimTK::State state;
   SimTK::Vector mobility_forces;
   SimTK::Vector_<SimTK::SpatialVec> body_forces;
@@ -26,10 +56,8 @@ Plant::Plant(std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> 
     : model_(std::move(model)),
       terrain_(std::move(terrain)),
       settings_(settings),
-      impl_(std::make_unique<Impl>()) {
+      impl_(std::make_unique<Impl>(model_->description())) {
   checkSettings(settings_, "plant.");
-  impl_->bodies = addRobotBodies(model_->description(), impl_->matter);
-  impl_->system.realizeTopology();
   impl_->state = impl_->system.getDefaultState();
   impl_->mobility_forces = SimTK::Vector(kNumDofs, 0.0);
   anchor_.fill(Vec3::Zero());
@@ -98,16 +126,15 @@ void Plant::step(double h) {
     const Vec3 c = toEigen(foot.findStationLocationInGround(s, m.bodies.p_LF[leg]));
     const Vec3 v = toEigen(foot.findStationVelocityInGround(s, m.bodies.p_LF[leg]));
     const double r = model_->description().legs[leg].foot_radius;
-    const double z_g = terrain_->findHeight(c.x(), c.y());
-    const Vec3 n = terrain_->findNormal(c.x(), c.y());
-    const double dist = n.z() * (c.z() - z_g);  // distance to the local tangent plane
-    const double pen = r - dist;
-    if (!(pen > 0.0)) {
+    const ContactPoint cp = findContactPoint(*terrain_, c, r);
+    if (!cp.hit) {
       fc = {};
       m.has_anchor[leg] = false;
       continue;
     }
-    const Vec3 p_g = c - dist * n;  // ground point under the centre
+    const double pen = cp.penetration;
+    const Vec3& n = cp.normal;
+    const Vec3& p_g = cp.p_ground;
     const double v_n = n.dot(v);
     const double f_n = std::max(0.0, cs.stiffness * pen - cs.damping * v_n);
     const Vec3 v_t = v - v_n * n;
@@ -196,13 +223,12 @@ double Plant::calcContactEnergy() const {
         impl_->matter.getMobilizedBody(impl_->bodies.foot_bodies[leg]);
     const Vec3 c = toEigen(foot.findStationLocationInGround(s, impl_->bodies.p_LF[leg]));
     const double r = model_->description().legs[leg].foot_radius;
-    const Vec3 n = terrain_->findNormal(c.x(), c.y());
-    const double dist = n.z() * (c.z() - terrain_->findHeight(c.x(), c.y()));
-    const double pen = r - dist;
-    if (pen <= 0.0) continue;
-    e += 0.5 * cs.stiffness * pen * pen;
+    const ContactPoint cp = findContactPoint(*terrain_, c, r);
+    if (!cp.hit) continue;
+    const Vec3& n = cp.normal;
+    e += 0.5 * cs.stiffness * cp.penetration * cp.penetration;
     if (impl_->has_anchor[leg]) {
-      Vec3 d = (c - dist * n) - anchor_[leg];
+      Vec3 d = cp.p_ground - anchor_[leg];
       d -= n.dot(d) * n;
       e += 0.5 * cs.tangential_stiffness * d.squaredNorm();
     }

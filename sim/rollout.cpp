@@ -114,8 +114,13 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       res.reason = "non-finite state at t = " + fmt(t) + " s";
       break;
     }
-    const double above =
-        smp.x.p_WB.z() - plant.terrain().findHeight(smp.x.p_WB.x(), smp.x.p_WB.y());
+    // Height above the ground under the feet (obstacles under the trunk do not count).
+    double ground = 0.0;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Vec3& f = smp.contact[leg].active ? smp.contact[leg].point_W : smp.x.p_WB;
+      ground += 0.25 * plant.terrain().findHeight(f.x(), f.y());
+    }
+    const double above = smp.x.p_WB.z() - ground;
     if (above < s.fall_height_ratio * h_nom) {
       res.status = "fell";
       res.reason = "trunk " + fmt(above) + " m above the ground at t = " + fmt(t) +
