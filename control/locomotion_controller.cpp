@@ -92,6 +92,7 @@ void LocomotionController::reset(const RobotState& x0) {
     const Vec3& p = data_->p_WF[leg];
     adapt_[leg] = Adaptation{};
     adapt_[leg].target_W = Vec3(p.x(), p.y(), terrain_->findHeight(p.x(), p.y()));
+    liftoff_W_[leg] = adapt_[leg].target_W;
     ground_ += 0.25 * adapt_[leg].target_W.z();
   }
   for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -105,11 +106,15 @@ void LocomotionController::setTerrain(std::shared_ptr<const Terrain> terrain,
                                       FootholdAdjuster adjuster) {
   terrain_ = terrain ? std::move(terrain) : std::make_shared<FlatTerrain>(0.0);
   adjuster_ = std::move(adjuster);
-  mpc_->setFootholdFunction([this](int leg, const Vec3& p) { return findFoothold(leg, p); });
+  mpc_->setFootholdFunction([this](int leg, const Vec3& p) { return findFoothold(leg, p, false); });
 }
 
-Vec3 LocomotionController::findFoothold(int leg, const Vec3& p_nominal_W) const {
-  if (adjuster_) return adjuster_(leg, p_nominal_W);
+Vec3 LocomotionController::findFoothold(int leg, const Vec3& p_nominal_W,
+                                        bool current_swing) const {
+  if (adjuster_) {
+    // A later touchdown lifts off from the current one: no known lift-off point then.
+    return adjuster_(leg, p_nominal_W, yaw_now_, current_swing ? &liftoff_W_[leg] : nullptr);
+  }
   return Vec3(p_nominal_W.x(), p_nominal_W.y(),
               terrain_->findHeight(p_nominal_W.x(), p_nominal_W.y()));
 }
@@ -117,6 +122,7 @@ Vec3 LocomotionController::findFoothold(int leg, const Vec3& p_nominal_W) const 
 void LocomotionController::updateAdaptation(const ControllerInput& in,
                                             const std::array<LegPhase, kNumLegs>& phase,
                                             const Mat3& R_WH) {
+  yaw_now_ = yawOf(R_WH);
   if (!in.walking) return;
   const Model& model = *model_;
   const Vec3 v_cmd_W = R_WH * Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0);
@@ -126,6 +132,8 @@ void LocomotionController::updateAdaptation(const ControllerInput& in,
   for (int leg = 0; leg < kNumLegs; ++leg) {
     Adaptation& a = adapt_[leg];
     if (phase[leg].swing && !a.swing) {  // lift-off
+      const Vec3& f = data_->p_WF[leg];
+      liftoff_W_[leg] = Vec3(f.x(), f.y(), f.z() - model.description().legs[leg].foot_radius);
       a.from = a.stance;
       a.frozen = false;
       a.swing = true;
@@ -138,7 +146,7 @@ void LocomotionController::updateAdaptation(const ControllerInput& in,
       Vec3 p_hat = in.x.p_WB + R_WH * model.getNominalFootPositions()[leg] + half_step +
                    phase[leg].remaining * v_xy;
       p_hat.z() = 0.0;
-      a.target_W = findFoothold(leg, p_hat);
+      a.target_W = findFoothold(leg, p_hat, true);
       const Vec3 d = R_WH.transpose() * (a.target_W - p_hat);
       a.to = Vec3(d.x(), d.y(), a.to.z());
       // The correction is collected from lift-off to the apex only (4.3.4).

@@ -151,9 +151,11 @@ class LocomotionController {
   /// The MPC (null if the configuration has none).
   MpcController* mpc() { return mpc_.get(); }
 
-  /// Foothold adjustment (4.3.3-4.3.4, 5.3): given a leg and its predicted (nominal)
-  /// foothold in World, returns the foothold to use (World, on the terrain surface).
-  using FootholdAdjuster = std::function<Vec3(int leg, const Vec3& p_nominal_W)>;
+  /// Foothold adjustment (4.3.3-4.3.4, 5.3): given a leg, its predicted (nominal) foothold
+  /// in World, the heading and (if known) the lift-off point of the swing that lands there,
+  /// returns the foothold to use (World, on the terrain surface).
+  using FootholdAdjuster = std::function<Vec3(int leg, const Vec3& p_nominal_W, double yaw,
+                                              const Vec3* p_liftoff_W)>;
   /// The terrain the controller knows (perfect map). Without an adjuster, footholds keep
   /// their nominal xy and take the terrain height; the trunk height follows the terrain.
   void setTerrain(std::shared_ptr<const Terrain> terrain, FootholdAdjuster adjuster = {});
@@ -201,9 +203,11 @@ class LocomotionController {
   };
   std::array<Adaptation, kNumLegs> adapt_;
   double ground_ = 0.0;  ///< reference ground height under the robot [m]
+  double yaw_now_ = 0.0;  ///< heading at this tick [rad]
+  std::array<Vec3, kNumLegs> liftoff_W_;  ///< where each foot last stood [m]
   void updateAdaptation(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
                         const Mat3& R_WH);
-  Vec3 findFoothold(int leg, const Vec3& p_nominal_W) const;
+  Vec3 findFoothold(int leg, const Vec3& p_nominal_W, bool current_swing) const;
   // MPC state.
   std::unique_ptr<MpcController> mpc_;
   long tick_ = 0;

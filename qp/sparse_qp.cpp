@@ -14,8 +14,9 @@
 // Eliminating ds = A_in dx + r_i and dz = -(r_sz + z.*ds) ./ s leaves, with v = -dy,
 //   [ H + A_in^T W A_in   A_eq^T ] [dx]   [ -r_d - A_in^T (r_sz./s + w.*r_i) ]
 //   [ A_eq                  0    ] [ v] = [ -r_e                             ]
-// which is factorised with +rho I / -delta I added to the diagonal blocks (quasi-definite)
-// and solved with iterative refinement against the matrix above.
+// which is factorised with +rho I / -delta I added to the diagonal blocks (quasi-definite).
+// Each step is refined iteratively on the full Newton equations above, which removes rho
+// and delta and the rounding of the large entries of A_in^T W A_in.
 #include "qp/sparse_qp.hpp"
 
 #include <cholmod.h>
@@ -23,7 +24,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -154,7 +154,6 @@ struct SparseQpSolver::Impl {
   std::vector<int> diag_slot;  ///< per KKT column
 
   // Per-solve data.
-  const SparseQpProblem* prob = nullptr;
   const SparseQpSettings* set = nullptr;
   RowSpMat Aeq, Ain;                // row-major copies (for the row-wise assembly)
   std::vector<char> eq_zero_row;    ///< all-zero equality rows: ignored (y = 0 there)
@@ -188,7 +187,7 @@ struct SparseQpSolver::Impl {
 
   void analyse(const SpMat& H);
   void setValues(const SpMat& H);
-  bool factorize(const VectorXd& w);
+  bool factorize(const VectorXd& w, int attempts = 3);
   bool inertiaOk() const;
   void ldlSolve(const VectorXd& rhs, VectorXd& out);
   void mulUnregularised(const VectorXd& u, VectorXd& out) const;
@@ -198,7 +197,7 @@ struct SparseQpSolver::Impl {
 
 // Builds the pattern of the upper triangle of
 //   [ H + A_in^T A_in + I   A_eq^T ]
-//   [ A_eq                   I     ]
+//   [ A_eq                  -I     ]
 // (diagonal always present), the slot maps, and runs the symbolic analysis (AMD ordering).
 void SparseQpSolver::Impl::analyse(const SpMat& H) {
   freeFactor();
@@ -294,15 +293,15 @@ bool SparseQpSolver::Impl::inertiaOk() const {
 
 // Assembles K = [H + A_in^T W A_in + rho I, A_eq^T; A_eq, -delta I] into the fixed pattern
 // and factorises it. If the LDL^T breaks down or has the wrong inertia (rounding with tiny
-// pivots, or an H that is not PSD), rho and delta are raised (x100, at most 5 times);
+// pivots, or an H that is not PSD), rho and delta are raised x100 per further attempt;
 // the refinement against the unregularised matrix keeps the solution accurate.
-bool SparseQpSolver::Impl::factorize(const VectorXd& w) {
+bool SparseQpSolver::Impl::factorize(const VectorXd& w, int attempts) {
   rho = set->regularization;
   delta = set->dual_regularization;
   double* Kx = static_cast<double*>(K->x);
   const int* in_outer = Ain.outerIndexPtr();
   const double* in_val = Ain.valuePtr();
-  for (int attempt = 0; attempt < 6; ++attempt) {
+  for (int attempt = 0; attempt < attempts; ++attempt) {
     std::copy(base.begin(), base.end(), Kx);
     for (int j = 0; j < n; ++j) Kx[diag_slot[j]] += rho;
     for (int j = n; j < N; ++j) Kx[diag_slot[j]] -= delta;
@@ -322,11 +321,6 @@ bool SparseQpSolver::Impl::factorize(const VectorXd& w) {
       throw std::runtime_error("sparse QP: CHOLMOD factorisation failed (status " +
                                std::to_string(cc.status) + ")");
     if (cc.status == CHOLMOD_OK && static_cast<int>(L->minor) == N && inertiaOk()) return true;
-    if (getenv("DBG")) { const int* Lp = static_cast<const int*>(L->p);
-      const int* perm = static_cast<const int*>(L->Perm);
-      const double* Lx = static_cast<const double*>(L->x); int bad=0; double worst=0;
-      for (int k = 0; k < N; ++k) { const double d = Lx[Lp[k]]; if (perm[k] < n ? !(d > 0.0) : !(d < 0.0)) { ++bad; if (bad<4) std::printf("   bad k %d perm %d d %g\n", k, perm[k], d);} }
-      std::printf("  factor fail attempt %d rho %g status %d minor %d/%d bad %d wmax %g wmin %g\n", attempt, rho, cc.status, (int)L->minor, N, bad, w.size()?w.maxCoeff():0., w.size()?w.minCoeff():0.); (void)worst; }
     rho = std::max(100.0 * rho, 1e-12);
     delta = std::max(100.0 * delta, 1e-12);
   }
@@ -361,7 +355,8 @@ void SparseQpSolver::Impl::mulUnregularised(const VectorXd& u, VectorXd& out) co
 }
 
 // Solves the unregularised reduced system with the regularised factorisation plus
-// iterative refinement; keeps the iterate with the smallest residual.
+// iterative refinement, keeping the iterate with the smallest residual (for the initial
+// point; the Newton steps refine on the full equations instead).
 void SparseQpSolver::Impl::solveKkt(const VectorXd& rhs, VectorXd& out) {
   ldlSolve(rhs, out);
   if (set->refinement_steps <= 0) return;
@@ -393,7 +388,6 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
       !(s.dual_regularization > 0.0) || !(s.step_fraction > 0.0 && s.step_fraction < 1.0) ||
       !(s.infeasibility_tolerance > 0.0))
     throw std::invalid_argument("sparse QP: invalid settings");
-  prob = &p;
   set = &s;
   n = p.numVariables();
   m_eq = static_cast<int>(p.A_eq.rows());
@@ -457,14 +451,24 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
   // Constraints that are tight at every feasible point (friction cones of a leg whose force
   // is fixed to zero by equalities) have no interior otherwise: their slacks go to zero with
   // the primal residual while z stays O(1), and z / s overflows the factorisation.
-  const double relax = getenv("RELAX") ? atof(getenv("RELAX")) : s.bound_relaxation;
+  const double relax = s.bound_relaxation;
   const VectorXd b_in = p.b_in - relax * (VectorXd::Ones(m_in) + p.b_in.cwiseAbs());
 
-  // ---- Initial point (as CVXOPT's coneqp): with W = I solve
+  // ---- Convexity check: with W = 0 the matrix is [H + rho I, A_eq^T; A_eq, -delta I],
+  // quasi-definite when H is PSD. Wrong inertia even with rho raised to 1e-6 (factorize())
+  // means H has clearly negative curvature (on the null space of A_eq at least).
+  VectorXd w = VectorXd::Zero(m_in);
+  if (!factorize(w)) {
+    out.status = QpStatus::NotConvex;
+    return out;
+  }
+
+  // ---- Initial point (after CVXOPT's coneqp): with W = I solve
   //   min 1/2 x^T H x + g^T x + 1/2 |A_in x - b_in|^2  s.t.  A_eq x = b_eq,
-  // then s = A_in x - b_in, z = -s, each shifted into the interior if needed.
-  VectorXd x(n), y(m_eq), s_(m_in), z(m_in), w = VectorXd::Ones(m_in);
+  // then s = A_in x - b_in and z = -s (the multipliers of that problem), pushed to >= 1.
+  VectorXd x(n), y(m_eq), s_(m_in), z(m_in);
   VectorXd rhs(N), step(N);
+  w.setOnes();
   if (!factorize(w)) {
     out.status = QpStatus::NotConvex;
     return out;
@@ -479,19 +483,10 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
   if (m_in) {
     s_ = Ain * x - b_in;
     z = -s_;
-    static const int init = getenv("INIT") ? atoi(getenv("INIT")) : 0;
-    if (init == 0) {
-      s_ = s_.cwiseMax(1.0);
-      z = z.cwiseMax(1.0);
-    } else if (init == 1) {
-      s_ = s_.cwiseAbs().cwiseMax(1.0);
-      z = z.cwiseAbs().cwiseMax(1.0);
-    } else {
-    const double alpha_p = -s_.minCoeff();
-    if (alpha_p >= 0.0) s_.array() += 1.0 + alpha_p;
-    const double alpha_d = -z.minCoeff();
-    if (alpha_d >= 0.0) z.array() += 1.0 + alpha_d;
-    }
+    // Each slack and multiplier at least 1 (violated constraints: |s_i|), which keeps
+    // a warm start on the boundary (s_i ~ 0) from blocking the first steps.
+    s_ = s_.cwiseAbs().cwiseMax(1.0);
+    z = z.cwiseAbs().cwiseMax(1.0);
   }
 
   // Scale of the data for the relative tests.
@@ -501,19 +496,62 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
 
   VectorXd r_d(n), r_e(m_eq), r_i(m_in), r_sz(m_in);
   VectorXd dx(n), dy(m_eq), ds(m_in), dz(m_in), dx_last = VectorXd::Zero(n);
+  // One solve of the Newton equations with right-hand sides (rd, re, ri, rsz) through the
+  // reduced system: a single LDL^T solve and the back-substitution for ds, dz.
+  VectorXd t_in(m_in);
+  auto reducedSolve = [&](const VectorXd& rd, const VectorXd& re, const VectorXd& ri,
+                          const VectorXd& rsz, VectorXd& ox, VectorXd& oy, VectorXd& os,
+                          VectorXd& oz) {
+    if (m_in) t_in = rsz.cwiseQuotient(s_) + w.cwiseProduct(ri);
+    rhs.head(n) = -rd - Ain.transpose() * t_in;
+    rhs.tail(m_eq) = -re;
+    ldlSolve(rhs, step);
+    ox = step.head(n);
+    oy = -step.tail(m_eq);
+    maskEq(oy);
+    os = Ain * ox + ri;
+    oz = -(rsz + z.cwiseProduct(os)).cwiseQuotient(s_);
+  };
+  // Residuals of the full Newton equations (right-hand side minus left-hand side) and their
+  // size relative to the problem's scales.
+  double sc_p = 1.0, sc_d = 1.0, sc_c = 1.0;
+  VectorXd e1(n), e2(m_eq), e3(m_in), e4(m_in);
+  auto fullResidual = [&](const VectorXd& rsz, const VectorXd& ox, const VectorXd& oy,
+                          const VectorXd& os, const VectorXd& oz) {
+    e1 = -r_d - (H * ox - AeqT * oy - Ain.transpose() * oz);
+    e2 = -r_e - Aeq * ox;
+    maskEq(e2);
+    e3 = -r_i - (Ain * ox - os);
+    e4 = -rsz - (z.cwiseProduct(os) + s_.cwiseProduct(oz));
+    return std::max({infNorm(e1) / sc_d, std::max(infNorm(e2), infNorm(e3)) / sc_p,
+                     infNorm(e4) / sc_c});
+  };
+  // Newton step for the complementarity right-hand side rsz. Iterative refinement runs on
+  // the full, unregularised equations: their residuals involve H, A, s and z but not
+  // z / s, so they stay accurate when some z_i / s_i are huge, where refining the reduced
+  // system would be limited by the rounding in H + A_in^T W A_in. This also removes the
+  // effect of rho and delta.
+  VectorXd qx(n), qy(m_eq), qs(m_in), qz(m_in);
   auto newtonStep = [&](const VectorXd& rsz) {
-    // Right-hand side of the reduced system, solve, and back-substitution.
-    VectorXd t = r_i;
-    if (m_in) t = rsz.cwiseQuotient(s_) + w.cwiseProduct(r_i);
-    rhs.head(n) = -r_d - Ain.transpose() * t;
-    rhs.tail(m_eq) = -r_e;
-    solveKkt(rhs, step);
-    dx = step.head(n);
-    dy = -step.tail(m_eq);
-    maskEq(dy);
-    if (m_in) {
-      ds = Ain * dx + r_i;
-      dz = -(rsz + z.cwiseProduct(ds)).cwiseQuotient(s_);
+    reducedSolve(r_d, r_e, r_i, rsz, dx, dy, ds, dz);
+    double res = fullResidual(rsz, dx, dy, ds, dz);
+    for (int k = 0; k < s.refinement_steps && res > 1e-3 * s.tolerance; ++k) {
+      reducedSolve(-e1, -e2, -e3, -e4, qx, qy, qs, qz);
+      qx += dx;
+      qy += dy;
+      qs += ds;
+      qz += dz;
+      const VectorXd f1 = e1, f2 = e2, f3 = e3, f4 = e4;
+      const double new_res = fullResidual(rsz, qx, qy, qs, qz);
+      if (!(new_res < res)) {  // no progress: keep the previous solution
+        e1 = f1, e2 = f2, e3 = f3, e4 = f4;
+        break;
+      }
+      dx.swap(qx);
+      dy.swap(qy);
+      ds.swap(qs);
+      dz.swap(qz);
+      res = new_res;
     }
   };
   // Largest alpha in (0, 1] with v + alpha dv >= 0 (for s and z together).
@@ -526,8 +564,61 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
     return a;
   };
 
-  int it = 0;
-  for (;; ++it) {
+  // The last iterate that met the residual tolerances (see `converged` below).
+  struct Iterate {
+    VectorXd x, y, s, z;
+  } best;
+  bool have_best = false;
+  auto finish = [&](QpStatus status, int iterations) {
+    if (status != QpStatus::Solved || !have_best) {
+      out.x = x;
+      out.lambda_eq = y;
+      out.lambda_in = z;
+    } else {
+      out.x = best.x;
+      out.lambda_eq = best.y;
+      out.lambda_in = best.z;
+    }
+    out.status = status;
+    out.iterations = iterations;
+    out.objective = 0.5 * out.x.dot(H * out.x) + g.dot(out.x);
+  };
+
+  // Infeasibility certificates at the relative tolerance eps, on the current iterate.
+  auto certified = [&](double eps) {
+    // Primal (Farkas): A_eq^T y + A_in^T z ~ 0 with z >= 0 and b_eq^T y + b_in^T z > 0. For
+    // a feasible x_f, b^T (y, z) <= |x_f|_1 |A^T (y, z)|_inf, so this cannot hold on
+    // feasible problems with |x_f|_1 < 1 / eps. On infeasible ones z diverges along the
+    // certificate.
+    const double c = b_eq.dot(y) + b_in.dot(z);
+    if (c > 0.0 && infNorm(AeqT * y + Ain.transpose() * z) <= eps * c) return true;
+    // Dual (unbounded below): a direction d with H d ~ 0, A_eq d ~ 0, A_in d >= ~0 and
+    // g^T d < 0, tried on the last step and on the iterate (both align with d when x
+    // diverges). Cannot hold on problems with a KKT point of |x|_1 + |y|_1 + |z|_1 < 1 / eps.
+    for (const VectorXd* d : {&dx_last, &x}) {
+      const double gd = g.dot(*d);
+      if (!(gd < 0.0)) continue;
+      const double lim = -eps * gd;
+      VectorXd Aeq_d = Aeq * *d;
+      maskEq(Aeq_d);
+      if (infNorm(H * *d) <= lim && infNorm(Aeq_d) <= lim &&
+          (m_in == 0 || (Ain * *d).minCoeff() >= -lim))
+        return true;
+    }
+    return false;
+  };
+  // Ends the solve short of `decided`: Solved with the last converged iterate if there is
+  // one; else Infeasible if a certificate holds at the looser tolerance sqrt(eps_inf)
+  // (diverging iterates break the factorisation before they reach eps_inf); else
+  // MaxIterations.
+  auto stopEarly = [&](int it) {
+    if (have_best) finish(QpStatus::Solved, it);
+    else if (certified(std::sqrt(eps_inf))) finish(QpStatus::Infeasible, it);
+    else finish(QpStatus::MaxIterations, it);
+    return out;
+  };
+
+  for (int it = 0;; ++it) {
     // ---- Residuals and termination.
     const VectorXd Hx = H * x;
     const VectorXd Aeq_x = Aeq * x, Ain_x = Ain * x;
@@ -541,72 +632,46 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
     const double comp = m_in ? s_.cwiseProduct(z).maxCoeff() : 0.0;
     const double prim_scale =
         1.0 + std::max({b_scale, infNorm(Aeq_x), infNorm(Ain_x), infNorm(s_)});
-    const double dual_scale = 1.0 + std::max({g_scale, infNorm(Hx), infNorm(AeqT_y),
-                                              infNorm(AinT_z)});
-    // Converged: residuals and the largest complementarity product at the tolerance...
+    const double dual_scale =
+        1.0 + std::max({g_scale, infNorm(Hx), infNorm(AeqT_y), infNorm(AinT_z)});
+    sc_p = prim_scale;
+    sc_d = dual_scale;
+    sc_c = 1.0 + std::abs(objective);
+    // Converged: residuals and the largest complementarity product within tolerance...
     const bool converged = std::max(infNorm(r_e), infNorm(r_i)) <= s.tolerance * prim_scale &&
                            infNorm(r_d) <= s.tolerance * dual_scale &&
                            comp <= s.tolerance * (1.0 + std::abs(objective));
     // ...and every pair (s_i, z_i) decided: min(s_i, z_i) <= tol (1 + max(s_i, z_i)). The
-    // product test alone leaves weakly active constraints (small z_i) with slacks up to
-    // tol |f| / z_i, i.e. x off by ~1e-6; this costs one or two more iterations. Degenerate
-    // pairs (s_i, z_i -> 0 together) may never pass; the loop then ends at the numerical
-    // limit (factorisation breakdown, no progress, max_iterations) with `converged`.
-    if (getenv("DBG") && atoi(getenv("DBG")) > 1) std::printf("   it %2d: r_e %.1e r_i %.1e (%.1e) r_d %.1e (%.1e) comp %.1e (%.1e) mu %.1e conv %d\n", it, infNorm(r_e), infNorm(r_i), s.tolerance * prim_scale, infNorm(r_d), s.tolerance * dual_scale, comp, s.tolerance * (1.0 + std::abs(objective)), mu, 0);
+    // product test alone leaves a weakly active constraint (small z_i) with a slack up to
+    // tol |f| / z_i, i.e. x off by up to ~1e-6; deciding costs a few more iterations.
     bool decided = true;
     for (int i = 0; i < m_in && decided; ++i)
       decided = std::min(s_[i], z[i]) <= s.tolerance * (1.0 + std::max(s_[i], z[i]));
     if (converged && decided) {
-      out.status = QpStatus::Solved;
-      break;
+      finish(QpStatus::Solved, it);
+      return out;
+    }
+    if (converged) {
+      best = {x, y, s_, z};
+      have_best = true;
+    } else if (have_best) {
+      // The extra iterations made things worse (rounding with huge z_i / s_i): the
+      // numerical limit is reached, keep the converged iterate.
+      finish(QpStatus::Solved, it);
+      return out;
     }
 
-    // ---- Infeasibility certificates.
-    // Primal (Farkas): A_eq^T y + A_in^T z ~ 0 with z >= 0 and b_eq^T y + b_in^T z > 0;
-    // for a feasible x_f, b^T (y, z) <= |x_f|_1 |A^T (y, z)|_inf, so this cannot fire on
-    // feasible problems with |x_f|_1 < 1 / eps_inf.
-    {
-      const double c = b_eq.dot(y) + b_in.dot(z);
-      if (c > 0.0 && infNorm(AeqT_y + AinT_z) <= eps_inf * c) {
-        out.status = QpStatus::Infeasible;
-        break;
-      }
-      // Dual (unbounded below): a direction d with H d ~ 0, A_eq d ~ 0, A_in d >= ~0 and
-      // g^T d < 0; tried on the last step and on the iterate (both align with d when the
-      // iterates diverge).
-      for (const VectorXd* d : {&dx_last, &x}) {
-        const double gd = g.dot(*d);
-        if (!(gd < 0.0)) continue;
-        const double lim = -eps_inf * gd;
-        VectorXd Aeq_d = Aeq * *d;
-        maskEq(Aeq_d);
-        if (infNorm(H * *d) <= lim && infNorm(Aeq_d) <= lim &&
-            (m_in == 0 || (Ain * *d).minCoeff() >= -lim)) {
-          out.status = QpStatus::Infeasible;
-          break;
-        }
-      }
-      if (out.status == QpStatus::Infeasible) break;
+    if (certified(eps_inf)) {
+      finish(QpStatus::Infeasible, it);
+      return out;
     }
-    // The status when the loop has to stop short of `decided`.
-    const QpStatus stop_status = converged ? QpStatus::Solved : QpStatus::MaxIterations;
-    if (it >= s.max_iterations) {
-      out.status = stop_status;
-      break;
-    }
+    if (it >= s.max_iterations) return stopEarly(it);
 
     // ---- One Mehrotra predictor-corrector iteration.
-    if (m_in) {
-      static const double wcap = getenv("WCAP") ? atof(getenv("WCAP")) : 1e300;
-      w = z.cwiseQuotient(s_).cwiseMin(wcap);
-    }
-    if (!factorize(w)) {
-      // Breakdown (zero or wrong-sign pivots even with raised regularisation): with huge
-      // z_i / s_i the pivots cancel in rounding, the numerical limit of the method.
-      out.status = stop_status;
-      if (getenv("DBG")) std::printf("  breakdown it %d converged %d: r_e %g r_i %g (%g) r_d %g (%g) comp %g (%g)\n", it, converged, infNorm(r_e), infNorm(r_i), s.tolerance * prim_scale, infNorm(r_d), s.tolerance * dual_scale, comp, s.tolerance * (1.0 + std::abs(objective)));
-      break;
-    }
+    if (m_in) w = z.cwiseQuotient(s_);
+    // Zero or wrong-sign pivots even with raised regularisation: with huge z_i / s_i the
+    // pivots cancel in rounding. Once converged, the first such factorisation ends the solve.
+    if (!factorize(w, have_best ? 1 : 3)) return stopEarly(it);
     double alpha = 1.0;
     if (m_in) {
       // Predictor (affine scaling, sigma = 0).
@@ -619,25 +684,17 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
       r_sz += ds.cwiseProduct(dz);
       r_sz.array() -= sigma * mu;
       newtonStep(r_sz);
-      static const int tau = getenv("TAU") ? atoi(getenv("TAU")) : 0;
-      double frac = s.step_fraction;
-      if (tau == 1) frac = std::max(frac, 1.0 - 10 * mu);
-      if (tau == 2) frac = std::max(frac, 1.0 - mu);
-      if (tau == 3) frac = 0.995;
-      alpha = std::min(1.0, frac * maxStep());
+      alpha = std::min(1.0, s.step_fraction * maxStep());
     } else {
       newtonStep(r_sz);  // equality-constrained QP: one Newton step solves it
     }
-    // Stop at the current iterate when the step is unusable (non-finite) or, once
-    // converged, when x no longer moves (the pairs left undecided are degenerate).
+    // Stop when the step is unusable (non-finite) or, once converged, when x no longer
+    // moves (the pairs left undecided are degenerate: s_i, z_i -> 0 together).
     const bool step_finite = std::isfinite(alpha) && dx.allFinite() && dy.allFinite() &&
                              ds.allFinite() && dz.allFinite();
     if (!step_finite ||
-        (converged && alpha * infNorm(dx) <= 1e-2 * s.tolerance * (1.0 + infNorm(x)))) {
-      out.status = stop_status;
-      break;
-    }
-    if (getenv("DBG") && atoi(getenv("DBG")) > 1) std::printf("   alpha %.3g\n", alpha);
+        (converged && alpha * infNorm(dx) <= 1e-2 * s.tolerance * (1.0 + infNorm(x))))
+      return stopEarly(it);
     x += alpha * dx;
     y += alpha * dy;
     if (m_in) {
@@ -646,13 +703,6 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
     }
     dx_last = dx;
   }
-
-  out.iterations = it;
-  out.x = x;
-  out.lambda_eq = y;
-  out.lambda_in = z;
-  out.objective = 0.5 * x.dot(H * x) + g.dot(x);
-  return out;
 }
 
 SparseQpSolver::SparseQpSolver() : impl_(std::make_unique<Impl>()) {}

@@ -68,10 +68,14 @@ struct SparseQpSettings {
   /// gives constraints without interior (tight at every feasible point, e.g. the friction
   /// cone of a swing leg whose force is fixed to zero) room for their slacks; the returned
   /// x may violate active inequalities by that much. Keep it below `tolerance`.
-  double bound_relaxation = 1e-11;
-  /// Relative tolerance of the infeasibility certificates (Farkas: A_eq^T y + A_in^T z ~ 0
-  /// with b_eq^T y + b_in^T z > 0, z >= 0; unboundedness: H d ~ 0, A_eq d ~ 0,
-  /// A_in d >= ~0 with g^T d < 0).
+  double bound_relaxation = 1e-12;
+  /// Relative tolerance eps of the infeasibility certificates, checked every iteration on
+  /// the iterate: Farkas |A_eq^T y + A_in^T z| <= eps (b_eq^T y + b_in^T z) with z >= 0;
+  /// unboundedness |H d|, |A_eq d|, max(0, -A_in d) <= eps |g^T d| with g^T d < 0 for d the
+  /// last step or x. Neither can hold for a feasible (bounded) problem whose solution
+  /// (x, y, z) has 1-norms below 1 / eps. When the iteration stops early without having
+  /// converged (factorisation breakdown: z_i / s_i overflows on diverging iterates, or
+  /// max_iterations), the certificates are tried once more with sqrt(eps).
   double infeasibility_tolerance = 1e-8;
 };
 

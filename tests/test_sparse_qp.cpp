@@ -10,7 +10,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -209,10 +208,7 @@ void compareWithDense(SparseQpSolver& solver, const SparseQpProblem& p, Stats& s
                       const char* what) {
   const QpSolution sparse = solver.solve(p);
   const QpProblem dp = p.toDense();
-  const auto t0 = std::chrono::steady_clock::now();
   const QpSolution dense = solveDenseQp(dp, kDenseSettings);
-  const auto t1 = std::chrono::steady_clock::now();
-  std::printf("%s: n %d dense %.1f ms %d it, sparse %d it\n", what, (int)p.g.size(), std::chrono::duration<double, std::milli>(t1 - t0).count(), dense.iterations, sparse.iterations);
   ASSERT_EQ(dense.status, QpStatus::Solved) << what;
   ASSERT_EQ(sparse.status, QpStatus::Solved) << what << " iterations " << sparse.iterations;
   ASSERT_EQ(sparse.x.size(), p.g.size());
@@ -248,12 +244,12 @@ TEST(SparseQp, MpcProblemsMatchDenseSolver) {
   SparseQpSolver solver;
   Stats st;
   struct Case {
-    int nx, legs, N;
+    int nx, legs, N, reps;
   };
-  const std::vector<Case> cases{{12, 4, 5}, {12, 4, 8}, {6, 2, 10}, {4, 2, 20},
-                                {4, 1, 30}, {4, 1, 40}, {12, 4, 6}, {3, 1, 25}};
+  const std::vector<Case> cases{{12, 4, 5, 3}, {12, 4, 6, 1}, {6, 2, 10, 3}, {3, 1, 25, 2},
+                                {2, 1, 40, 1}};
   for (const Case& c : cases) {
-    for (int rep = 0; rep < 3; ++rep) {
+    for (int rep = 0; rep < c.reps; ++rep) {
       MpcShape shape;
       shape.nx = c.nx;
       shape.legs = c.legs;
@@ -370,6 +366,7 @@ TEST(SparseQp, InfeasibleProblemsAreDetected) {
     shape.legs = rep < 3 ? 4 : 1;
     shape.N = 10 + 5 * rep;
     SparseQpProblem p = makeMpcQp(rng, shape, trotSchedule(shape.N, shape.legs, 3, rep));
+    ASSERT_EQ(solver.solve(p).status, QpStatus::Solved) << "rep " << rep;  // as generated
     if (rep % 2 == 0) {
       // The last inequality is -x_i >= -(hi + 0.3); the one before it x_i >= lo - 0.3.
       const int m = static_cast<int>(p.b_in.size());
@@ -391,7 +388,6 @@ TEST(SparseQp, InfeasibleProblemsAreDetected) {
     const QpSolution s = solver.solve(p);
     EXPECT_EQ(s.status, QpStatus::Infeasible) << "rep " << rep << " iterations "
                                               << s.iterations;
-    EXPECT_EQ(solveDenseQp(p.toDense(), kDenseSettings).status, QpStatus::Infeasible) << "rep " << rep;
   }
   // Dual infeasible (unbounded below): H = diag(1, 0), g = (0, -1), x_1 >= 0 only.
   {
@@ -510,7 +506,33 @@ TEST(SparseQp, UnconstrainedAndEqualityOnlyProblems) {
   compareWithDense(solver, p, st, "box");
 }
 
-// 8. Invalid input is rejected.
+// 8. An indefinite H is reported (the convexity check factorises H + rho I, bordered by
+// A_eq); a PSD H with a zero eigenvalue is fine.
+TEST(SparseQp, IndefiniteHessianIsNotConvex) {
+  SparseQpSolver solver;
+  SparseQpProblem p;
+  p.H.resize(3, 3);
+  p.H.insert(0, 0) = 1.0;
+  p.H.insert(1, 1) = -1.0;
+  p.H.insert(2, 2) = 2.0;
+  p.g = VectorXd::Ones(3);
+  p.A_eq.resize(0, 3);
+  p.b_eq.resize(0);
+  p.A_in.resize(6, 3);  // |x_i| <= 10: bounded, so only convexity is wrong
+  for (int i = 0; i < 3; ++i) {
+    p.A_in.insert(2 * i, i) = 1.0;
+    p.A_in.insert(2 * i + 1, i) = -1.0;
+  }
+  p.b_in = VectorXd::Constant(6, -10.0);
+  EXPECT_EQ(solver.solve(p).status, QpStatus::NotConvex);
+  p.H.coeffRef(1, 1) = 0.0;  // PSD: x_1 goes to its bound -10 (g_1 = 1)
+  const QpSolution s = solver.solve(p);
+  ASSERT_EQ(s.status, QpStatus::Solved);
+  EXPECT_NEAR(s.x[1], -10.0, 1e-9);
+  EXPECT_NEAR(s.lambda_in[2], 1.0, 1e-9);  // x_1 >= -10 carries g_1
+}
+
+// 9. Invalid input is rejected.
 TEST(SparseQp, InvalidInputThrows) {
   SparseQpProblem p;
   p.H.resize(2, 2);

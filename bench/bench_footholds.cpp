@@ -1,0 +1,85 @@
+// Exact foothold evaluation (thesis 4.2.2) of one 15 x 15 heightmap, all four criteria,
+// HyQ LF. The maps are the generated obstacle family (bars, gaps, steps, pallets at any yaw,
+// 10% flat; analysis/margin_study.hpp), cycled. Google Benchmark's repetitions report the
+// mean/median of the per-iteration mean; the counters med_us / p99_us / max_us are the
+// median, 99th percentile and maximum of 10000 single evaluations timed one by one.
+//   trotlab_bench --benchmark_filter=Foothold --benchmark_repetitions=5
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "analysis/margin_study.hpp"
+
+namespace {
+
+using namespace trotlab;
+
+struct Maps {
+  std::shared_ptr<const Model> model = Model::load("hyq");
+  std::vector<FootholdMap> maps;
+  Maps() {
+    MapRng rng(2024);
+    FootholdEvaluationSettings s;
+    for (int k = 0; k < 1000; ++k) {
+      const auto t = generateObstacleTerrain(rng, s.resolution);
+      maps.push_back(footholdMapAt(*model, LF, *t, Vec2::Zero(), 0.0, 0.0, s));
+    }
+  }
+};
+
+const Maps& maps() {
+  static const Maps m;
+  return m;
+}
+
+void BM_FootholdEvaluation(benchmark::State& st) {
+  const Maps& m = maps();
+  FootholdEvaluationSettings s;
+  s.all_reasons = static_cast<int>(st.range(0));
+  const FootholdEvaluator ev(*m.model, LF, s);
+  FootholdEvaluation out;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    ev.evaluate(m.maps[k], {}, out);
+    benchmark::DoNotOptimize(out.optimal_row);
+    if (++k == m.maps.size()) k = 0;
+  }
+  // Single evaluations timed one by one: median and tail.
+  std::vector<double> us;
+  us.reserve(10000);
+  for (int i = 0; i < 10000; ++i) {
+    const FootholdMap& map = m.maps[i % m.maps.size()];
+    const auto t0 = std::chrono::steady_clock::now();
+    ev.evaluate(map, {}, out);
+    benchmark::DoNotOptimize(out.optimal_row);
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  st.counters["med_us"] = us[us.size() / 2];
+  st.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * us.size())];
+  st.counters["max_us"] = us.back();
+  double feasible = 0;
+  for (const auto& map : m.maps) feasible += ev.evaluate(map).feasibleCount();
+  st.counters["feasible_per_map"] = feasible / m.maps.size();
+}
+BENCHMARK(BM_FootholdEvaluation)->Arg(0)->Arg(1)->ArgName("all_reasons")
+    ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The flat map alone (every cell reachable: the most collision work with no early out).
+void BM_FootholdEvaluationFlat(benchmark::State& st) {
+  const Maps& m = maps();
+  FootholdEvaluationSettings s;
+  const FootholdEvaluator ev(*m.model, LF, s);
+  const FootholdMap flat = footholdMapAt(*m.model, LF, FlatTerrain(0.0), Vec2::Zero(), 0.0, 0.0, s);
+  FootholdEvaluation out;
+  for (auto _ : st) {
+    ev.evaluate(flat, {}, out);
+    benchmark::DoNotOptimize(out.optimal_row);
+  }
+}
+BENCHMARK(BM_FootholdEvaluationFlat)->Unit(benchmark::kMicrosecond)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+}  // namespace

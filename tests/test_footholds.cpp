@@ -1,0 +1,383 @@
+// Foothold evaluation (thesis 4.2.2): each criterion on constructed maps, kinematics against
+// the numeric IK, the optimal foothold against brute force, invariance and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "control/foothold_evaluation.hpp"
+#include "core/error.hpp"
+#include "test_util.hpp"
+
+namespace trotlab {
+namespace {
+
+using test::robot;
+
+constexpr int kN = 15, kC = 7;
+
+// A leg standing on flat ground at z = 0 with the nominal foothold at the origin: the map
+// in its hip frame (flat at the ground), heights editable.
+struct LegMap {
+  std::shared_ptr<const Model> model;
+  int leg;
+  Vec3 hip;
+  FootholdMap map;
+  LegMap(const std::string& name = "hyq", int leg_ = LF) : model(robot(name)), leg(leg_) {
+    hip = calcNominalHipPosition(*model, leg, Vec3::Zero(), 0.0);
+    map = extractFootholdMap(FlatTerrain(0.0), hip, 0.0, Vec2::Zero());
+  }
+  double& z(int i, int j) { return map.heights[i * kN + j]; }
+  double ground() const { return -hip.z(); }  // ground height in the hip frame
+};
+
+FootholdEvaluationSettings allReasons(int margin = 3) {
+  FootholdEvaluationSettings s;
+  s.margin = margin;
+  s.all_reasons = 1;
+  return s;
+}
+
+TEST(Footholds, NominalHipPutsTheCentreCellUnderTheNominalFoot) {
+  for (const auto& name : test::robotNames()) {
+    LegMap st(name);
+    const Vec3 p = st.map.cellPoint(kC, kC);
+    const Vec3 foot_B = st.model->getNominalFootPositions()[LF];
+    const Vec3 hip_B = st.model->legKinematics(LF).getHipPosition();
+    EXPECT_NEAR((p + Vec3(0, 0, st.model->description().legs[LF].foot_radius) -
+                 (foot_B - hip_B)).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(Footholds, FlatMapAllFeasibleWithinReachAndOptimalIsNominal) {
+  for (const auto& name : test::robotNames()) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      LegMap st(name, leg);
+      const FootholdEvaluator ev(*st.model, leg, allReasons());
+      EXPECT_TRUE(ev.usesClosedFormIk());
+      const FootholdEvaluation e = ev.evaluate(st.map);
+      for (int i = 0; i < kN; ++i) {
+        for (int j = 0; j < kN; ++j) {
+          const Vec3 T = st.map.cellPoint(i, j) + Vec3(0, 0, ev.getFootRadius());
+          const bool reach = ev.calcReach(T + ev.getHipInTrunk());
+          EXPECT_EQ(e.reason(i, j), reach ? 0 : kKinematics) << name << " leg " << leg << " cell "
+                                                             << i << "," << j;
+          EXPECT_EQ(e.roughness[i * kN + j], 0.0);
+        }
+      }
+      EXPECT_TRUE(e.found);
+      EXPECT_EQ(e.optimal_row, kC);
+      EXPECT_EQ(e.optimal_col, kC);
+      EXPECT_NEAR(e.p_W_optimal.norm(), 0.0, 1e-12);  // the nominal foothold, World
+    }
+  }
+}
+
+TEST(Footholds, StepDiscardsExactlyTheCellsWithinTheMarginOfTheEdge) {
+  for (int margin : {1, 2, 3, 5}) {
+    LegMap st;
+    for (int i = 0; i < kN; ++i)
+      for (int j = 10; j < kN; ++j) st.z(i, j) += 0.10;  // edge between columns 9 and 10
+    const FootholdEvaluation e =
+        FootholdEvaluator(*st.model, LF, allReasons(margin)).evaluate(st.map);
+    for (int i = 0; i < kN; ++i) {
+      for (int j = 0; j < kN; ++j) {
+        const bool near = j >= 10 - margin && j <= 9 + margin;
+        EXPECT_EQ((e.reason(i, j) & kRoughness) != 0, near)
+            << "margin " << margin << " cell " << i << "," << j;
+      }
+    }
+  }
+  // A low step (1 cm, below the foot radius) is not rough.
+  LegMap st;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 10; j < kN; ++j) st.z(i, j) += 0.01;
+  const FootholdEvaluation e = FootholdEvaluator(*st.model, LF, allReasons()).evaluate(st.map);
+  for (int k = 0; k < kN * kN; ++k) EXPECT_EQ(e.reasons[k] & kRoughness, 0) << k;
+}
+
+TEST(Footholds, TiltedPlaneRoughnessIsItsSlope) {
+  LegMap st;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j) st.z(i, j) += 0.3 * j * 0.02;
+  const FootholdEvaluation e = FootholdEvaluator(*st.model, LF, allReasons()).evaluate(st.map);
+  // Interior cell: half the edges have slope 0.3, half 0: mean 0.15 + std 0.15.
+  EXPECT_NEAR(e.roughness[kC * kN + kC], 0.3, 1e-9);
+  EXPECT_EQ(e.reason(kC, kC) & kRoughness, 0);  // 0.3 < 0.52 (HyQ)
+}
+
+TEST(Footholds, GapNarrowerThanTheFootIsDiscarded) {
+  for (int margin : {0, 3}) {
+    LegMap st;
+    for (int i = 0; i < kN; ++i) st.z(i, 10) -= 0.10;  // one cell (2 cm) wide, 10 cm deep
+    const FootholdEvaluation e =
+        FootholdEvaluator(*st.model, LF, allReasons(margin)).evaluate(st.map);
+    for (int i = 0; i < kN; ++i) EXPECT_FALSE(e.isFeasible(i, 10)) << "margin " << margin;
+    if (margin == 0) {
+      EXPECT_NE(e.reason(kC, 10) & (kFootCollision | kLegCollision), 0);
+      EXPECT_TRUE(e.isFeasible(kC, kC));
+    }
+  }
+}
+
+TEST(Footholds, KinematicLimitsAgreeWithNumericIkOnEveryCell) {
+  IkSettings ik;
+  for (const auto& name : test::robotNames()) {
+    for (int leg : {LF, RH}) {
+      const auto model = robot(name);
+      const FootholdEvaluator ev(*model, leg, allReasons());
+      const LegKinematics& kin = model->legKinematics(leg);
+      const Vec3 qn = model->description().legs[leg].q_nominal;
+      int mixed = 0, checked = 0;
+      for (double dz : {-0.25, 0.0, 0.08, 0.12, 0.16, 0.2}) {
+        for (double pitch : {0.0, 0.25}) {
+          LegMap st(name, leg);
+          for (double& z : st.map.heights) z -= dz;  // ground further below the hip
+          FootholdQuery q;
+          q.R_HB = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
+          const FootholdEvaluation e = ev.evaluate(st.map, q);
+          int reach_count = 0;
+          for (int i = 0; i < kN; ++i) {
+            for (int j = 0; j < kN; ++j) {
+              const Vec3 T = st.map.cellPoint(i, j) + Vec3(0, 0, ev.getFootRadius());
+              const Vec3 p_B = q.R_HB.transpose() * T + ev.getHipInTrunk();
+              const IkResult r = solveLegIk(kin, p_B, qn, qn, ik);
+              EXPECT_EQ((e.reason(i, j) & kKinematics) == 0, r.success)
+                  << name << " leg " << leg << " dz " << dz << " pitch " << pitch << " cell "
+                  << i << "," << j << " ik error " << r.error;
+              if (r.success) {
+                ++reach_count;
+                Vec3 knee;
+                ASSERT_TRUE(ev.calcReach(p_B, &knee));
+                std::array<Vec3, 3> o, a;
+                Vec3 f;
+                kin.calcJointFrames(r.q, o, a, f);
+                EXPECT_NEAR((knee - o[2]).norm(), 0.0, 1e-6);
+              }
+              ++checked;
+            }
+          }
+          if (reach_count > 0 && reach_count < kN * kN) ++mixed;
+        }
+      }
+      EXPECT_GT(mixed, 0) << name << ": no map at the workspace boundary";
+      EXPECT_EQ(checked, 6 * 2 * kN * kN);
+    }
+  }
+}
+
+TEST(Footholds, WallInFrontOfTheLiftoffPointIsAFrontalCollision) {
+  LegMap st;
+  // Lift-off at column 0 (centre - 14 cm); a wall 15 cm high on columns 5-6, all rows.
+  for (int i = 0; i < kN; ++i)
+    for (int j = 5; j <= 6; ++j) st.z(i, j) += 0.15;
+  FootholdEvaluationSettings s = allReasons(0);
+  const FootholdEvaluation low = FootholdEvaluator(*st.model, LF, s).evaluate(st.map);
+  for (int j = 8; j < kN; ++j) EXPECT_NE(low.reason(kC, j) & kFootCollision, 0) << j;
+  for (int j = 0; j <= 2; ++j) EXPECT_EQ(low.reason(kC, j) & kFootCollision, 0) << j;
+  // Stepping high enough clears it.
+  s.step_height = 0.30;
+  const FootholdEvaluation high = FootholdEvaluator(*st.model, LF, s).evaluate(st.map);
+  for (int j = 8; j < kN; ++j) EXPECT_EQ(high.reason(kC, j) & kFootCollision, 0) << j;
+  // Without the wall nothing collides.
+  LegMap flat;
+  const FootholdEvaluation none = FootholdEvaluator(*flat.model, LF, s).evaluate(flat.map);
+  for (auto r : none.reasons) EXPECT_EQ(r & (kFootCollision | kLegCollision), 0);
+}
+
+TEST(Footholds, TallBarAtShinHeightNextToTheCandidateIsALegCollision) {
+  for (const auto& name : test::robotNames()) {
+    LegMap st(name);
+    const FootholdEvaluator ev(*st.model, LF, allReasons(0));
+    const Vec3 T = st.map.cellPoint(kC, kC) + Vec3(0, 0, ev.getFootRadius());
+    Vec3 knee_B;
+    ASSERT_TRUE(ev.calcReach(T + ev.getHipInTrunk(), &knee_B));
+    const Vec3 knee = knee_B - ev.getHipInTrunk();
+    // The shin point 8 cm above the foot centre; the cell under it gets a bar up to it.
+    const double t = 0.08 / (knee.z() - T.z());
+    const Vec3 p = T + t * (knee - T);
+    const int i = static_cast<int>(std::lround((p.y() - st.map.centre.y()) / 0.02)) + kC;
+    const int j = static_cast<int>(std::lround((p.x() - st.map.centre.x()) / 0.02)) + kC;
+    ASSERT_TRUE(i >= 0 && i < kN && j >= 0 && j < kN) << name;
+    ASSERT_GE(std::abs(i - kC) + std::abs(j - kC), 2) << name << ": shin too close to the foot";
+    EXPECT_EQ(ev.evaluate(st.map).reason(kC, kC), 0);
+    st.z(i, j) = p.z();  // bar top at the tube axis
+    const FootholdEvaluation e = ev.evaluate(st.map);
+    EXPECT_NE(e.reason(kC, kC) & kLegCollision, 0) << name;
+    EXPECT_FALSE(e.isFeasible(kC, kC));
+    // A bar well below the tube is harmless for the stance (the foot stays clear too).
+    st.z(i, j) = st.ground() + 0.02;
+    const FootholdEvaluation e2 = ev.evaluate(st.map);
+    EXPECT_EQ(e2.reason(kC, kC) & kLegCollision, 0) << name;
+  }
+}
+
+// Random obstacle maps (boxes, gaps, steps) in the hip frame of HyQ's LF leg.
+FootholdMap randomMap(const LegMap& st, std::mt19937& rng) {
+  FootholdMap m = st.map;
+  std::uniform_int_distribution<int> cell(0, kN - 1), kind(0, 3);
+  std::uniform_real_distribution<double> hgt(-0.15, 0.25);
+  const int obstacles = std::uniform_int_distribution<int>(0, 3)(rng);
+  for (int o = 0; o < obstacles; ++o) {
+    int i0 = cell(rng), i1 = cell(rng), j0 = cell(rng), j1 = cell(rng);
+    if (i0 > i1) std::swap(i0, i1);
+    if (j0 > j1) std::swap(j0, j1);
+    const double dz = hgt(rng);
+    const int k = kind(rng);
+    for (int i = i0; i <= i1; ++i)
+      for (int j = (k == 3 ? j0 : j0); j <= (k == 3 ? kN - 1 : j1); ++j)
+        m.heights[i * kN + j] += dz;
+  }
+  return m;
+}
+
+TEST(Footholds, OptimalIsTheNearestFeasibleCell) {
+  LegMap st;
+  std::mt19937 rng(7);
+  int none = 0, offcentre = 0;
+  for (int margin : {0, 2, 3}) {
+    const FootholdEvaluator ev(*st.model, LF, allReasons(margin));
+    for (int trial = 0; trial < 150; ++trial) {
+      const FootholdMap m = randomMap(st, rng);
+      const FootholdEvaluation e = ev.evaluate(m);
+      int best = -1;
+      for (int k = 0; k < kN * kN; ++k) {
+        if (!e.feasible[k]) continue;
+        const int d = (k / kN - kC) * (k / kN - kC) + (k % kN - kC) * (k % kN - kC);
+        if (best < 0 || d < best) best = d;
+      }
+      if (best < 0) {
+        EXPECT_FALSE(e.found);
+        EXPECT_EQ(e.optimal_row, kC);
+        EXPECT_EQ(e.optimal_col, kC);
+        ++none;
+      } else {
+        EXPECT_TRUE(e.found);
+        EXPECT_TRUE(e.isFeasible(e.optimal_row, e.optimal_col));
+        const int d = (e.optimal_row - kC) * (e.optimal_row - kC) +
+                      (e.optimal_col - kC) * (e.optimal_col - kC);
+        EXPECT_EQ(d, best);
+        if (d > 0) ++offcentre;
+      }
+      EXPECT_NEAR((e.p_W_optimal - m.toWorld(m.cellPoint(e.optimal_row, e.optimal_col))).norm(),
+                  0.0, 1e-12);
+      for (int k = 0; k < kN * kN; ++k) EXPECT_EQ(e.feasible[k] == 1, e.reasons[k] == 0);
+    }
+  }
+  EXPECT_GT(offcentre, 10);
+  EXPECT_GT(none + offcentre, 0);
+}
+
+TEST(Footholds, EarlyOutsGiveTheSameFeasibleMask) {
+  LegMap st;
+  std::mt19937 rng(11);
+  FootholdEvaluationSettings fast;
+  const FootholdEvaluator a(*st.model, LF, allReasons()), b(*st.model, LF, fast);
+  FootholdEvaluation ea, eb;
+  for (int trial = 0; trial < 300; ++trial) {
+    const FootholdMap m = randomMap(st, rng);
+    a.evaluate(m, {}, ea);
+    b.evaluate(m, {}, eb);
+    EXPECT_EQ(ea.feasible, eb.feasible) << trial;
+    EXPECT_EQ(ea.optimal_row * kN + ea.optimal_col, eb.optimal_row * kN + eb.optimal_col);
+    for (int k = 0; k < kN * kN; ++k) EXPECT_EQ(eb.reasons[k] & ~ea.reasons[k], 0);
+  }
+}
+
+// A procedural terrain (ramps, a box, a trench), shifted by dz.
+class TestTerrain final : public Terrain {
+ public:
+  explicit TestTerrain(double dz) : dz_(dz) {}
+  double findHeight(double x, double y) const override {
+    double z = 0.05 * std::sin(7.0 * x) * std::cos(5.0 * y);
+    if (x > 0.05 && x < 0.12 && y > -0.1 && y < 0.04) z = 0.12;
+    if (x > -0.09 && x < -0.06) z = -0.1;
+    return z + dz_;
+  }
+  Vec3 findNormal(double, double) const override { return Vec3::UnitZ(); }
+
+ private:
+  double dz_;
+};
+
+TEST(Footholds, InvariantToAConstantHeightOffsetOfMapAndRobot) {
+  const auto model = robot("hyq");
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Vec2 nominal(0.05, -0.03);
+    const double yaw = 0.3;
+    FootholdQuery q;
+    q.R_HB = Eigen::AngleAxisd(0.1, Vec3::UnitY()).toRotationMatrix();
+    const FootholdEvaluator ev(*model, leg, allReasons());
+    const Vec3 hip0 = calcNominalHipPosition(*model, leg, Vec3(nominal.x(), nominal.y(), 0.0), yaw);
+    const FootholdEvaluation e0 =
+        ev.evaluate(extractFootholdMap(TestTerrain(0.0), hip0, yaw, nominal), q);
+    int infeasible = 0;
+    for (auto r : e0.reasons) infeasible += r != 0;
+    EXPECT_GT(infeasible, 0);
+    for (double dz : {0.37, -1.25, 12.5}) {
+      const Vec3 hip = hip0 + Vec3(0, 0, dz);
+      const FootholdEvaluation e =
+          ev.evaluate(extractFootholdMap(TestTerrain(dz), hip, yaw, nominal), q);
+      EXPECT_EQ(e.reasons, e0.reasons) << "dz " << dz;
+      EXPECT_EQ(e.feasible, e0.feasible);
+      EXPECT_NEAR((e.p_W_optimal - e0.p_W_optimal - Vec3(0, 0, dz)).norm(), 0.0, 1e-9);
+    }
+  }
+}
+
+TEST(Footholds, ExtractionSamplesCellCentresInTheYawedFrame) {
+  const Vec3 hip(1.0, 2.0, 0.6);
+  const Vec2 nominal(1.3, 1.8);
+  const double yaw = 0.7;
+  const TestTerrain t(0.0);
+  const FootholdMap m = extractFootholdMap(t, hip, yaw, nominal);
+  ASSERT_EQ(m.heights.size(), 225u);
+  EXPECT_NEAR((m.toWorld(m.cellPoint(kC, kC)).head<2>() - nominal).norm(), 0.0, 1e-12);
+  for (int i : {0, 3, 14}) {
+    for (int j : {0, 9, 14}) {
+      const Vec3 pw = m.toWorld(m.cellPoint(i, j));
+      EXPECT_NEAR(pw.z(), t.findHeight(pw.x(), pw.y()), 1e-12);
+      const Vec2 d = pw.head<2>() - nominal;
+      // Column j runs along the heading (cos yaw, sin yaw), row i to its left.
+      EXPECT_NEAR(d.dot(Vec2(std::cos(yaw), std::sin(yaw))), (j - kC) * 0.02, 1e-12);
+      EXPECT_NEAR(d.dot(Vec2(-std::sin(yaw), std::cos(yaw))), (i - kC) * 0.02, 1e-12);
+      EXPECT_NEAR((m.fromWorld(pw) - m.cellPoint(i, j)).norm(), 0.0, 1e-12);
+    }
+  }
+}
+
+TEST(Footholds, BadInputIsAnInputError) {
+  LegMap st;
+  const FootholdEvaluator ev(*st.model, LF);
+  FootholdMap m = st.map;
+  m.heights.pop_back();
+  EXPECT_THROW(ev.evaluate(m), InputError);
+  m = st.map;
+  m.cells = 13;
+  m.heights.resize(169);
+  EXPECT_THROW(ev.evaluate(m), InputError);
+  m = st.map;
+  m.heights[17] = std::nan("");
+  EXPECT_THROW(ev.evaluate(m), InputError);
+  m = st.map;
+  m.heights[3] = INFINITY;
+  EXPECT_THROW(ev.evaluate(m), InputError);
+  m = st.map;
+  m.resolution = 0.03;
+  EXPECT_THROW(ev.evaluate(m), InputError);
+  FootholdEvaluationSettings s;
+  s.margin = 8;  // (15 - 1) / 2 = 7 is the largest
+  EXPECT_THROW(FootholdEvaluator(*st.model, LF, s), InputError);
+  s.margin = 7;
+  EXPECT_NO_THROW(FootholdEvaluator(*st.model, LF, s).evaluate(st.map));
+  s = {};
+  s.cells = 14;
+  EXPECT_THROW(FootholdEvaluator(*st.model, LF, s), InputError);
+  s = {};
+  s.resolution = -0.02;
+  EXPECT_THROW(FootholdEvaluator(*st.model, LF, s), InputError);
+  EXPECT_THROW(FootholdEvaluator(*st.model, 4), InputError);
+}
+
+}  // namespace
+}  // namespace trotlab
