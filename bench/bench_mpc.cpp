@@ -2,6 +2,10 @@
 // Google Benchmark's repetitions), and one whole 250 Hz control tick.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <random>
+
 #include "control/locomotion_controller.hpp"
 #include "sim/rollout.hpp"
 
@@ -62,6 +66,37 @@ void BM_MpcBuildOnly(benchmark::State& st) {
   }
 }
 
+// Median and p99 of build + solve over 300 varied trot situations (gait phase, state noise),
+// as the controller meets them; warm-started from the previous situation.
+void BM_MpcSolveDistribution(benchmark::State& st) {
+  Fixture f(static_cast<int>(st.range(0)));
+  const MpcFormulation form = st.range(1) ? MpcFormulation::Sparse : MpcFormulation::Condensed;
+  MpcController mpc(f.model->getTotalMass(), f.ctrl->getCentroidalInertia(), 0.45,
+                    f.model->getNominalFootPositions(), f.ctrl->gait(), f.cs.mpc, form);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> times;
+  for (auto _ : st) {
+    times.clear();
+    for (int k = 0; k < 300; ++k) {
+      MpcInput in = f.in;
+      in.gait_time = 0.04 * k;
+      const GaitSchedule& g = f.ctrl->gait();
+      for (int leg = 0; leg < kNumLegs; ++leg) in.stance[leg] = !g.findLegPhase(leg, in.gait_time).swing;
+      in.v_WC += Vec3(0.1 * U(rng), 0.05 * U(rng), 0.02 * U(rng));
+      in.w_WB = Vec3(0.1 * U(rng), 0.1 * U(rng), 0.05 * U(rng));
+      in.rpy = Vec3(0.03 * U(rng), 0.03 * U(rng), 0.0);
+      const auto t0 = std::chrono::steady_clock::now();
+      const MpcResult r = mpc.solve(mpc.buildProblem(in));
+      benchmark::DoNotOptimize(r.forces.data());
+      times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  std::sort(times.begin(), times.end());
+  st.counters["median_us"] = times[times.size() / 2];
+  st.counters["p99_us"] = times[static_cast<std::size_t>(0.99 * (times.size() - 1))];
+}
+
 // One whole control tick with the MPC solving (every 10th tick at 25 Hz solves).
 void BM_ControlTickC5(benchmark::State& st) {
   const auto model = Model::load("hyqreal");
@@ -92,5 +127,10 @@ BENCHMARK(BM_MpcSolve)
     ->ArgsProduct({{10, 20, 40, 80, 160}, {0, 1}})
     ->ArgNames({"N", "sparse"})
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MpcSolveDistribution)
+    ->ArgsProduct({{10, 20, 40, 80, 160}, {0, 1}})
+    ->ArgNames({"N", "sparse"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MpcBuildOnly)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControlTickC5)->Unit(benchmark::kMicrosecond);

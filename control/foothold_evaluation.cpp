@@ -27,6 +27,30 @@ struct Grid {
   double res, half, inv_res;
   double x0, y0;  // centre of cell (0, 0), hip frame
   double h_max;
+  const double* rt = nullptr;  // row sparse tables: rt[b * n * n + i * n + j] = max of row i,
+                               // columns j .. j + 2^b - 1 (b = 0..3), or null
+  int levels = 0;
+
+  // Highest column whose square meets the xy box [xa, xb] x [ya, yb] (-inf if none).
+  double rectMax(double xa, double xb, double ya, double yb) const {
+    int j0 = static_cast<int>(std::floor((xa - x0) * inv_res + 0.5));
+    int j1 = static_cast<int>(std::floor((xb - x0) * inv_res + 0.5));
+    int i0 = static_cast<int>(std::floor((ya - y0) * inv_res + 0.5));
+    int i1 = static_cast<int>(std::floor((yb - y0) * inv_res + 0.5));
+    j0 = std::max(j0, 0);
+    i0 = std::max(i0, 0);
+    j1 = std::min(j1, n - 1);
+    i1 = std::min(i1, n - 1);
+    if (j0 > j1 || i0 > i1) return -1e300;
+    const int len = j1 - j0 + 1;
+    int b = 0;
+    while (b + 1 < levels && (2 << b) <= len) ++b;
+    const double* t = rt + static_cast<std::size_t>(b) * n * n;
+    const int j2 = j1 - (1 << b) + 1;
+    double m = -1e300;
+    for (int i = i0; i <= i1; ++i) m = std::max(m, std::max(t[i * n + j0], t[i * n + j2]));
+    return m;
+  }
 
   // Does a sphere of radius R (already reduced by the tolerance) at p hit a column?
   bool sphereHits(double x, double y, double z, double R) const {
@@ -64,7 +88,8 @@ struct Grid {
   }
 
   // Tube of radius R (reduced by the tolerance) from the foot centre F (minus the foot
-  // sphere of radius r) to the knee K, sampled every `spacing`.
+  // sphere of radius r) to the knee K, sampled every `spacing`; pieces of the tube whose
+  // box holds no column high enough are skipped whole.
   bool shinHits(const Vec3& F, const Vec3& K, double r, double R, double spacing) const {
     if (R <= 0.0) return false;
     const Vec3 d = K - F;
@@ -73,16 +98,28 @@ struct Grid {
     const Vec3 u = d / len;
     const Vec3 start = F + r * u;
     const double l = len - r;
+    auto boxMax = [&](const Vec3& a, const Vec3& b) {
+      return rectMax(std::min(a.x(), b.x()) - R, std::max(a.x(), b.x()) + R,
+                     std::min(a.y(), b.y()) - R, std::max(a.y(), b.y()) + R);
+    };
     if (std::min(start.z(), K.z()) - R >= h_max) return false;
-    const int m = static_cast<int>(std::ceil(l / spacing));
-    for (int k = 0; k <= m; ++k) {
-      const double t = std::min(l, k * spacing);
-      const Vec3 p = start + t * u;
-      if (p.z() - R >= h_max) {
-        if (u.z() >= 0.0) break;  // rising: every further point is higher
+    if (boxMax(start, K) <= std::min(start.z(), K.z()) - R) return false;
+    constexpr double kPiece = 0.04;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(l / kPiece)));
+    const double pl = l / pieces;
+    const int per = std::max(1, static_cast<int>(std::ceil(pl / spacing)));
+    for (int q = 0; q < pieces; ++q) {
+      const Vec3 pa = start + (q * pl) * u, pb = start + ((q + 1) * pl) * u;
+      const double low = std::min(pa.z(), pb.z()) - R;
+      if (low >= h_max) {
+        if (u.z() >= 0.0) break;  // rising: every further piece is higher
         continue;
       }
-      if (sphereHits(p.x(), p.y(), p.z(), R)) return true;
+      if (boxMax(pa, pb) <= low) continue;
+      for (int k = (q == 0 ? 0 : 1); k <= per; ++k) {
+        const Vec3 p = pa + (k * pl / per) * u;
+        if (sphereHits(p.x(), p.y(), p.z(), R)) return true;
+      }
     }
     return false;
   }
@@ -196,6 +233,15 @@ FootholdEvaluator::FootholdEvaluator(const Model& model, int leg,
         cos_b0_ = U2_.x() / L2_;
         sin_b0_ = U2_.y() / L2_;
         c_prime_ = a1_.dot(p - o0_);
+        a01_ = a0_.dot(a1_);
+        a0xa1_ = a0_.cross(a1_);
+        f1_ = e1_.cross(a0_);
+        f2_ = e2_.cross(a0_);
+        e1a0_ = e1_.dot(a0_);
+        e2a0_ = e2_.dot(a0_);
+        e1d01_ = e1_.dot(o0_ - o1_);
+        e2d01_ = e2_.dot(o0_ - o1_);
+        inv_2L1L2_ = 1.0 / (2.0 * L1_ * L2_);
         closed_form_ = true;
       }
     }
@@ -234,12 +280,12 @@ bool FootholdEvaluator::calcReach(const Vec3& p_BF, Vec3* p_B_knee) const {
   auto inRange = [&](int k, double c, double s) {
     return c * cmid_[k] + s * smid_[k] >= chalf_[k];
   };
+  // Seven dot products of the target; everything else is scalar.
   const Vec3 v = p_BF - o0_;
   const double a0v = a0_.dot(v);
-  const double a01 = a0_.dot(a1_);
-  const double A = a1_.dot(v) - a01 * a0v;
-  const double B = a0_.cross(a1_).dot(v);
-  const double C = c_prime_ - a01 * a0v;
+  const double A = a1_.dot(v) - a01_ * a0v;
+  const double B = a0xa1_.dot(v);
+  const double C = c_prime_ - a01_ * a0v;
   const double rho2 = A * A + B * B;
   if (!(rho2 > 1e-18)) return false;
   double disc = rho2 - C * C;
@@ -247,26 +293,29 @@ bool FootholdEvaluator::calcReach(const Vec3& p_BF, Vec3* p_B_knee) const {
     if (disc < -1e-12 * rho2) return false;
     disc = 0.0;
   }
-  const double S = std::sqrt(disc);
-  const Vec3 a0xv = a0_.cross(v);
+  const double S = std::sqrt(disc), inv_rho2 = 1.0 / rho2;
+  const double e1v = e1_.dot(v), e2v = e2_.dot(v), f1v = f1_.dot(v), f2v = f2_.dot(v);
   bool found = false;
   double best = -1e300;
   for (int sg0 = 0; sg0 < 2; ++sg0) {
+    if (sg0 == 1 && S == 0.0) break;
     const double sgn = sg0 == 0 ? 1.0 : -1.0;
-    const double c0 = (A * C + sgn * B * S) / rho2;
-    const double s0 = (B * C - sgn * A * S) / rho2;
+    const double c0 = (A * C + sgn * B * S) * inv_rho2;
+    const double s0 = (B * C - sgn * A * S) * inv_rho2;
     if (!inRange(0, c0, s0)) continue;
-    const Vec3 w = v * c0 - a0xv * s0 + a0_ * (a0v * (1.0 - c0));
-    const Vec3 d = o0_ + w - o1_;
-    const double Tx = e1_.dot(d), Ty = e2_.dot(d);
+    // w = R0(-q0) v: e.(w + o0 - o1) with e.(a0 x v) = v.(e x a0).
+    const double k1 = a0v * (1.0 - c0);
+    const double Tx = c0 * e1v - s0 * f1v + e1a0_ * k1 + e1d01_;
+    const double Ty = c0 * e2v - s0 * f2v + e2a0_ * k1 + e2d01_;
     const double D2 = Tx * Tx + Ty * Ty;
     if (!(D2 > 1e-18)) continue;
-    double kappa = (D2 - L1_ * L1_ - L2_ * L2_) / (2.0 * L1_ * L2_);
+    double kappa = (D2 - L1_ * L1_ - L2_ * L2_) * inv_2L1L2_;
     if (std::abs(kappa) > 1.0) {
       if (std::abs(kappa) > 1.0 + 1e-12) continue;
       kappa = kappa > 0 ? 1.0 : -1.0;
     }
     const double sb = std::sqrt(std::max(0.0, 1.0 - kappa * kappa));
+    const double inv_D2 = 1.0 / D2;
     for (int sg2 = 0; sg2 < 2; ++sg2) {
       if (sg2 == 1 && sb == 0.0) break;
       const double sbeta = sg2 == 0 ? sb : -sb;
@@ -275,8 +324,8 @@ bool FootholdEvaluator::calcReach(const Vec3& p_BF, Vec3* p_B_knee) const {
       if (!inRange(2, c2, s2_ * sp2)) continue;
       const double Sx = L1_ + c2 * U2_.x() - sp2 * U2_.y();
       const double Sy = sp2 * U2_.x() + c2 * U2_.y();
-      const double c1 = (Sx * Tx + Sy * Ty) / D2;
-      const double s1 = (Sx * Ty - Sy * Tx) / D2;
+      const double c1 = (Sx * Tx + Sy * Ty) * inv_D2;
+      const double s1 = (Sx * Ty - Sy * Tx) * inv_D2;
       if (!inRange(1, c1, s1)) continue;
       if (!p_B_knee) return true;
       const double score = c0 * cnom_[0] + s0 * snom_[0] + c1 * cnom_[1] + s1 * snom_[1] +
@@ -335,13 +384,14 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
   // Scratch: SATs of the edge slopes and their squares, the max filter, a row buffer.
   const int n1 = n + 1;
   const std::size_t sat = static_cast<std::size_t>(n1) * n1;
-  out.scratch.resize(4 * sat + 2 * N);
+  out.scratch.resize(4 * sat + 6 * N);
   double* Sx = out.scratch.data();   // horizontal edges (i, j)-(i, j+1): (n) x (n-1)
   double* Sx2 = Sx + sat;
   double* Sy = Sx2 + sat;            // vertical edges (i, j)-(i+1, j): (n-1) x (n)
   double* Sy2 = Sy + sat;
   double* mx = Sy2 + sat;
   double* tmp = mx + N;
+  double* rt = tmp + N;  // 4 levels of row sparse tables
 
   // ---- g_t: roughness by summed-area tables --------------------------------------------------
   // S[(i+1) * n1 + (j+1)] = sum over edges with row <= i, col <= j.
@@ -408,6 +458,22 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
   const double c = 0.5 * (n - 1);
   Grid g{h, mx, n, res, 0.5 * res, inv_res, map.centre.x() - c * res, map.centre.y() - c * res,
          h_max};
+  // Row sparse tables for box maxima (shin tube), built on first need.
+  auto ensureTables = [&] {
+    if (g.rt) return;
+    std::copy(h, h + N, rt);
+    int levels = 1;
+    for (int b = 1; b < 4 && (1 << b) <= n; ++b, ++levels) {
+      const double* prev = rt + (b - 1) * N;
+      double* cur = rt + b * N;
+      const int half = 1 << (b - 1);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j + (1 << b) <= n; ++j)
+          cur[i * n + j] = std::max(prev[i * n + j], prev[i * n + j + half]);
+    }
+    g.rt = rt;
+    g.levels = levels;
+  };
 
   // Lift-off foot centre (hip frame).
   const Vec2 lift_xy = query.liftoff ? *query.liftoff
@@ -430,7 +496,12 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
     sn[k] = std::sin(th);
   }
   const double hs = s_.step_height;
-  const double z_skip = h_max + std::max(R_foot, R_shin);
+  // Swing samples at which the shin is checked: shin_swing_samples of them, evenly spread.
+  bool shin_sample[201] = {};
+  for (int q = 1; q <= s_.shin_swing_samples; ++q) {
+    const int k = static_cast<int>(std::lround(static_cast<double>(NS) * q / (s_.shin_swing_samples + 1)));
+    if (k >= 1 && k < NS) shin_sample[k] = true;
+  }
   const bool all = s_.all_reasons != 0;
 
   for (int i = 0; i < n; ++i) {
@@ -441,32 +512,43 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
       // g_k and the stance knee.
       const Vec3 T(g.x0 + j * res, g.y0 + i * res, h[idx] + r_foot_);
       Vec3 knee_B;
-      const bool reach = calcReach(toTrunk(T), &knee_B);
+      const bool shin_low = T.z() - R_shin < h_max;  // else the shin is above every column
+      const bool reach = calcReach(toTrunk(T), shin_low ? &knee_B : nullptr);
       if (!reach) {
         why |= kKinematics;
         if (!all) continue;
       }
       // g_l at stance.
-      if (reach && g.shinHits(T, fromTrunk(knee_B), r_foot_, R_shin, s_.shin_spacing)) {
-        why |= kLegCollision;
-        if (!all) continue;
+      if (reach && shin_low) {
+        ensureTables();
+        if (g.shinHits(T, fromTrunk(knee_B), r_foot_, R_shin, s_.shin_spacing)) {
+          why |= kLegCollision;
+          if (!all) continue;
+        }
       }
       // Swing: samples low enough to matter form a prefix and a suffix of k (z is unimodal).
       const Vec3 D = T - L;
       auto sample = [&](int k) {
         return Vec3(L.x() + D.x() * cs[k], L.y() + D.y() * cs[k], L.z() + D.z() * cs[k] + hs * sn[k]);
       };
+      // Foot: only columns near the chord matter; shin: any column (its knee is unknown).
+      ensureTables();
+      const double corridor = g.rectMax(std::min(L.x(), T.x()) - R_foot, std::max(L.x(), T.x()) + R_foot,
+                                        std::min(L.y(), T.y()) - R_foot, std::max(L.y(), T.y()) + R_foot);
+      const double z_foot = corridor + R_foot;
+      const bool shin_swing = s_.shin_swing_samples > 0;
+      const double z_low = shin_swing ? std::max(z_foot, h_max + R_shin) : z_foot;
       int k_end = 1;  // prefix [1, k_end)
-      while (k_end < NS && sample(k_end).z() < z_skip) ++k_end;
+      while (k_end < NS && sample(k_end).z() < z_low) ++k_end;
       int k_beg = NS - 1;  // suffix (k_beg, NS-1]
-      while (k_beg >= k_end && sample(k_beg).z() < z_skip) --k_beg;
+      while (k_beg >= k_end && sample(k_beg).z() < z_low) --k_beg;
       auto check = [&](int k) {
         const Vec3 p = sample(k);
-        if (!(why & kFootCollision) && g.sphereHits(p.x(), p.y(), p.z(), R_foot)) {
+        if (!(why & kFootCollision) && p.z() < z_foot && g.sphereHits(p.x(), p.y(), p.z(), R_foot)) {
           why |= kFootCollision;
         }
         if (!all && why) return;
-        if (!(why & kLegCollision) && p.z() - R_shin < h_max) {
+        if (!(why & kLegCollision) && shin_sample[k] && p.z() - R_shin < h_max) {
           Vec3 kb;
           if (calcReach(toTrunk(p), &kb) &&
               g.shinHits(p, fromTrunk(kb), r_foot_, R_shin, s_.shin_spacing)) {

@@ -67,7 +67,8 @@ struct FootholdEvaluationSettings {
   double step_height = 0.10;         ///< [m] h_s, apex above the chord
   double liftoff_distance = 0.14;    ///< [m] lift-off point behind the nominal along x
   int swing_samples = 20;            ///< [-] N, swing path samples theta_k = pi k / N
-  double shin_spacing = 0.01;        ///< [m] between the shin tube's sample spheres
+  double shin_spacing = 0.02;        ///< [m] between the shin tube's sample spheres
+  int shin_swing_samples = 4;        ///< [-] swing samples at which the shin is checked
   double collision_tolerance = 0.002;  ///< [m] penetration depth tolerated
   int all_reasons = 0;  ///< [-] 1: every criterion on every cell; 0: collision checks
                         ///< only on cells not yet discarded (same feasible mask, faster)
@@ -89,6 +90,8 @@ struct FootholdEvaluationSettings {
             "swing path samples N (theta = pi k / N)");
     v.field("shin_spacing", shin_spacing, "m", Range::closed(0.001, 0.1),
             "spacing of the shin tube's sample spheres");
+    v.field("shin_swing_samples", shin_swing_samples, "-", Range::closed(0, 200),
+            "swing samples (evenly spread) at which the shin is checked");
     v.field("collision_tolerance", collision_tolerance, "m", Range::closed(0.0, 0.05),
             "penetration depth tolerated (column staircase on slopes)");
     v.field("all_reasons", all_reasons, "-", Range::closed(0, 1),
@@ -198,6 +201,8 @@ class FootholdEvaluator {
   double L1_ = 0, L2_ = 0, a1o2_ = 0;  // link lengths in the plane, a1 component of o2 - o1
   Vec2 U1_, U2_;         // planar link vectors at q = 0
   double cos_b0_ = 1, sin_b0_ = 0;  // angle from U1 to U2
+  double a01_ = 0, e1a0_ = 0, e2a0_ = 0, e1d01_ = 0, e2d01_ = 0, inv_2L1L2_ = 0;
+  Vec3 a0xa1_, f1_, f2_;  // a0 x a1, e1 x a0, e2 x a0
   std::array<double, 3> cmid_, smid_, chalf_;  // joint range sector tests
   std::array<double, 3> cnom_, snom_;
   std::vector<int> order_;  // cells by distance to the centre, then index

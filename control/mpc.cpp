@@ -151,6 +151,7 @@ MpcProblem MpcController::buildProblem(const MpcInput& in) const {
   MpcProblem pb;
   const int N = s_.samples;
   pb.dt = getSamplingTime();
+  pb.gait_time = in.gait_time;
   const double yaw = in.rpy.z();
   const Mat3 R_WH = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
   const Vec3 v_W = R_WH * Vec3(in.v_cmd_H.x(), in.v_cmd_H.y(), 0.0);
@@ -393,7 +394,30 @@ MpcResult MpcController::solveCondensed(const MpcProblem& pb) {
   const QpProblem qp = buildCondensedQp(pb, &map);
   DenseQpSettings ds;
   ds.max_iterations = s_.max_qp_iterations;
-  const QpSolution sol = solveDenseQp(qp, ds);
+  // Constraint rows: 6 per stance force triple, in the order of `map` (3 entries a foot).
+  std::vector<int> guess;
+  if (s_.warm_start && !last_active_.empty()) {
+    const double shift = pb.gait_time - last_gait_time_;
+    for (std::size_t f = 0; 3 * f < map.size(); ++f) {
+      const int j = map[3 * f].first, leg = map[3 * f].second / 3;
+      for (const ActiveKey& k : last_active_) {
+        if (k.leg == leg && std::abs(k.t - shift - j * pb.dt) < 0.5 * pb.dt) {
+          guess.push_back(static_cast<int>(6 * f) + k.row);
+        }
+      }
+    }
+  }
+  const QpSolution sol = s_.warm_start ? solveDenseQp(qp, ds, guess) : solveDenseQp(qp, ds);
+  if (sol.ok()) {
+    last_active_.clear();
+    last_gait_time_ = pb.gait_time;
+    for (Eigen::Index i = 0; i < sol.lambda_in.size(); ++i) {
+      if (sol.lambda_in[i] <= 0.0) continue;
+      const std::size_t f = static_cast<std::size_t>(i / 6);
+      last_active_.push_back({map[3 * f].first * pb.dt, map[3 * f].second / 3,
+                              static_cast<int>(i % 6)});
+    }
+  }
   if (export_requested_) {
     exported_ = qpToJson("condensed", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
     export_requested_ = false;
@@ -503,7 +527,7 @@ MpcResult MpcController::solveSparse(const MpcProblem& pb) {
   // Warm start: the previous solution shifted by one sample.
   Eigen::VectorXd warm;
   const Eigen::VectorXd* warm_ptr = nullptr;
-  if (sparse_->last_z.size() == n) {
+  if (s_.warm_start && sparse_->last_z.size() == n) {
     warm = Eigen::VectorXd::Zero(n);
     warm.head(n - nb) = sparse_->last_z.tail(n - nb);
     warm.tail(nb) = sparse_->last_z.tail(nb);

@@ -41,6 +41,7 @@ struct MpcSettings {
   double weight_angular_velocity = 1.0;  ///< L on omega [s^2/rad^2]
   double weight_velocity = 1.0;     ///< L on r_dot [s^2/m^2]
   double weight_input = 1e-9;       ///< K [1/N^2]
+  int warm_start = 1;               ///< 1: warm-start each solve from the last one
   double friction = 0.6;            ///< mu [-]
   double f_min = 10.0;              ///< u_min on F_z [N]
   double f_max = 2000.0;            ///< u_max on F_z [N]
@@ -60,6 +61,8 @@ struct MpcSettings {
             Range::closed(0, 1e9), "L_omega");
     v.field("weight_velocity", weight_velocity, "s^2/m^2", Range::closed(0, 1e9), "L_rdot");
     v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3), "K (> 0)");
+    v.field("warm_start", warm_start, "-", Range::closed(0, 1),
+            "1: warm starts across solves (active set / shifted primal)");
     v.field("friction", friction, "-", Range::openLow(0, 3), "mu");
     v.field("f_min", f_min, "N", Range::closed(0, 1e4), "u_min");
     v.field("f_max", f_max, "N", Range::openLow(0, 1e5), "u_max");
@@ -93,6 +96,7 @@ struct MpcInput {
 /// The reference, contact schedule and model over the horizon (built before solving).
 struct MpcProblem {
   double dt = 0.0;                         ///< sampling time dt_s [s]
+  double gait_time = 0.0;                  ///< [s] when it was built
   MpcState x0 = MpcState::Zero();
   std::vector<MpcState> x_ref;             ///< x_d[1..N]
   std::vector<std::array<bool, kNumLegs>> stance;       ///< input interval j = 0..N-1
@@ -162,6 +166,14 @@ class MpcController {
   MpcFormulation formulation_;
   std::unique_ptr<SparseImpl> sparse_;
   std::function<Vec3(int, const Vec3&)> foothold_fn_;
+  // Warm start of the condensed QP: the last solve's active constraints as
+  // (time of their interval from that solve's start, leg, pyramid row), and its gait time.
+  struct ActiveKey {
+    double t;
+    int leg, row;
+  };
+  std::vector<ActiveKey> last_active_;
+  double last_gait_time_ = 0.0;
   bool export_requested_ = false;
   std::string exported_;
 };

@@ -61,8 +61,9 @@ namespace {
 // unconstrained minimum (the common case in the MPC needs just one Cholesky solve).
 class GoldfarbIdnani {
  public:
-  GoldfarbIdnani(const QpProblem& p, const DenseQpSettings& s)
-      : p_(p), s_(s), n_(p.numVariables()) {}
+  GoldfarbIdnani(const QpProblem& p, const DenseQpSettings& s,
+                 const std::vector<int>* guess = nullptr)
+      : p_(p), s_(s), n_(p.numVariables()), guess_(guess) {}
 
   QpSolution solve() {
     QpSolution sol;
@@ -76,6 +77,24 @@ class GoldfarbIdnani {
     int iter = 0;
     for (int e = 0; e < n_eq; ++e) {
       if (!addConstraint(-e - 1, iter)) return finish(sol, iter, QpStatus::Infeasible);
+    }
+    // Warm start: the guessed active constraints first, while any of them is violated.
+    if (guess_) {
+      while (iter < s_.max_iterations) {
+        int p = -1;
+        double worst = -s_.feasibility_tol;
+        for (int i : *guess_) {
+          if (i < 0 || i >= p_.A_in.rows() || isActive(i)) continue;
+          const double viol = (p_.A_in.row(i).dot(x_) - p_.b_in[i]) /
+                              std::max(1.0, p_.A_in.row(i).norm());
+          if (viol < worst) {
+            worst = viol;
+            p = i;
+          }
+        }
+        if (p < 0) break;
+        if (!addConstraint(p, iter)) return finish(sol, iter, QpStatus::Infeasible);
+      }
     }
     while (true) {
       if (iter >= s_.max_iterations) return finish(sol, iter, QpStatus::MaxIterations);
@@ -264,6 +283,7 @@ class GoldfarbIdnani {
   const QpProblem& p_;
   const DenseQpSettings& s_;
   int n_ = 0;
+  const std::vector<int>* guess_ = nullptr;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   bool have_J_ = false;
   Eigen::MatrixXd J_, R_;
@@ -273,6 +293,13 @@ class GoldfarbIdnani {
 };
 
 }  // namespace
+
+QpSolution solveDenseQp(const QpProblem& p, const DenseQpSettings& settings,
+                        const std::vector<int>& active_guess) {
+  p.validate();
+  GoldfarbIdnani gi(p, settings, &active_guess);
+  return gi.solve();
+}
 
 QpSolution solveDenseQp(const QpProblem& p, const DenseQpSettings& settings) {
   p.validate();

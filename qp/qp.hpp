@@ -6,6 +6,7 @@
 // H symmetric positive definite.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace trotlab {
 
@@ -52,5 +53,12 @@ struct DenseQpSettings {
 /// torque mapper used). Exact up to rounding; reports Infeasible when no point satisfies
 /// the constraints and NotConvex when H is not positive definite.
 QpSolution solveDenseQp(const QpProblem& p, const DenseQpSettings& settings = {});
+
+/// The same, warm-started from a guess of the active inequalities (e.g. the previous MPC
+/// solve's, shifted): those among them that are violated are added first, most violated
+/// first, which saves the wrong additions and drops a cold start makes. The optimum does
+/// not depend on the guess.
+QpSolution solveDenseQp(const QpProblem& p, const DenseQpSettings& settings,
+                        const std::vector<int>& active_guess);
 
 }  // namespace trotlab

@@ -63,8 +63,7 @@ struct Pattern {
     if (rows != m.rows() || cols != m.cols() ||
         static_cast<Eigen::Index>(inner.size()) != m.nonZeros())
       return false;
-    if (!outer.empty() && !std::equal(outer.begin(), outer.end(), m.outerIndexPtr()))
-      return false;
+    if (!outer.empty() && !std::equal(outer.begin(), outer.end(), m.outerIndexPtr())) return false;
     return inner.empty() || std::equal(inner.begin(), inner.end(), m.innerIndexPtr());
   }
 };
@@ -155,19 +154,19 @@ struct SparseQpSolver::Impl {
 
   // Per-solve data.
   const SparseQpSettings* set = nullptr;
-  RowSpMat Aeq, Ain;                // row-major copies (for the row-wise assembly)
-  std::vector<char> eq_zero_row;    ///< all-zero equality rows: ignored (y = 0 there)
-  std::vector<double> base;         ///< values of K without the W and regularisation terms
-  double rho = 0.0, delta = 0.0;    ///< regularisation in the current factorisation
-  VectorXd sol, res, tmp;           ///< linear-solve workspace (size N)
+  RowSpMat Aeq, Ain;              // row-major copies (for the row-wise assembly)
+  std::vector<char> eq_zero_row;  ///< all-zero equality rows: ignored (y = 0 there)
+  std::vector<double> base;       ///< values of K without the W and regularisation terms
+  double rho = 0.0, delta = 0.0;  ///< regularisation in the current factorisation
+  VectorXd sol, res, tmp;         ///< linear-solve workspace (size N)
 
   Impl() {
     cholmod_start(&cc);
-    cc.print = 0;                         // report through the return status only
+    cc.print = 0;  // report through the return status only
     cc.error_handler = nullptr;
-    cc.supernodal = CHOLMOD_SIMPLICIAL;   // simplicial LDL^T (works for indefinite matrices)
-    cc.final_ll = 0;                      // keep LDL^T, do not convert to LL^T
-    cc.nmethods = 1;                      // AMD only (no METIS/NESDIS trials)
+    cc.supernodal = CHOLMOD_SIMPLICIAL;  // simplicial LDL^T (works for indefinite matrices)
+    cc.final_ll = 0;                     // keep LDL^T, do not convert to LL^T
+    cc.nmethods = 1;                     // AMD only (no METIS/NESDIS trials)
     cc.method[0].ordering = CHOLMOD_AMD;
     cc.postorder = 1;
   }
@@ -223,8 +222,8 @@ void SparseQpSolver::Impl::analyse(const SpMat& H) {
     nnz += r.size();
   }
 
-  K = cholmod_allocate_sparse(N, N, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1,
-                              CHOLMOD_REAL, &cc);
+  K = cholmod_allocate_sparse(N, N, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL,
+                              &cc);
   if (!K) throw std::runtime_error("sparse QP: CHOLMOD could not allocate the KKT matrix");
   int* Kp = static_cast<int*>(K->p);
   int* Ki = static_cast<int*>(K->i);
@@ -247,8 +246,8 @@ void SparseQpSolver::Impl::analyse(const SpMat& H) {
   for (int i = 0; i < m_in; ++i)
     for (int a = in_outer[i]; a < in_outer[i + 1]; ++a)
       for (int b = a; b < in_outer[i + 1]; ++b)
-        in_slot.push_back(slot(std::min(in_inner[a], in_inner[b]),
-                               std::max(in_inner[a], in_inner[b])));
+        in_slot.push_back(
+            slot(std::min(in_inner[a], in_inner[b]), std::max(in_inner[a], in_inner[b])));
   eq_slot.clear();
   for (int i = 0; i < m_eq; ++i)
     for (RowSpMat::InnerIterator it(Aeq, i); it; ++it)
@@ -523,8 +522,8 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
     maskEq(e2);
     e3 = -r_i - (Ain * ox - os);
     e4 = -rsz - (z.cwiseProduct(os) + s_.cwiseProduct(oz));
-    return std::max({infNorm(e1) / sc_d, std::max(infNorm(e2), infNorm(e3)) / sc_p,
-                     infNorm(e4) / sc_c});
+    return std::max(
+        {infNorm(e1) / sc_d, std::max(infNorm(e2), infNorm(e3)) / sc_p, infNorm(e4) / sc_c});
   };
   // Newton step for the complementarity right-hand side rsz. Iterative refinement runs on
   // the full, unregularised equations: their residuals involve H, A, s and z but not
@@ -612,9 +611,12 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
   // (diverging iterates break the factorisation before they reach eps_inf); else
   // MaxIterations.
   auto stopEarly = [&](int it) {
-    if (have_best) finish(QpStatus::Solved, it);
-    else if (certified(std::sqrt(eps_inf))) finish(QpStatus::Infeasible, it);
-    else finish(QpStatus::MaxIterations, it);
+    if (have_best)
+      finish(QpStatus::Solved, it);
+    else if (certified(std::sqrt(eps_inf)))
+      finish(QpStatus::Infeasible, it);
+    else
+      finish(QpStatus::MaxIterations, it);
     return out;
   };
 
@@ -707,6 +709,8 @@ QpSolution SparseQpSolver::Impl::solve(const SparseQpProblem& p, const SparseQpS
 
 SparseQpSolver::SparseQpSolver() : impl_(std::make_unique<Impl>()) {}
 SparseQpSolver::~SparseQpSolver() = default;
+SparseQpSolver::SparseQpSolver(SparseQpSolver&&) noexcept = default;
+SparseQpSolver& SparseQpSolver::operator=(SparseQpSolver&&) noexcept = default;
 
 QpSolution SparseQpSolver::solve(const SparseQpProblem& p, const SparseQpSettings& s,
                                  const Eigen::VectorXd* warm_x) {

@@ -15,10 +15,11 @@
 //   [ H + A_in^T diag(z/s) A_in + rho I    A_eq^T   ] [ dx ]   [ r1 ]
 //   [ A_eq                                -delta I  ] [ -dy] = [ r2 ]
 // twice (predictor and corrector) with one sparse LDL^T factorisation (SuiteSparse CHOLMOD,
-// simplicial, AMD ordering). Quasi-definite matrices (Vanderbei 1995) have an LDL^T
-// factorisation for every symmetric permutation, so no pivoting is needed; the small static
-// regularisations rho, delta are removed again by iterative refinement against the
-// unregularised system.
+// simplicial, AMD ordering, analysed once per sparsity pattern). Quasi-definite matrices
+// (Vanderbei 1995) have an LDL^T factorisation for every symmetric permutation, so no
+// pivoting is needed. Each step is refined iteratively on the full (unreduced,
+// unregularised) Newton equations, which removes the small static regularisations rho,
+// delta and the rounding of the large entries z_i / s_i near the solution.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
@@ -47,11 +48,15 @@ struct SparseQpProblem {
 KktResiduals calcKktResiduals(const SparseQpProblem& p, const QpSolution& s);
 
 struct SparseQpSettings {
-  /// Interior-point iterations; each costs one numeric factorisation and two or three
-  /// triangular solves (more with refinement). 15-25 are typical for MPC problems.
+  /// Interior-point iterations; each costs one numeric factorisation and two to eight
+  /// triangular solves (predictor, corrector, refinement). 12-22 are typical for the MPC.
   int max_iterations = 50;
   /// Relative KKT tolerance for "Solved": primal residuals <= tol (1 + data/iterate scale),
-  /// stationarity <= tol (1 + gradient scale), max_i z_i s_i <= tol (1 + |objective|).
+  /// stationarity <= tol (1 + gradient scale), max_i z_i s_i <= tol (1 + |objective|), and
+  /// every pair decided, min(s_i, z_i) <= tol (1 + max(s_i, z_i)), so that weakly active
+  /// constraints do not leave x off by ~tol |objective| / z_i. Where rounding stops the
+  /// pairs from being decided (degenerate pairs, z_i / s_i beyond ~1e16), the last iterate
+  /// that met the residual tests is returned as Solved.
   double tolerance = 1e-10;
   /// rho: static primal regularisation added to the (1,1) block (absolute). Makes the
   /// block positive definite for PSD H; removed by iterative refinement.
@@ -59,8 +64,8 @@ struct SparseQpSettings {
   /// delta: static dual regularisation, -delta I in the (2,2) block (absolute). Makes the
   /// matrix quasi-definite even with dependent or all-zero equality rows.
   double dual_regularization = 1e-10;
-  /// Iterative-refinement steps (at most) per linear solve, against the unregularised
-  /// reduced system; stops early once the residual is at rounding level.
+  /// Iterative-refinement steps (at most) per Newton step, on the full Newton equations;
+  /// stops early once their residual is below 1e-3 tolerance (relative).
   int refinement_steps = 3;
   /// Fraction of the step to the boundary of s, z >= 0 that is taken (tau in (0, 1)).
   double step_fraction = 0.99;
@@ -81,28 +86,32 @@ struct SparseQpSettings {
 
 /// Reusable sparse interior-point QP solver. Keeps the CHOLMOD workspace and the symbolic
 /// analysis (AMD ordering, elimination tree, pattern of L) between calls. Not thread-safe:
-/// use one solver per thread.
+/// use one solver per thread. Movable (a moved-from solver may only be assigned or destroyed).
 class SparseQpSolver {
  public:
   SparseQpSolver();
   ~SparseQpSolver();
+  SparseQpSolver(SparseQpSolver&&) noexcept;
+  SparseQpSolver& operator=(SparseQpSolver&&) noexcept;
   SparseQpSolver(const SparseQpSolver&) = delete;
   SparseQpSolver& operator=(const SparseQpSolver&) = delete;
 
   /// Solves p. If the sparsity pattern of H, A_eq and A_in (stored entries, explicit zeros
   /// included) equals the previous call's, the symbolic analysis is reused and only numeric
   /// factorisations are done. warm_x (optional, size n) initialises x; slacks and
-  /// multipliers are still pushed into the interior, so it changes little for an IPM but
-  /// never the answer. Returns Solved, Infeasible (primal infeasible, or dual infeasible,
-  /// i.e. unbounded below), NotConvex (the reduced Hessian has the wrong inertia even
-  /// with raised regularisation: H not PSD) or MaxIterations. Throws std::invalid_argument
-  /// on invalid data.
+  /// multipliers are still pushed into the interior (>= 1), so it changes little for an IPM
+  /// but never the answer. Returns Solved (lambda_in > 0 everywhere, tiny where inactive),
+  /// Infeasible (primal infeasible, or dual infeasible, i.e. unbounded below; also all-zero
+  /// rows with b_eq != 0 or b_in > 0), NotConvex (H + rho I, bordered by A_eq, has the wrong
+  /// inertia even with rho raised to 1e-6: H not PSD) or MaxIterations. Throws
+  /// std::invalid_argument on invalid data or settings.
   QpSolution solve(const SparseQpProblem& p, const SparseQpSettings& s = {},
                    const Eigen::VectorXd* warm_x = nullptr);
 
   /// Symbolic analyses done so far (one per new sparsity pattern).
   int analyses() const;
-  /// Numeric factorisations done so far (about one per IPM iteration).
+  /// Numeric factorisations done so far (one per IPM iteration, two per solve for the
+  /// convexity check and the initial point, plus retries with raised regularisation).
   int factorizations() const;
   /// Wall-clock seconds spent in the numeric factorisations so far.
   double factorizationSeconds() const;

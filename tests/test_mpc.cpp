@@ -318,6 +318,35 @@ TEST(Mpc, FailedSolvesFallBackSmoothly) {
   EXPECT_LE(maxJump(bad), 2.0 * maxJump(good));
 }
 
+// Warm starts (the previous active set for the condensed QP, the shifted primal for the
+// sparse one) do not change the optimum: a sequence of solves along a trot, warm against
+// cold, agrees to 1e-9 (condensed: same active set, rounding only) / 1e-6 (sparse) of the
+// largest force.
+TEST(Mpc, WarmStartsDoNotChangeTheOptimum) {
+  const Model& model = *hyqreal();
+  MpcSettings s;
+  s.friction = 0.3;  // some active constraints
+  for (MpcFormulation f : {MpcFormulation::Condensed, MpcFormulation::Sparse}) {
+    MpcSettings cold_s = s;
+    cold_s.warm_start = 0;
+    MpcController warm = makeMpc(model, f, s), cold = makeMpc(model, f, cold_s);
+    std::mt19937 rng(9);
+    for (int k = 0; k < 12; ++k) {
+      const MpcInput in = trotInput(model, 0.04 * k, rng, 2.0);
+      const MpcProblem pb = warm.buildProblem(in);
+      const MpcResult a = warm.solve(pb), b = cold.solve(pb);
+      ASSERT_TRUE(a.status == QpStatus::Solved && b.status == QpStatus::Solved);
+      double fmax = 0.0, diff = 0.0;
+      for (std::size_t j = 0; j < a.forces.size(); ++j)
+        for (int leg = 0; leg < kNumLegs; ++leg) {
+          fmax = std::max(fmax, a.forces[j][leg].cwiseAbs().maxCoeff());
+          diff = std::max(diff, (a.forces[j][leg] - b.forces[j][leg]).cwiseAbs().maxCoeff());
+        }
+      EXPECT_LE(diff, (f == MpcFormulation::Condensed ? 1e-9 : 1e-6) * fmax) << k;
+    }
+  }
+}
+
 TEST(Mpc, BadSettingsAreInputErrors) {
   const Model& model = *hyqreal();
   MpcSettings s;
