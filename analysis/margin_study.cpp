@@ -249,7 +249,7 @@ std::string runMarginStudy(const MarginStudyInput& in, const MarginStudySettings
   progress.finish();
 
   struct Row {
-    double mean, median, p10, p90, none, share;
+    double mean, median, p10, p25, p75, p90, none, share;
   };
   std::vector<Row> rows(nm);
   double mean0 = 0.0;
@@ -264,6 +264,8 @@ std::string runMarginStudy(const MarginStudyInput& in, const MarginStudySettings
     r.mean = sum / v.size();
     r.median = quantileOf(v, 0.5);
     r.p10 = quantileOf(v, 0.1);
+    r.p25 = quantileOf(v, 0.25);
+    r.p75 = quantileOf(v, 0.75);
     r.p90 = quantileOf(v, 0.9);
     r.none = none / v.size();
     if (m == 0) mean0 = r.mean;
@@ -274,12 +276,14 @@ std::string runMarginStudy(const MarginStudyInput& in, const MarginStudySettings
   ensureOutputDirectory(dir);
   CsvWriter csv(dir / "margin.csv",
                 {"margin[cells]", "margin[m]", "maps[-]", "mean_feasible[-]",
-                 "median_feasible[-]", "p10_feasible[-]", "p90_feasible[-]",
+                 "median_feasible[-]", "p10_feasible[-]", "p25_feasible[-]",
+                 "p75_feasible[-]", "p90_feasible[-]",
                  "no_feasible_fraction[-]", "feasible_share_vs_m0[-]"});
   for (int m = 0; m < nm; ++m) {
     const Row& r = rows[m];
     csv.rowCells({std::to_string(m), num(m * fs.resolution), std::to_string(items.size()),
-                  num(r.mean), num(r.median), num(r.p10), num(r.p90), num(r.none),
+                  num(r.mean), num(r.median), num(r.p10), num(r.p25), num(r.p75), num(r.p90),
+                  num(r.none),
                   num(r.share)});
   }
   CsvWriter maps(dir / "margin_maps.csv", {"map[-]", "source", "label", "margin[cells]",

@@ -1,9 +1,12 @@
 // trotlab study compensation | push: the control studies of thesis 5.5.
 #include <iostream>
 
+#include "analysis/margin_study.hpp"
 #include "analysis/studies.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
+#include "core/parse.hpp"
+#include "terrain/scenario.hpp"
 #include "terrain/scenario.hpp"
 
 namespace trotlab::cli {
@@ -73,6 +76,59 @@ void addCommonFlags(CLI::App& sub, StudyArgs& a) {
   sub.add_option("--out", a.out, "output directory")->required();
   StudySettings s;
   sub.footer("study section (key [unit] = default  range  meaning):\n" + documentSettings(s));
+}
+
+struct MarginArgs {
+  std::string robot = "hyq", leg = "LF";
+  std::string scenario, path, touchdowns, config, out;
+  MarginStudySettings flags;
+};
+
+void runMarginCommand(const CLI::App& app, MarginArgs a) {
+  MarginStudySettings s;
+  MarginStudyInput in;
+  in.footholds.all_reasons = 0;
+  if (!a.config.empty()) {
+    const YAML::Node cfg = loadConfig(
+        a.config, {"robot", "leg", "scenario", "path", "touchdowns", "study", "footholds"});
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
+    if (cfg["leg"] && !given(app, "--leg")) a.leg = cfg["leg"].as<std::string>();
+    if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = cfg["scenario"].as<std::string>();
+    if (cfg["path"] && !given(app, "--path")) {
+      a.path.clear();
+      if (cfg["path"].IsSequence()) {
+        for (const auto& x : cfg["path"]) a.path += (a.path.empty() ? "" : ",") + x.as<std::string>();
+      } else {
+        a.path = cfg["path"].as<std::string>();
+      }
+    }
+    if (cfg["touchdowns"] && !given(app, "--touchdowns"))
+      a.touchdowns = cfg["touchdowns"].as<std::string>();
+    readSettings(cfg["study"], a.config + ": study", s);
+    readSettings(cfg["footholds"], a.config + ": footholds", in.footholds);
+  }
+  const MarginStudySettings& f = a.flags;
+  if (given(app, "--maps")) s.maps = f.maps;
+  if (given(app, "--seed")) s.seed = f.seed;
+  if (given(app, "--max-margin")) s.max_margin = f.max_margin;
+  if (given(app, "--quantile")) s.quantile = f.quantile;
+  if (given(app, "--map-drift")) s.map_drift = f.map_drift;
+  if (given(app, "--tracking")) s.tracking = f.tracking;
+  checkSettings(s, "--");
+  in.robot = a.robot;
+  in.leg = findLegIndex(a.leg);
+  in.touchdowns = a.touchdowns;
+  require(a.scenario.empty() == a.path.empty(), "--scenario and --path go together");
+  if (!a.scenario.empty()) {
+    const auto v = parseDoubleList("--path", a.path, 4);
+    ScenarioPath p;
+    p.terrain = loadScenario(a.scenario);
+    p.from = Vec2(v[0], v[1]);
+    p.to = Vec2(v[2], v[3]);
+    in.paths.push_back(p);
+  }
+  Model::load(a.robot);  // bad robots fail before any work
+  std::cout << runMarginStudy(in, s, a.out);
 }
 
 }  // namespace
@@ -161,6 +217,38 @@ void addStudyCommand(CLI::App& app) {
     Model::load(a.robot);
     std::cout << runPushStudy(a.robot, a.controllers, s, base, a.out);
   });
+
+  auto mg = std::make_shared<MarginArgs>();
+  CLI::App* margin = study->add_subcommand(
+      "margin",
+      "Uncertainty margin (thesis 4.2.2, Remark 2, Fig. 4.8): feasible footholds per margin "
+      "0..M cells over generated obstacle maps (seeded) and/or maps cut every path_step along "
+      "straight paths through a scenario; the fraction of maps with no feasible foothold; "
+      "with --touchdowns (a rollout's touchdowns.csv) the smallest margin covering the "
+      "prediction-error quantile + map drift + tracking, and what it costs. Writes "
+      "margin.csv, margin_maps.csv, margin_errors.csv and margin.png.");
+  margin->add_option("--robot", mg->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
+  margin->add_option("--leg", mg->leg, "LF, RF, LH or RH")->capture_default_str();
+  addInteger(*margin, "--maps", mg->flags.maps, "-", "generated obstacle maps (0: none)");
+  addInteger(*margin, "--seed", mg->flags.seed, "-", "seed of the generated maps");
+  addInteger(*margin, "--max-margin", mg->flags.max_margin, "cells", "largest margin, <= 7");
+  addNumber(*margin, "--quantile", mg->flags.quantile, "-", "prediction-error quantile");
+  addNumber(*margin, "--map-drift", mg->flags.map_drift, "m", "map-drift term");
+  addNumber(*margin, "--tracking", mg->flags.tracking, "m", "tracking-error term");
+  margin->add_option("--scenario", mg->scenario, "scenario YAML to cut maps from (with --path)");
+  margin->add_option("--path", mg->path, "x0,y0,x1,y1: straight path through the scenario [m]");
+  margin->add_option("--touchdowns", mg->touchdowns, "touchdowns.csv of a rollout (error_apex[m])");
+  margin->add_option("--config", mg->config,
+                     "YAML: robot, leg, scenario, path, touchdowns, study and footholds "
+                     "sections; flags override");
+  margin->add_option("--out", mg->out, "output directory")->required();
+  {
+    MarginStudySettings ms;
+    FootholdEvaluationSettings fs;
+    margin->footer("study section (key [unit] = default  range  meaning):\n" +
+                   documentSettings(ms) + "footholds section:\n" + documentSettings(fs));
+  }
+  margin->callback([mg, margin] { runMarginCommand(*margin, *mg); });
 }
 
 }  // namespace trotlab::cli

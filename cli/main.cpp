@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addLegInertiaCommand(app);
   trotlab::cli::addRolloutCommand(app);
   trotlab::cli::addStudyCommand(app);
+  trotlab::cli::addFootholdsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

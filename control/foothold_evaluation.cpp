@@ -256,6 +256,23 @@ FootholdEvaluator::FootholdEvaluator(const Model& model, int leg,
     snom_[k] = std::sin(q_nominal_[k]);
   }
 
+  // Swing samples theta_k = pi k / N, k = 1..N-1; the shin is checked at
+  // shin_swing_samples of them, evenly spread.
+  const int NS = s_.swing_samples;
+  swing_c_.assign(NS + 1, 0.0);
+  swing_s_.assign(NS + 1, 0.0);
+  shin_sample_.assign(NS + 1, 0);
+  for (int k = 1; k < NS; ++k) {
+    const double th = kPi * k / NS;
+    swing_c_[k] = 0.5 * (1.0 - std::cos(th));
+    swing_s_[k] = std::sin(th);
+  }
+  for (int q = 1; q <= s_.shin_swing_samples; ++q) {
+    const int k = static_cast<int>(
+        std::lround(static_cast<double>(NS) * q / (s_.shin_swing_samples + 1)));
+    if (k >= 1 && k < NS) shin_sample_[k] = 1;
+  }
+
   const int n = s_.cells, c = (n - 1) / 2;
   order_.resize(static_cast<std::size_t>(n) * n);
   std::iota(order_.begin(), order_.end(), 0);
@@ -487,21 +504,11 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
   auto toTrunk = [&](const Vec3& p_hip) -> Vec3 { return R_BH * p_hip + p_B_hip_; };
   auto fromTrunk = [&](const Vec3& p_B) -> Vec3 { return query.R_HB * (p_B - p_B_hip_); };
 
-  // Swing samples theta_k = pi k / N, k = 1..N-1.
   const int NS = s_.swing_samples;
-  double cs[201], sn[201];
-  for (int k = 1; k < NS; ++k) {
-    const double th = kPi * k / NS;
-    cs[k] = 0.5 * (1.0 - std::cos(th));
-    sn[k] = std::sin(th);
-  }
+  const double* cs = swing_c_.data();
+  const double* sn = swing_s_.data();
+  const std::uint8_t* shin_sample = shin_sample_.data();
   const double hs = s_.step_height;
-  // Swing samples at which the shin is checked: shin_swing_samples of them, evenly spread.
-  bool shin_sample[201] = {};
-  for (int q = 1; q <= s_.shin_swing_samples; ++q) {
-    const int k = static_cast<int>(std::lround(static_cast<double>(NS) * q / (s_.shin_swing_samples + 1)));
-    if (k >= 1 && k < NS) shin_sample[k] = true;
-  }
   const bool all = s_.all_reasons != 0;
 
   for (int i = 0; i < n; ++i) {
@@ -531,12 +538,18 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
       auto sample = [&](int k) {
         return Vec3(L.x() + D.x() * cs[k], L.y() + D.y() * cs[k], L.z() + D.z() * cs[k] + hs * sn[k]);
       };
-      // Foot: only columns near the chord matter; shin: any column (its knee is unknown).
-      ensureTables();
-      const double corridor = g.rectMax(std::min(L.x(), T.x()) - R_foot, std::max(L.x(), T.x()) + R_foot,
-                                        std::min(L.y(), T.y()) - R_foot, std::max(L.y(), T.y()) + R_foot);
-      const double z_foot = corridor + R_foot;
+      // Foot: only columns near the chord matter (box maximum, computed only if the global
+      // bound leaves samples to check); shin: any column (its knee is unknown).
       const bool shin_swing = s_.shin_swing_samples > 0;
+      double z_foot = h_max + R_foot;
+      {
+        const double z_glob = shin_swing ? std::max(z_foot, h_max + R_shin) : z_foot;
+        if (!(sample(1).z() < z_glob || sample(NS - 1).z() < z_glob)) continue;
+      }
+      ensureTables();
+      z_foot = g.rectMax(std::min(L.x(), T.x()) - R_foot, std::max(L.x(), T.x()) + R_foot,
+                         std::min(L.y(), T.y()) - R_foot, std::max(L.y(), T.y()) + R_foot) +
+               R_foot;
       const double z_low = shin_swing ? std::max(z_foot, h_max + R_shin) : z_foot;
       int k_end = 1;  // prefix [1, k_end)
       while (k_end < NS && sample(k_end).z() < z_low) ++k_end;

@@ -206,6 +206,8 @@ class FootholdEvaluator {
   std::array<double, 3> cmid_, smid_, chalf_;  // joint range sector tests
   std::array<double, 3> cnom_, snom_;
   std::vector<int> order_;  // cells by distance to the centre, then index
+  std::vector<double> swing_c_, swing_s_;  // (1 - cos theta_k) / 2, sin theta_k
+  std::vector<std::uint8_t> shin_sample_;  // shin checked at swing sample k
 };
 
 /// Convenience: one evaluation with a fresh evaluator.

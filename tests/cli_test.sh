@@ -208,5 +208,49 @@ printf 'robot: hyqreal\ncontroller: C1\nrollout:\n  duration: 0.5\n  vf: 0.3\n' 
 expect_exit 0 "$TROTLAB" rollout --config "$T/good.yaml" --out "$T/ro_cfg"
 check "rollout from a config writes summary.yaml" test -s "$T/ro_cfg/summary.yaml"
 
+# ------------------------------------------------------------------------------------------
+# Foothold evaluation, margin study and heightmap datasets.
+python3 -c "print('\n'.join(','.join(['0']*15) for _ in range(15)))" >"$T/hm15.csv" 2>/dev/null ||
+  for i in $(seq 15); do echo "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0"; done >"$T/hm15.csv"
+head -n 14 "$T/hm15.csv" >"$T/hm14.csv"
+sed '3s/^0,/nan,/' "$T/hm15.csv" >"$T/hm_nan.csv"
+D=$T/fh
+if expect_exit 0 "$TROTLAB" footholds --heightmap "$T/hm15.csv" --out "$D"; then
+  check "footholds writes footholds.csv (226 lines)" test "$(wc -l <"$D/footholds.csv")" -eq 226
+  check "footholds prints the optimal cell" contains "$LAST_OUT" "optimal cell (7, 7)"
+fi
+if [ $HAVE_GNUPLOT -eq 1 ]; then
+  check "footholds writes footholds.png (gnuplot present)" test -s "$D/footholds.png"
+fi
+for bad in "--margin 8" "--margin -1" "--leg XX" "--robot nosuchrobot" "--step-height 2"; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" footholds --heightmap "$T/hm15.csv" $bad --out "$N"
+done
+expect_rejected "$N" "$TROTLAB" footholds --heightmap "$T/hm14.csv" --out "$N"
+expect_rejected "$N" "$TROTLAB" footholds --heightmap "$T/hm_nan.csv" --out "$N"
+expect_rejected "$N" "$TROTLAB" footholds --heightmap "$T/missing.csv" --out "$N"
+expect_rejected "$N" "$TROTLAB" footholds --out "$N"
+expect_rejected "$N" "$TROTLAB" footholds --scenario "$T/missing.yaml" --at 0,0 --out "$N"
+expect_exit 0 "$TROTLAB" heightmaps generate --n 20 --seed 3 --out "$T/hmA"
+expect_exit 0 "$TROTLAB" heightmaps generate --n 20 --seed 3 --out "$T/hmB"
+check "heightmaps generate is deterministic per seed" cmp -s "$T/hmA/heightmaps.csv" "$T/hmB/heightmaps.csv"
+check "heightmaps.csv has 21 lines" test "$(wc -l <"$T/hmA/heightmaps.csv")" -eq 21
+for bad in "--n 0" "--noise -1" "--margin 8" "--leg XX"; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" heightmaps generate $bad --out "$N"
+done
+if expect_exit 0 "$TROTLAB" study margin --maps 20 --max-margin 4 --out "$T/mg"; then
+  check "study margin writes margin.csv" test -s "$T/mg/margin.csv"
+fi
+printf 'leg,error_apex[m]\nLF,0.03\n' >"$T/td.csv"
+printf 'leg,error_apex[m]\nLF,abc\n' >"$T/td_bad.csv"
+expect_exit 0 "$TROTLAB" study margin --maps 10 --touchdowns "$T/td.csv" --out "$T/mg2"
+check "study margin with touchdowns writes margin_errors.csv" test -s "$T/mg2/margin_errors.csv"
+for bad in "--max-margin 8" "--maps 0" "--quantile 2" "--touchdowns $T/missing.csv" \
+  "--touchdowns $T/td_bad.csv" "--leg RH --touchdowns $T/td.csv" "--scenario $T/missing.yaml"; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" study margin --maps 10 $bad --out "$N"
+done
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -44,11 +44,11 @@ RelKkt relativeKkt(const SparseQpProblem& p, const QpSolution& s) {
   const VectorXd ATy = p.A_eq.transpose() * s.lambda_eq;
   const VectorXd ATz = p.A_in.transpose() * s.lambda_in;
   const VectorXd grad = Hx + p.g - ATy - ATz;
-  r.stationarity = infNorm(grad) / (1.0 + std::max({infNorm(Hx), infNorm(p.g), infNorm(ATy),
-                                                    infNorm(ATz)}));
+  r.stationarity =
+      infNorm(grad) / (1.0 + std::max({infNorm(Hx), infNorm(p.g), infNorm(ATy), infNorm(ATz)}));
   const VectorXd Ax_eq = p.A_eq * s.x, Ax_in = p.A_in * s.x;
-  const double scale = 1.0 + std::max({infNorm(Ax_eq), infNorm(p.b_eq), infNorm(Ax_in),
-                                       infNorm(p.b_in)});
+  const double scale =
+      1.0 + std::max({infNorm(Ax_eq), infNorm(p.b_eq), infNorm(Ax_in), infNorm(p.b_in)});
   r.primal = infNorm(Ax_eq - p.b_eq) / scale;
   if (p.A_in.rows()) {
     const VectorXd slack = Ax_in - p.b_in;
@@ -220,12 +220,10 @@ void compareWithDense(SparseQpSolver& solver, const SparseQpProblem& p, Stats& s
   // the required 1e-6 relative (a wrong active set moves x by O(1e-2..1)).
   const double dx = infNorm(sparse.x - dense.x) / (1.0 + infNorm(dense.x));
   EXPECT_LE(dx, 1e-6) << what;
-  EXPECT_NEAR(sparse.objective, dense.objective, 1e-8 * (1.0 + std::abs(dense.objective)))
-      << what;
+  EXPECT_NEAR(sparse.objective, dense.objective, 1e-8 * (1.0 + std::abs(dense.objective))) << what;
   const RelKkt kkt = relativeKkt(p, sparse);
-  EXPECT_LE(kkt.max(), 1e-9) << what << " stat " << kkt.stationarity << " primal "
-                             << kkt.primal << " dual " << kkt.dual << " compl "
-                             << kkt.complementarity;
+  EXPECT_LE(kkt.max(), 1e-9) << what << " stat " << kkt.stationarity << " primal " << kkt.primal
+                             << " dual " << kkt.dual << " compl " << kkt.complementarity;
   // The library's absolute residuals agree with the dense problem's.
   EXPECT_NEAR(calcKktResiduals(p, sparse).max(), calcKktResiduals(dp, sparse).max(), 1e-9);
   st.worst_x = std::max(st.worst_x, dx);
@@ -236,9 +234,9 @@ void compareWithDense(SparseQpSolver& solver, const SparseQpProblem& p, Stats& s
 }
 
 // ---------------------------------------------------------------------------------------
-// 1. MPC problems against the dense solver: quadruped-sized (12 states, 4 legs) for short
-// horizons and smaller ones (4 states, 1-2 legs) for N up to 40, so the dense reference
-// (O(n^3) per active-set change) stays fast.
+// 1. MPC problems against the dense solver: quadruped-sized (12-15 states, 4 legs, up to
+// n = 540 at N = 20) and smaller ones (2-6 states, 1-2 legs) for N up to 40, so that the
+// dense reference (O(n^2) per active-set change) stays fast.
 TEST(SparseQp, MpcProblemsMatchDenseSolver) {
   std::mt19937 rng(2001);
   SparseQpSolver solver;
@@ -246,8 +244,8 @@ TEST(SparseQp, MpcProblemsMatchDenseSolver) {
   struct Case {
     int nx, legs, N, reps;
   };
-  const std::vector<Case> cases{{12, 4, 5, 3}, {12, 4, 6, 1}, {6, 2, 10, 3}, {3, 1, 25, 2},
-                                {2, 1, 40, 1}};
+  const std::vector<Case> cases{{12, 4, 5, 3}, {12, 4, 10, 2}, {6, 2, 10, 3}, {15, 4, 20, 2},
+                                {3, 1, 25, 2}, {6, 2, 40, 1},  {2, 1, 40, 2}};
   for (const Case& c : cases) {
     for (int rep = 0; rep < c.reps; ++rep) {
       MpcShape shape;
@@ -261,9 +259,10 @@ TEST(SparseQp, MpcProblemsMatchDenseSolver) {
       compareWithDense(solver, p, st, what);
     }
   }
-  std::printf("[ info ] %d problems: max |x - x_dense| / (1 + |x_dense|) = %.2e, max relative "
-              "KKT %.2e, max %d iterations, %d active inequalities\n",
-              st.problems, st.worst_x, st.worst_kkt, st.max_iter, st.active);
+  std::printf(
+      "[ info ] %d problems: max |x - x_dense| / (1 + |x_dense|) = %.2e, max relative "
+      "KKT %.2e, max %d iterations, %d active inequalities\n",
+      st.problems, st.worst_x, st.worst_kkt, st.max_iter, st.active);
   // The problems must exercise the inequalities (bounds, force limits, cones).
   EXPECT_GE(st.active, 5 * st.problems);
 }
@@ -283,8 +282,7 @@ TEST(SparseQp, LongHorizonsAndPsdHessianSatisfyKkt) {
       ASSERT_EQ(s.status, QpStatus::Solved) << "N " << N << " psd " << psd;
       const RelKkt kkt = relativeKkt(p, s);
       EXPECT_LE(kkt.max(), 1e-9) << "N " << N << " psd " << psd << " stat " << kkt.stationarity
-                                 << " primal " << kkt.primal << " compl "
-                                 << kkt.complementarity;
+                                 << " primal " << kkt.primal << " compl " << kkt.complementarity;
       EXPECT_LE(s.iterations, 40);
     }
   }
@@ -386,8 +384,7 @@ TEST(SparseQp, InfeasibleProblemsAreDetected) {
       p.b_eq.tail(nx).setConstant(100.0);
     }
     const QpSolution s = solver.solve(p);
-    EXPECT_EQ(s.status, QpStatus::Infeasible) << "rep " << rep << " iterations "
-                                              << s.iterations;
+    EXPECT_EQ(s.status, QpStatus::Infeasible) << "rep " << rep << " iterations " << s.iterations;
   }
   // Dual infeasible (unbounded below): H = diag(1, 0), g = (0, -1), x_1 >= 0 only.
   {
