@@ -40,9 +40,7 @@ void runLegInertiaCommand(const CLI::App& app, LegInertiaArgs a) {
   checkSettings(s, "--");
   const GaitSequence seq = findGaitSequence(a.sequence);
 
-  std::vector<std::string> robots;
-  if (a.robot == "all") robots = shippedRobotNames();
-  else robots.push_back(a.robot);
+  const std::vector<std::string> robots = resolveRobots(a.robot);
 
   // Everything is computed before anything is written: bad input leaves no file behind.
   std::vector<std::shared_ptr<const Model>> models;

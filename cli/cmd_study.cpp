@@ -153,10 +153,7 @@ void addStudyCommand(CLI::App& app) {
     StudySettings s;
     StudyBase base;
     loadStudyConfig(*comp, a, s, base);
-    std::vector<std::string> robots;
-    if (a.robot == "all") robots = shippedRobotNames();
-    else robots.push_back(a.robot);
-    for (const auto& r : robots) Model::load(r);  // bad robots fail before any work
+    const std::vector<std::string> robots = resolveRobots(a.robot);
     std::cout << runCompensationStudy(robots, s, base, a.out);
   });
 
@@ -187,10 +184,7 @@ void addStudyCommand(CLI::App& app) {
     loadStudyConfig(*terr, a, s, base);
     checkRange("--trials", a.trials, "", Range::closed(1, 1000));
     for (const auto& c : a.controllers) findConfiguration(c);
-    std::vector<std::string> robots;
-    if (a.robot == "all") robots = shippedRobotNames();
-    else robots.push_back(a.robot);
-    for (const auto& r : robots) Model::load(r);
+    const std::vector<std::string> robots = resolveRobots(a.robot);
     loadScenario(a.scenario);  // bad scenarios fail before any work
     std::cout << runTerrainStudy(robots, a.controllers, a.scenario, a.trials,
                                  static_cast<unsigned>(a.seed), s, base, a.out);

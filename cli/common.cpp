@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
+#include "models/model.hpp"
 
 namespace trotlab::cli {
 
@@ -27,6 +28,14 @@ YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::
     }
   }
   return root;
+}
+
+std::vector<std::string> resolveRobots(const std::string& robot) {
+  std::vector<std::string> robots;
+  if (robot == "all") robots = shippedRobotNames();
+  else robots.push_back(robot);
+  for (const auto& r : robots) Model::load(r);
+  return robots;
 }
 
 namespace {

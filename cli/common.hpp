@@ -12,6 +12,10 @@ namespace trotlab::cli {
 /// Top-level keys must be among `allowed`.
 YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::string>& allowed);
 
+/// --robot values: "all" = the shipped models, else the one name or path. Each is loaded
+/// once so that a bad robot fails before any work starts.
+std::vector<std::string> resolveRobots(const std::string& robot);
+
 /// True if the option was given on the command line.
 inline bool given(const CLI::App& app, const std::string& name) {
   const CLI::Option* o = app.get_option_no_throw(name);
