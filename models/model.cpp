@@ -62,7 +62,7 @@ void calcGravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const Si
   }
 }
 
-void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::State& state) {
+void setSimbodyState(const RobotState& x, SimTK::State& state) {
   const Quat& qt = x.quat_WB;
   SimTK::Vector& q = state.updQ();
   // Free mobilizer q: quaternion (w, x, y, z), then position of the trunk origin.
@@ -74,7 +74,6 @@ void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::Stat
   for (int j = 0; j < kNumJoints; ++j) q[7 + j] = x.q[j];
   SimTK::Vector& u = state.updU();
   for (int i = 0; i < kNumDofs; ++i) u[i] = x.u[i];
-  (void)bodies;
 }
 
 std::shared_ptr<const Model> Model::load(const std::string& name_or_path) {
@@ -199,7 +198,7 @@ void setState(const Model& model, Data& data, const RobotState& x) {
   require(std::abs(n - 1.0) <= 1e-6,
           "base quaternion has norm " + fmt(n) + " (must be unit within 1e-6)");
   const Model::Impl& mi = model.impl();
-  setSimbodyState(mi.bodies, x, data.impl->state);
+  setSimbodyState(x, data.impl->state);
   mi.system.realize(data.impl->state, SimTK::Stage::Velocity);
   data.p_WC = toEigen(mi.matter.calcSystemMassCenterLocationInGround(data.impl->state));
   data.v_WC = toEigen(mi.matter.calcSystemMassCenterVelocityInGround(data.impl->state));

@@ -26,7 +26,7 @@ void calcGravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const Si
                            double g, SimTK::Vector_<SimTK::SpatialVec>& F);
 
 /// Writes x into a Simbody state (q: quaternion, position, joints; u as given).
-void setSimbodyState(const RobotBodies& bodies, const RobotState& x, SimTK::State& state);
+void setSimbodyState(const RobotState& x, SimTK::State& state);
 
 /// A Simbody system holding one robot under gravity (the model's and the plant's). The
 /// subsystem handles live as long as the system (stack-notes pitfall 3).

@@ -72,7 +72,7 @@ Plant::~Plant() = default;
 void Plant::reset(const RobotState& x0) {
   require(x0.p_WB.allFinite() && x0.q.allFinite() && x0.u.allFinite(),
           "initial state is not finite");
-  setSimbodyState(impl_->bodies, x0, impl_->state);
+  setSimbodyState(x0, impl_->state);
   impl_->state.updTime() = 0.0;
   impl_->system.realize(impl_->state, SimTK::Stage::Velocity);
   time_ = 0.0;

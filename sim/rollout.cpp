@@ -136,6 +136,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     in.t = t;
     in.walking = t >= s.settle;
     in.gait_time = std::max(0.0, t - s.settle);
+    smp.gait_time = in.gait_time;
     in.x = smp.x;
     for (int leg = 0; leg < kNumLegs; ++leg) in.contact[leg] = smp.contact[leg].active;
     const double ramp = s.ramp > 0.0 ? std::clamp(in.gait_time / s.ramp, 0.0, 1.0) : 1.0;

@@ -185,5 +185,22 @@ TEST(Push, OutsideTheRolloutIsAnInputError) {
   EXPECT_NO_THROW(runRollout(plant, ctrl, rs));
 }
 
+// The logged gait time is zero while settling and t - settle afterwards (the CSV column
+// gait_t[s]).
+TEST(RolloutLog, GaitTimeStartsAfterSettling) {
+  const auto model = Model::load("hyqreal");
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  RolloutSettings rs;
+  rs.duration = 0.5;
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_EQ(r.status, "ok");
+  for (const RolloutSample& smp : r.samples) {
+    EXPECT_NEAR(smp.gait_time, std::max(0.0, smp.t - rs.settle), 1e-12) << smp.t;
+  }
+  EXPECT_GT(r.samples.back().gait_time, 0.4);
+}
+
 }  // namespace
 }  // namespace trotlab
