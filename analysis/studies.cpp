@@ -231,6 +231,15 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
     writeRolloutOutputs(dir, run.label + "_", *run.model, r, run.rollout, run.config);
   }
   csv.commit();
+  std::string csvs, names;
+  for (const Run& run : runs) {
+    csvs += (csvs.empty() ? "" : " ") + (dir / (run.label + "_rollout.csv")).string();
+    names += (names.empty() ? "" : " ") + run.label;
+  }
+  renderPlot("terrain.gp",
+             {{"csvs", csvs}, {"names", names},
+              {"title", "terrain crossing: " + scenario.filename().string()}},
+             dir / "terrain.png");
   return text;
 }
 

@@ -280,7 +280,12 @@ FootholdEvaluator::FootholdEvaluator(const Model& model, int leg,
     const int i = k / n - c, j = k % n - c;
     return i * i + j * j;
   };
-  std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) { return d2(x) < d2(y); });
+  // Ties: the smaller sideways offset first (a sideways shift of the support moves the
+  // trunk sideways; an index tie-break would bias it to one side), then the lower index.
+  auto lateral = [&](int k) { return std::abs(k / n - c); };
+  std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) {
+    return d2(x) != d2(y) ? d2(x) < d2(y) : lateral(x) < lateral(y);
+  });
 }
 
 bool FootholdEvaluator::calcReach(const Vec3& p_BF, Vec3* p_B_knee) const {
@@ -498,7 +503,9 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
   require(lift_xy.allFinite(), "foothold evaluation: lift-off point is not finite");
   const int li = std::clamp(static_cast<int>(std::floor((lift_xy.y() - g.y0) * inv_res + 0.5)), 0, n - 1);
   const int lj = std::clamp(static_cast<int>(std::floor((lift_xy.x() - g.x0) * inv_res + 0.5)), 0, n - 1);
-  const Vec3 L(lift_xy.x(), lift_xy.y(), h[li * n + lj] + r_foot_);
+  const double lift_z = query.liftoff_height ? *query.liftoff_height : h[li * n + lj];
+  require(std::isfinite(lift_z), "foothold evaluation: lift-off height is not finite");
+  const Vec3 L(lift_xy.x(), lift_xy.y(), lift_z + r_foot_);
 
   const Mat3 R_BH = query.R_HB.transpose();
   auto toTrunk = [&](const Vec3& p_hip) -> Vec3 { return R_BH * p_hip + p_B_hip_; };

@@ -42,7 +42,8 @@
 //    whose lowest point is above the highest column are skipped (they assume the knee
 //    above the foot, true for the shipped robots).
 // Columns outside the map are unknown and never collide. Optimal foothold: among the
-// feasible cells the one nearest (Euclidean, cells) to the centre cell, ties by lower index
+// feasible cells the one nearest (Euclidean, cells) to the centre cell, ties by the smaller
+// sideways offset |i - c| (no bias to one side), then by lower index
 // (row-major); if none is feasible, the nominal (centre) cell with found = false.
 //
 // Cost (HyQ, one core, generated obstacle maps): see bench/bench_footholds.cpp; the
@@ -140,8 +141,11 @@ Vec3 calcNominalHipPosition(const Model& model, int leg, const Vec3& p_W_foothol
 struct FootholdQuery {
   Mat3 R_HB = Mat3::Identity();  ///< trunk orientation in the horizontal frame (roll, pitch)
   /// Lift-off foothold xy in the hip frame [m]; default: centre - liftoff_distance x.
-  /// Its height is that of the map cell under it (nearest, clamped onto the map).
   std::optional<Vec2> liftoff;
+  /// Height of the lift-off foothold surface in the hip frame [m] (a controller knows where
+  /// the foot stands); default: the height of the map cell under it (nearest, clamped onto
+  /// the map).
+  std::optional<double> liftoff_height;
 };
 
 struct FootholdEvaluation {

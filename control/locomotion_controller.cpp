@@ -100,12 +100,18 @@ void LocomotionController::reset(const RobotState& x0) {
     adapt_[leg].to = adapt_[leg].stance;
   }
   r_ref_.z() = ground_ + com_height_;
+  z_ref_ = r_ref_.z();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    stance_W_[leg] = data_->p_WF[leg];
+    was_stance_[leg] = false;
+  }
 }
 
 void LocomotionController::setTerrain(std::shared_ptr<const Terrain> terrain,
                                       FootholdAdjuster adjuster) {
   terrain_ = terrain ? std::move(terrain) : std::make_shared<FlatTerrain>(0.0);
   adjuster_ = std::move(adjuster);
+  world_swing_ = true;
   mpc_->setFootholdFunction([this](int leg, const Vec3& p) { return findFoothold(leg, p, false); });
 }
 
@@ -149,6 +155,14 @@ void LocomotionController::updateAdaptation(const ControllerInput& in,
       a.target_W = findFoothold(leg, p_hat, true);
       const Vec3 d = R_WH.transpose() * (a.target_W - p_hat);
       a.to = Vec3(d.x(), d.y(), a.to.z());
+      if (world_swing_) {
+        const Vec3 up = model.description().legs[leg].foot_radius * Vec3::UnitZ();
+        a.apex = calcSwingApexHeight(*terrain_, liftoff_W_[leg] + up, a.target_W + up,
+                                     up.z(), settings_.gait.step_height,
+                                     settings_.legs.swing_clearance,
+                                     std::max(settings_.gait.step_height,
+                                              settings_.legs.max_step_height));
+      }
       // The correction is collected from lift-off to the apex only (4.3.4).
       if (phase[leg].progress >= 0.5) a.frozen = true;
     }
@@ -199,32 +213,49 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
     phase[leg] = refs[leg].phase;
   }
   updateAdaptation(in, phase, R_WH);
+
+  // Stance set: scheduled stance in contact, or an early touchdown late in the swing. On
+  // terrain an early contact must also be near the target's height: a foot that brushes a
+  // front face below the foothold is still swinging.
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const double r_foot = model.description().legs[leg].foot_radius;
+    bool early = phase[leg].swing && phase[leg].progress >= s.legs.touchdown_progress;
+    if (early && world_swing_) {
+      early = data.p_WF[leg].z() - r_foot >=
+              adapt_[leg].target_W.z() - s.legs.touchdown_height_tolerance;
+    }
+    out_.stance[leg] = in.contact[leg] && (!phase[leg].swing || early);
+  }
+
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const Adaptation& a = adapt_[leg];
-    FootReference ref =
-        offsetFootReference(refs[leg], gait_.getSwingDuration(), a.from, a.swing ? a.to : a.stance);
-    ref.p = R_HB.transpose() * ref.p;  // trunk roll/pitch rates are neglected here
-    ref.v = R_HB.transpose() * ref.v;
-    ref.a = R_HB.transpose() * ref.a;
+    FootReference ref;
+    if (world_swing_ && in.walking) {
+      ref = calcWorldFootReference(in, leg, phase[leg], R_WB);
+    } else {
+      ref = offsetFootReference(refs[leg], gait_.getSwingDuration(), a.from,
+                                a.swing ? a.to : a.stance);
+      ref.p = R_HB.transpose() * ref.p;  // trunk roll/pitch rates are neglected here
+      ref.v = R_HB.transpose() * ref.v;
+      ref.a = R_HB.transpose() * ref.a;
+    }
     JointReference jr;
     try {
       jr = calcJointReference(model.legKinematics(leg), leg, ref,
                               q_ref_prev_.segment<3>(3 * leg),
                               model.getNominalJointAngles().segment<3>(3 * leg), s.ik);
     } catch (const InputError&) {
-      jr.q = q_ref_prev_.segment<3>(3 * leg);  // unreachable: hold the last reference
+      // Out of reach (or singular): track the closest reachable pose, at rest.
+      const IkResult sol = solveLegIk(model.legKinematics(leg), ref.p,
+                                      q_ref_prev_.segment<3>(3 * leg),
+                                      model.getNominalJointAngles().segment<3>(3 * leg), s.ik);
+      jr.q = sol.q.allFinite() ? sol.q : Vec3(q_ref_prev_.segment<3>(3 * leg));
     }
     out_.q_d.segment<3>(3 * leg) = jr.q;
     out_.qd_d.segment<3>(3 * leg) = jr.qd;
     out_.qdd_d.segment<3>(3 * leg) = jr.qdd;
   }
   q_ref_prev_ = out_.q_d;
-
-  // Stance set: scheduled stance in contact, or an early touchdown late in the swing.
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    const bool late_swing = phase[leg].swing && phase[leg].progress >= s.legs.touchdown_progress;
-    out_.stance[leg] = in.contact[leg] && (!phase[leg].swing || late_swing);
-  }
   predictFootholds(in, phase);
 
   // Contact points on the ground.
@@ -284,6 +315,39 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
   return out_;
 }
 
+FootReference LocomotionController::calcWorldFootReference(const ControllerInput& in, int leg,
+                                                          const LegPhase& phase,
+                                                          const Mat3& R_WB) {
+  const double r_foot = model_->description().legs[leg].foot_radius;
+  const Vec3& p_WF = data_->p_WF[leg];
+  // Foot centre reference in World.
+  FootReference w;
+  if (out_.stance[leg]) {
+    if (!was_stance_[leg]) stance_W_[leg] = p_WF;  // touchdown: hold this point
+    w.p = stance_W_[leg];
+  } else if (phase.swing) {
+    w = calcSwingPath(liftoff_W_[leg] + r_foot * Vec3::UnitZ(),
+                      adapt_[leg].target_W + r_foot * Vec3::UnitZ(),
+                      adapt_[leg].apex, phase.progress, gait_.getSwingDuration());
+  } else {
+    // Late touchdown (the foothold is lower than planned): reach down for it.
+    const double v_probe = settings_.legs.probe_speed;
+    w.p = adapt_[leg].target_W + r_foot * Vec3::UnitZ();
+    w.p.z() -= std::min(v_probe * phase.elapsed, settings_.legs.probe_depth);
+    if (v_probe * phase.elapsed < settings_.legs.probe_depth) w.v.z() = -v_probe;
+  }
+  was_stance_[leg] = out_.stance[leg];
+  // Into the trunk frame through the measured trunk motion (its acceleration neglected).
+  const Vec3 w_WB = in.x.u.head<3>(), v_WB = in.x.u.segment<3>(3);
+  const Vec3 r = w.p - in.x.p_WB;
+  FootReference b;
+  b.phase = phase;
+  b.p = R_WB.transpose() * r;
+  b.v = R_WB.transpose() * (w.v - v_WB - w_WB.cross(r));
+  b.a = R_WB.transpose() * w.a;
+  return b;
+}
+
 Wrench LocomotionController::calcPdWrench(const ControllerInput& in, double dt, const Mat3& R_WB,
                                           const Mat3& R_WH, bool gravity) {
   const ControllerSettings& s = settings_;
@@ -292,7 +356,11 @@ Wrench LocomotionController::calcPdWrench(const ControllerInput& in, double dt, 
   const Vec3 v_d_W = R_WH * (in.walking ? Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0)
                                         : Vec3::Zero());
   r_ref_.head<2>() += dt * v_d_W.head<2>();
-  r_ref_.z() = ground_ + com_height_;  // the trunk follows the ground under the feet
+  // The trunk follows the ground under the feet through a first-order lag (the ground
+  // reference steps when a foothold target moves onto or off an obstacle).
+  const double tau = s.trunk.height_time_constant;
+  z_ref_ += (tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0) * (ground_ + com_height_ - z_ref_);
+  r_ref_.z() = z_ref_;
   const Vec2 lag = r_ref_.head<2>() - data.p_WC.head<2>();
   if (lag.norm() > s.trunk.max_position_error) {
     r_ref_.head<2>() = data.p_WC.head<2>() + lag.normalized() * s.trunk.max_position_error;

@@ -33,6 +33,8 @@ struct TrunkPdSettings {
   double kp_yaw = 100.0;   ///< [1/s^2]
   double kd_yaw = 20.0;    ///< [1/s]
   double max_position_error = 0.1;  ///< [m] the xy reference is kept this close to the CoM
+  double height_time_constant = 0.15;  ///< [s] the height reference follows the terrain
+                                       ///< under the feet through this first-order lag
   template <class V>
   void visit(V& v) {
     v.field("kp_xy", kp_xy, "1/s^2", Range::closed(0, 1e4), "CoM xy stiffness");
@@ -45,6 +47,8 @@ struct TrunkPdSettings {
     v.field("kd_yaw", kd_yaw, "1/s", Range::closed(0, 1e3), "yaw damping");
     v.field("max_position_error", max_position_error, "m", Range::openLow(0, 10),
             "xy reference leash");
+    v.field("height_time_constant", height_time_constant, "s", Range::closed(0, 10),
+            "first-order lag of the height reference behind the terrain under the feet");
   }
 };
 
@@ -56,6 +60,13 @@ struct LegGainSettings {
   double stance_kp = 60.0;   ///< stance leg impedance (LI) [N m/rad]
   double stance_kd = 4.0;    ///< [N m s/rad]
   double touchdown_progress = 0.75;  ///< [-] swing share after which contact = touchdown
+  double touchdown_height_tolerance = 0.03;  ///< [m] on terrain, an early contact counts as
+                                             ///< touchdown only this close below the target
+  double swing_clearance = 0.03;  ///< [m] on terrain: foot clearance over obstacles crossed
+  double max_step_height = 0.30;  ///< [m] on terrain: cap of the raised swing apex
+  double probe_speed = 0.5;   ///< [m/s] on terrain, a foot without contact at the end of its
+                              ///< swing reaches down at this speed ...
+  double probe_depth = 0.10;  ///< [m] ... this far below the target foothold
   template <class V>
   void visit(V& v) {
     v.field("swing_frequency", swing_frequency, "rad/s", Range::closed(0, 200),
@@ -66,6 +77,18 @@ struct LegGainSettings {
     v.field("stance_kd", stance_kd, "N*m*s/rad", Range::closed(0, 1e4), "LI damping");
     v.field("touchdown_progress", touchdown_progress, "-", Range::closed(0, 1),
             "early touchdown accepted after this swing share");
+    v.field("touchdown_height_tolerance", touchdown_height_tolerance, "m", Range::closed(0, 1),
+            "on terrain: early contact more than this below the target foothold (a front "
+            "face, not the foothold) is not a touchdown");
+    v.field("swing_clearance", swing_clearance, "m", Range::closed(0, 0.5),
+            "on terrain: the swing apex is raised until the foot clears obstacles on its "
+            "path by this much");
+    v.field("max_step_height", max_step_height, "m", Range::closed(0, 1),
+            "on terrain: the raised apex is capped here");
+    v.field("probe_speed", probe_speed, "m/s", Range::closed(0, 10),
+            "on terrain: a foot still without contact after its swing reaches down this fast");
+    v.field("probe_depth", probe_depth, "m", Range::closed(0, 1),
+            "on terrain: how far below the target foothold it reaches");
   }
 };
 
@@ -158,6 +181,9 @@ class LocomotionController {
                                               const Vec3* p_liftoff_W)>;
   /// The terrain the controller knows (perfect map). Without an adjuster, footholds keep
   /// their nominal xy and take the terrain height; the trunk height follows the terrain.
+  /// With a terrain the swing feet follow calcSwingPath() in World from the lift-off point
+  /// to the adjusted foothold (the path the foothold evaluation checks), taken into the
+  /// trunk frame through the measured trunk pose; stance feet hold their touchdown point.
   void setTerrain(std::shared_ptr<const Terrain> terrain, FootholdAdjuster adjuster = {});
   const Terrain& terrain() const { return *terrain_; }
   /// Centroidal inertia in the trunk frame at the nominal pose [kg m^2].
@@ -200,13 +226,20 @@ class LocomotionController {
     Vec3 target_W = Vec3::Zero();  ///< adjusted touchdown in World
     bool swing = false;
     bool frozen = false;         ///< past the apex: the target no longer changes
+    double apex = 0.0;           ///< apex above the chord of the world swing path [m]
   };
   std::array<Adaptation, kNumLegs> adapt_;
   double ground_ = 0.0;  ///< reference ground height under the robot [m]
+  double z_ref_ = 0.0;   ///< CoM height reference, lagging ground_ + com_height_ [m]
+  bool world_swing_ = false;  ///< terrain set: swing paths in World (calcSwingPath)
+  std::array<Vec3, kNumLegs> stance_W_;  ///< foot centre held in stance (world swing) [m]
+  std::array<bool, kNumLegs> was_stance_{};
   double yaw_now_ = 0.0;  ///< heading at this tick [rad]
   std::array<Vec3, kNumLegs> liftoff_W_;  ///< where each foot last stood [m]
   void updateAdaptation(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
                         const Mat3& R_WH);
+  FootReference calcWorldFootReference(const ControllerInput& in, int leg, const LegPhase& phase,
+                                       const Mat3& R_WB);
   Vec3 findFoothold(int leg, const Vec3& p_nominal_W, bool current_swing) const;
   // MPC state.
   std::unique_ptr<MpcController> mpc_;

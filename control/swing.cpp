@@ -1,5 +1,7 @@
 #include "control/swing.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -74,6 +76,55 @@ FootReference offsetFootReference(const FootReference& ref, double swing_duratio
     r.a.z() += 4.0 * lz.dd / (T * T) * d.z();
   }
   return r;
+}
+
+FootReference calcSwingPath(const Vec3& p_L, const Vec3& p_T, double step_height, double s,
+                            double swing_duration) {
+  const TimeLaw law = quintic(std::clamp(s, 0.0, 1.0));
+  const double th = M_PI * law.s, dth = M_PI * law.d, ddth = M_PI * law.dd;  // d/ds
+  const double c = std::cos(th), sn = std::sin(th);
+  const Vec3 half = 0.5 * (p_T - p_L);
+  const double T = swing_duration;
+  FootReference r;
+  r.p = p_L + (1.0 - c) * half;
+  r.v = sn * dth / T * half;
+  r.a = (c * dth * dth + sn * ddth) / (T * T) * half;
+  r.p.z() += step_height * sn;
+  r.v.z() += step_height * c * dth / T;
+  r.a.z() += step_height * (-sn * dth * dth + c * ddth) / (T * T);
+  return r;
+}
+
+double calcSwingApexHeight(const Terrain& terrain, const Vec3& p_L, const Vec3& p_T,
+                           double r_foot, double step_height, double clearance,
+                           double max_height) {
+  const Vec2 d = (p_T - p_L).head<2>();
+  const double len = d.norm();
+  if (!(len > 1e-6)) return std::min(step_height, max_height);
+  const Vec2 u = d / len, n(-u.y(), u.x());
+  const double zL = p_L.z() - r_foot, zT = p_T.z() - r_foot;  // foothold surfaces
+  const double reach = r_foot + clearance;  // horizontal reach of the clearance requirement
+  const int K = std::max(2, static_cast<int>(std::ceil(len / 0.01)));
+  double h = step_height;
+  for (int k = 1; k < K; ++k) {
+    const double f = static_cast<double>(k) / K;
+    const Vec2 c = p_L.head<2>() + f * d;
+    const std::array<Vec2, 5> pts{c, c + reach * u, c - reach * u, c + reach * n, c - reach * n};
+    // Near a foothold its own surface is where the foot leaves or lands, not an obstacle.
+    const bool near_L = f * len <= reach, near_T = (1.0 - f) * len <= reach;
+    double z = -1e300;
+    for (const Vec2& p : pts) {
+      const double zp = terrain.findHeight(p.x(), p.y());
+      if ((near_L && zp <= zL + 1e-3) || (near_T && zp <= zT + 1e-3)) continue;
+      z = std::max(z, zp);
+    }
+    const double chord = zL + f * (zT - zL);
+    if (z <= chord) continue;
+    // At chord fraction f, (1 - cos theta) / 2 = f, so sin theta = 2 sqrt(f (1 - f)): the
+    // foot centre, h sin theta above the chord's centre line, is r + clearance above z.
+    h = std::max(h, (z + clearance - chord) / (2.0 * std::sqrt(f * (1.0 - f))));
+  }
+  return std::min(h, max_height);
 }
 
 JointReference calcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,

@@ -16,6 +16,7 @@
 
 #include "control/gait.hpp"
 #include "models/kinematics.hpp"
+#include "terrain/terrain.hpp"
 
 namespace trotlab {
 
@@ -39,6 +40,31 @@ FootReference calcFootReference(const GaitSchedule& gait, double step_height, in
 /// (offset `to`) with the C2 continuity of the nominal reference. Offsets in H [m].
 FootReference offsetFootReference(const FootReference& ref, double swing_duration,
                                   const Vec3& from, const Vec3& to);
+
+/// The swing path in World between two foot-centre points (4.2.2 frontal collision,
+/// Appendix A; 4.3.4): the half ellipse with its apex h above the chord from lift-off p_L
+/// to touchdown p_T,
+///   p(theta) = p_L + (p_T - p_L) (1 - cos theta) / 2 + h sin(theta) z,  theta = pi sigma(s),
+/// with s = t_sw / T_sw and sigma the quintic time law. sigma' = sigma'' = 0 at both ends, so
+/// the foot leaves and lands at rest in World: C2 joins with the stance phases. The
+/// foothold evaluation checks this path (with h = h_s) for frontal and shin collisions, so
+/// a foot that tracks it clears what the evaluation said it clears. Returns p, v, a in
+/// World (phase left default).
+FootReference calcSwingPath(const Vec3& p_L, const Vec3& p_T, double step_height, double s,
+                            double swing_duration);
+
+/// The smallest apex height h >= step_height for which calcSwingPath() from p_L to p_T
+/// (foot centres, World) keeps the foot sphere (radius r_foot) `clearance` clear of
+/// `terrain` along the way (obstacles the swing crosses, also outside the evaluation's
+/// 30 cm map). The terrain is sampled every 1 cm along the chord, at the chord point and
+/// r_foot + clearance ahead, behind and to both sides; wherever it rises above the chord
+/// the foot centre must pass r_foot + clearance above it. Near a foothold (within
+/// r_foot + clearance) its own surface does not count: the foot leaves and lands there. At
+/// chord fraction f the path lies h 2 sqrt(f (1 - f)) above the chord, which gives h
+/// directly. Capped at max_height.
+double calcSwingApexHeight(const Terrain& terrain, const Vec3& p_L, const Vec3& p_T,
+                           double r_foot, double step_height, double clearance,
+                           double max_height);
 
 struct JointReference {
   Vec3 q = Vec3::Zero();    ///< [rad]

@@ -5,6 +5,7 @@
 
 #include "control/foothold_evaluation.hpp"
 #include "control/locomotion_controller.hpp"
+#include "control/swing.hpp"
 
 namespace trotlab {
 

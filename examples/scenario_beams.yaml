@@ -7,7 +7,7 @@
 # facing +x; the corridor is flat ground otherwise. With yaw 0.3 a beam reaches 0.27 m along
 # x from its centre, and neighbours stay at least 16 cm apart along x.
 #
-# Run (rollout on scenarios is coming):
+# Run:
 #   trotlab rollout --scenario examples/scenario_beams.yaml --robot hyq --vf 0.4 --out out/beams
 #
 # Units m, rad. 2 cm cells tile the extent; outside it the border height continues.

@@ -3,7 +3,7 @@
 # a 2 m wide corridor; flat ground before (the robot starts at x = 0 facing +x, the first
 # beam begins 1 m ahead) and after (last beam ends at x = 3.9 m).
 #
-# Run (rollout on scenarios is coming):
+# Run:
 #   trotlab rollout --scenario examples/scenario_gaps.yaml --robot hyq --out out/gaps
 #
 # Units m, rad. Cells of 2 cm tile the extent, their centres at odd centimetres, so every

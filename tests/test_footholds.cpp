@@ -185,6 +185,27 @@ TEST(Footholds, WallInFrontOfTheLiftoffPointIsAFrontalCollision) {
   for (auto r : none.reasons) EXPECT_EQ(r & (kFootCollision | kLegCollision), 0);
 }
 
+// A controller knows where the foot stands: a lift-off point off the map (18 cm behind the
+// centre, on the ground) with its true height turns stepping onto a 15 cm platform that
+// fills the map into frontal collisions at the platform's front cells; with the height
+// of the nearest map cell (the platform top, the default) the same swing starts at the
+// platform's height and nothing collides.
+TEST(Footholds, LiftoffHeightOffTheMapIsUsed) {
+  LegMap st;
+  for (double& z : st.map.heights) z += 0.15;
+  FootholdEvaluationSettings s = allReasons(0);
+  const FootholdEvaluator ev(*st.model, LF, s);
+  FootholdQuery q;
+  q.liftoff = Vec2(st.map.centre.x() - 0.18, st.map.centre.y());
+  const FootholdEvaluation top = ev.evaluate(st.map, q);
+  for (int j = 0; j < kN; ++j) EXPECT_EQ(top.reason(kC, j) & kFootCollision, 0) << j;
+  q.liftoff_height = st.ground();
+  const FootholdEvaluation ground = ev.evaluate(st.map, q);
+  for (int j = 0; j <= 2; ++j) EXPECT_NE(ground.reason(kC, j) & kFootCollision, 0) << j;
+  q.liftoff_height = std::nan("");
+  EXPECT_THROW(ev.evaluate(st.map, q), InputError);
+}
+
 TEST(Footholds, TallBarAtShinHeightNextToTheCandidateIsALegCollision) {
   for (const auto& name : test::robotNames()) {
     LegMap st(name);
@@ -234,17 +255,22 @@ FootholdMap randomMap(const LegMap& st, std::mt19937& rng) {
 TEST(Footholds, OptimalIsTheNearestFeasibleCell) {
   LegMap st;
   std::mt19937 rng(7);
-  int none = 0, offcentre = 0;
+  int none = 0, offcentre = 0, ties = 0;
   for (int margin : {0, 2, 3}) {
     const FootholdEvaluator ev(*st.model, LF, allReasons(margin));
     for (int trial = 0; trial < 150; ++trial) {
       const FootholdMap m = randomMap(st, rng);
       const FootholdEvaluation e = ev.evaluate(m);
-      int best = -1;
+      // Brute force: nearest, ties by the smaller sideways offset, then the lower index.
+      int best = -1, best_k = -1;
       for (int k = 0; k < kN * kN; ++k) {
         if (!e.feasible[k]) continue;
         const int d = (k / kN - kC) * (k / kN - kC) + (k % kN - kC) * (k % kN - kC);
-        if (best < 0 || d < best) best = d;
+        if (best < 0 || d < best ||
+            (d == best && std::abs(k / kN - kC) < std::abs(best_k / kN - kC))) {
+          best = d;
+          best_k = k;
+        }
       }
       if (best < 0) {
         EXPECT_FALSE(e.found);
@@ -257,7 +283,15 @@ TEST(Footholds, OptimalIsTheNearestFeasibleCell) {
         const int d = (e.optimal_row - kC) * (e.optimal_row - kC) +
                       (e.optimal_col - kC) * (e.optimal_col - kC);
         EXPECT_EQ(d, best);
+        EXPECT_EQ(e.optimal_row * kN + e.optimal_col, best_k);
         if (d > 0) ++offcentre;
+        for (int k = 0; k < kN * kN; ++k) {  // count maps where the tie rule decided
+          const int dk = (k / kN - kC) * (k / kN - kC) + (k % kN - kC) * (k % kN - kC);
+          if (e.feasible[k] && dk == best && k / kN != e.optimal_row) {
+            ++ties;
+            break;
+          }
+        }
       }
       EXPECT_NEAR((e.p_W_optimal - m.toWorld(m.cellPoint(e.optimal_row, e.optimal_col))).norm(),
                   0.0, 1e-12);
@@ -265,6 +299,7 @@ TEST(Footholds, OptimalIsTheNearestFeasibleCell) {
     }
   }
   EXPECT_GT(offcentre, 10);
+  EXPECT_GT(ties, 0);  // the tie rule was exercised
   EXPECT_GT(none + offcentre, 0);
 }
 

@@ -3,7 +3,9 @@
 // formulas.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -276,6 +278,92 @@ TEST_P(JointRef, MapsToFootMotionAndMatchesTimeDerivatives) {
   EXPECT_THROW(calcJointReference(model->legKinematics(LF), LF, far, q_nom.head<3>(),
                                   q_nom.head<3>()),
                InputError);
+}
+
+// The World swing path (calcSwingPath): ends at rest on the two footholds, apex h above the
+// chord midpoint at mid-swing, and v, a the time derivatives of p (central differences,
+// step 1e-6 s: truncation <~ 2e-9, rounding 1e-10; tolerance 1e-6).
+TEST(Swing, WorldPathEndsAtRestApexAndDerivatives) {
+  const Vec3 L(0.1, -0.2, 0.02), T(0.45, -0.15, 0.17);
+  const double h = 0.12, Tsw = 0.3;
+  for (double s : {0.0, 1.0}) {
+    const FootReference r = calcSwingPath(L, T, h, s, Tsw);
+    EXPECT_NEAR((r.p - (s == 0.0 ? L : T)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(r.v.norm(), 0.0, 1e-12);
+    EXPECT_NEAR(r.a.norm(), 0.0, 1e-12);
+  }
+  const FootReference mid = calcSwingPath(L, T, h, 0.5, Tsw);
+  EXPECT_NEAR((mid.p - (0.5 * (L + T) + h * Vec3::UnitZ())).norm(), 0.0, 1e-12);
+  const double eps = 1e-6;
+  for (double s = 0.03; s < 1.0; s += 0.07) {
+    auto at = [&](double t) { return calcSwingPath(L, T, h, t / Tsw, Tsw); };
+    const double t = s * Tsw;
+    const FootReference r = at(t);
+    EXPECT_NEAR((r.v - (at(t + eps).p - at(t - eps).p) / (2 * eps)).norm(), 0.0, 1e-6) << s;
+    EXPECT_NEAR((r.a - (at(t + eps).v - at(t - eps).v) / (2 * eps)).norm(), 0.0, 1e-6) << s;
+  }
+}
+
+// A wall across the path: x in [x0, x1], height H, zero elsewhere.
+class Wall final : public Terrain {
+ public:
+  Wall(double x0, double x1, double H) : x0_(x0), x1_(x1), H_(H) {}
+  double findHeight(double x, double) const override { return x >= x0_ && x <= x1_ ? H_ : 0.0; }
+  Vec3 findNormal(double, double) const override { return Vec3::UnitZ(); }
+
+ private:
+  double x0_, x1_, H_;
+};
+
+// Clearance of the foot sphere over the wall along the path (exact point-to-rectangle
+// distance in the x-z plane, the path being straight in y).
+double wallClearance(const Vec3& L, const Vec3& T, double h, double x0, double x1, double H,
+                     double r) {
+  double d = 1e9;
+  for (int k = 0; k <= 4000; ++k) {
+    const Vec3 p = calcSwingPath(L, T, h, k / 4000.0, 0.3).p;
+    const double dx = std::max({x0 - p.x(), 0.0, p.x() - x1});
+    const bool inside = dx == 0.0 && p.z() <= H;
+    d = std::min(d, inside ? p.z() - H : std::hypot(dx, std::max(0.0, p.z() - H)));
+  }
+  return d - r;
+}
+
+// calcSwingApexHeight against the geometry: with the returned apex the sphere clears a wall
+// by the requested clearance (to 5 mm: the terrain is sampled every 1 cm, the footprint at
+// 5 points) and is at most 40 % above the exact minimum for walls away from the footholds (the footprint test is a square
+// of half-side r + clearance around the sphere's clearance disc); on flat ground the apex is h_s; stepping onto a
+// step the edge is cleared; the cap holds.
+TEST(Swing, ApexHeightClearsWallsAndIsNotLarger) {
+  const double r = 0.02, hs = 0.08, clearance = 0.03;
+  const Vec3 L(0.0, 0.0, r), T(0.36, 0.0, r);
+  EXPECT_DOUBLE_EQ(calcSwingApexHeight(FlatTerrain(0.0), L, T, r, hs, clearance, 1.0), hs);
+  struct Case {
+    double x0, x1, H;
+  };
+  for (const Case& c : {Case{0.10, 0.14, 0.15}, Case{0.20, 0.28, 0.12}, Case{0.05, 0.31, 0.10}}) {
+    const Wall wall(c.x0, c.x1, c.H);
+    const double h = calcSwingApexHeight(wall, L, T, r, hs, clearance, 1.0);
+    EXPECT_GT(h, hs);
+    EXPECT_GE(wallClearance(L, T, h, c.x0, c.x1, c.H, r), clearance - 0.005) << c.x0;
+    if (c.x0 - L.x() < 0.1 || T.x() - c.x1 < 0.1) continue;  // minimum only for inner walls
+    // Not much higher than needed: the exact smallest apex (bisection on the clearance).
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 50; ++it) {
+      const double m = 0.5 * (lo + hi);
+      (wallClearance(L, T, m, c.x0, c.x1, c.H, r) >= clearance ? hi : lo) = m;
+    }
+    std::printf("[ info ] wall [%.2f, %.2f] x %.2f m: apex %.4f m, exact minimum %.4f m\n", c.x0,
+                c.x1, c.H, h, hi);
+    EXPECT_LE(h, 1.4 * hi) << c.x0;
+  }
+  // Onto a step (the target's own surface is no obstacle) and the cap.
+  const Wall step(0.30, 10.0, 0.15);
+  const Vec3 T_up(0.36, 0.0, 0.15 + r);
+  const double h_up = calcSwingApexHeight(step, L, T_up, r, hs, clearance, 1.0);
+  EXPECT_GE(wallClearance(L, T_up, h_up, 0.30, 0.30, 0.15, r), clearance - 0.005);  // edge
+  EXPECT_LT(wallClearance(L, T_up, 0.85 * h_up, 0.30, 0.30, 0.15, r), clearance);
+  EXPECT_DOUBLE_EQ(calcSwingApexHeight(Wall(0.1, 0.2, 2.0), L, T, r, hs, clearance, 0.3), 0.3);
 }
 
 }  // namespace

@@ -13,10 +13,13 @@
 #include "control/configuration.hpp"
 #include "control/gait.hpp"
 #include "control/locomotion_controller.hpp"
+#include "control/terrain_awareness.hpp"
 #include "core/error.hpp"
 #include "sim/plant.hpp"
 #include "sim/rollout.hpp"
+#include "terrain/scenario.hpp"
 #include "terrain/terrain.hpp"
+#include <yaml-cpp/yaml.h>
 #include "test_util.hpp"
 
 namespace trotlab {
@@ -200,6 +203,50 @@ TEST(RolloutLog, GaitTimeStartsAfterSettling) {
     EXPECT_NEAR(smp.gait_time, std::max(0.0, smp.t - rs.settle), 1e-12) << smp.t;
   }
   EXPECT_GT(r.samples.back().gait_time, 0.4);
+}
+
+// Terrain-aware trotting on a heightmap course of low obstacles (an 8 cm bar, a 5 cm step
+// up, an 8 cm gap, a 10 cm yawed beam) at 0.4 m/s: the robot reaches the end without
+// falling, and the World swing paths land where the controller planned: every touchdown
+// within 1 cm (horizontal) of the foothold held from the swing apex (4.3.4), and on the
+// terrain surface there (within 5 mm: no foot stopped on a front face or an edge).
+// Measured (HyQReal C1/C5, HyQ C5): max apex error 0.8-1.7 mm, surface 0.2-0.6 mm.
+TEST(Terrain, CrossesLowObstaclesAndLandsOnThePlannedFootholds) {
+  const auto terrain = buildScenario(YAML::Load(R"(
+resolution: 0.02
+extent: [-1.0, -1.0, 6.0, 1.0]
+obstacles:
+  - {type: bar, x: 1.0, y: 0.0, yaw: 0.0, length: 0.10, width: 2.0, height: 0.08}
+  - {type: step, x: 2.0, y: 0.0, yaw: 0.0, height: 0.05}
+  - {type: gap, x: 2.8, y: 0.0, yaw: 0.0, length: 0.08, width: 2.0, depth: 0.3}
+  - {type: beam, x: 3.6, y: 0.0, yaw: 0.2, length: 0.2, width: 1.2, height: 0.1}
+)"), "test");
+  for (const auto& [robot, config] : std::vector<std::pair<std::string, std::string>>{
+           {"hyqreal", "C1"}, {"hyqreal", "C5"}, {"hyq", "C5"}}) {
+    const auto model = test::robot(robot);
+    Plant plant(model, terrain, PlantSettings{});
+    LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
+                              findGaitSequence("trot"));
+    setupTerrainAwareness(ctrl, model, terrain);
+    RolloutSettings rs;
+    rs.duration = 11.0;
+    rs.command.v_H.x() = 0.4;
+    const RolloutResult r = runRollout(plant, ctrl, rs);
+    EXPECT_EQ(r.status, "ok") << robot << " " << config << ": " << r.reason;
+    EXPECT_GT(r.samples.back().x.p_WB.x(), 4.0) << robot << " " << config;
+    double max_err = 0.0, max_dz = 0.0;
+    for (const TouchdownEvent& ev : r.touchdowns) {
+      max_err = std::max(max_err, ev.error_apex);
+      max_dz = std::max(max_dz,
+                        std::abs(ev.actual.z() - terrain->findHeight(ev.actual.x(), ev.actual.y())));
+    }
+    std::printf("[ info ] %s %s on the low course: %zu touchdowns, max apex error %.4f m, max "
+                "height off the surface %.4f m\n",
+                robot.c_str(), config.c_str(), r.touchdowns.size(), max_err, max_dz);
+    EXPECT_GT(r.touchdowns.size(), 40u);
+    EXPECT_LT(max_err, 0.01) << robot << " " << config;
+    EXPECT_LT(max_dz, 0.005) << robot << " " << config;
+  }
 }
 
 }  // namespace
