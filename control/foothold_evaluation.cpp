@@ -562,32 +562,29 @@ void FootholdEvaluator::evaluate(const FootholdMap& map, const FootholdQuery& qu
       while (k_end < NS && sample(k_end).z() < z_low) ++k_end;
       int k_beg = NS - 1;  // suffix (k_beg, NS-1]
       while (k_beg >= k_end && sample(k_beg).z() < z_low) --k_beg;
-      auto check = [&](int k) {
+      // Foot samples first (cheap), then the shin at its samples (an IK each): with early
+      // outs a foot collision spares the shin checks; the reason bits are the same.
+      auto footHits = [&](int k) {
         const Vec3 p = sample(k);
-        if (!(why & kFootCollision) && p.z() < z_foot && g.sphereHits(p.x(), p.y(), p.z(), R_foot)) {
-          why |= kFootCollision;
-        }
-        if (!all && why) return;
-        if (!(why & kLegCollision) && shin_sample[k] && p.z() - R_shin < h_max) {
-          Vec3 kb;
-          if (calcReach(toTrunk(p), &kb) &&
-              g.shinHits(p, fromTrunk(kb), r_foot_, R_shin, s_.shin_spacing)) {
-            why |= kLegCollision;
-          }
-        }
+        return p.z() < z_foot && g.sphereHits(p.x(), p.y(), p.z(), R_foot);
       };
-      for (int k = 1; k < k_end; ++k) {
-        check(k);
-        if (!all && why) break;
-        if ((why & (kFootCollision | kLegCollision)) == (kFootCollision | kLegCollision)) break;
-      }
-      if (!(!all && why)) {
-        for (int k = NS - 1; k > k_beg; --k) {
-          check(k);
-          if (!all && why) break;
-          if ((why & (kFootCollision | kLegCollision)) == (kFootCollision | kLegCollision)) break;
-        }
-      }
+      for (int k = 1; k < k_end && !(why & kFootCollision); ++k)
+        if (footHits(k)) why |= kFootCollision;
+      for (int k = NS - 1; k > k_beg && !(why & kFootCollision); --k)
+        if (footHits(k)) why |= kFootCollision;
+      if (!all && why) continue;
+      auto shinHits = [&](int k) {
+        if (!shin_sample[k]) return false;
+        const Vec3 p = sample(k);
+        if (!(p.z() - R_shin < h_max)) return false;
+        Vec3 kb;
+        return calcReach(toTrunk(p), &kb) &&
+               g.shinHits(p, fromTrunk(kb), r_foot_, R_shin, s_.shin_spacing);
+      };
+      for (int k = 1; k < k_end && !(why & kLegCollision); ++k)
+        if (shinHits(k)) why |= kLegCollision;
+      for (int k = NS - 1; k > k_beg && !(why & kLegCollision); --k)
+        if (shinHits(k)) why |= kLegCollision;
     }
   }
 
