@@ -29,6 +29,23 @@ struct Run {
   std::shared_ptr<const Terrain> terrain;  ///< null: flat ground
 };
 
+// Space-separated lists for plots/*.gp: the rollout CSV of every run that `take` accepts
+// and its label in the plot.
+struct PlotInputs {
+  std::string csvs, names;
+};
+PlotInputs collectPlotInputs(const std::vector<Run>& runs, const std::filesystem::path& dir,
+                             const std::function<std::string(const Run&)>& name,
+                             const std::function<bool(const Run&)>& take = {}) {
+  PlotInputs in;
+  for (const Run& run : runs) {
+    if (take && !take(run)) continue;
+    in.csvs += (in.csvs.empty() ? "" : " ") + (dir / (run.label + "_rollout.csv")).string();
+    in.names += (in.names.empty() ? "" : " ") + name(run);
+  }
+  return in;
+}
+
 void executeRun(Run& run, const StudyBase& base, const StudySettings& s) {
   ControllerSettings cs = base.controller;
   cs.gait.step_frequency = s.fs;
@@ -158,13 +175,12 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   }
   for (const auto& robot : robots) {
     const std::string name = Model::load(robot)->name();
-    std::string csvs, names;
-    for (const auto& c : configs) {
-      csvs += (csvs.empty() ? "" : " ") + (dir / (name + "_" + c + "_rollout.csv")).string();
-      names += (names.empty() ? "" : " ") + c;
-    }
+    const PlotInputs in = collectPlotInputs(
+        runs, dir, [](const Run& r) { return r.config; },
+        [&](const Run& r) { return r.robot == name && r.switches.empty(); });
     renderPlot("compensation.gp",
-               {{"csvs", csvs}, {"names", names}, {"title", name + ": velocity error, C1-C6"}},
+               {{"csvs", in.csvs}, {"names", in.names},
+                {"title", name + ": velocity error, C1-C6"}},
                dir / ("compensation_" + name + ".png"));
   }
   return text;
@@ -231,13 +247,9 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
     writeRolloutOutputs(dir, run.label + "_", *run.model, r, run.rollout, run.config);
   }
   csv.commit();
-  std::string csvs, names;
-  for (const Run& run : runs) {
-    csvs += (csvs.empty() ? "" : " ") + (dir / (run.label + "_rollout.csv")).string();
-    names += (names.empty() ? "" : " ") + run.label;
-  }
+  const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.label; });
   renderPlot("terrain.gp",
-             {{"csvs", csvs}, {"names", names},
+             {{"csvs", in.csvs}, {"names", in.names},
               {"title", "terrain crossing: " + scenario.filename().string()}},
              dir / "terrain.png");
   return text;
@@ -293,13 +305,9 @@ std::string runPushStudy(const std::string& robot, const std::vector<std::string
     writeRolloutOutputs(dir, run.label + "_", *model, run.result, run.rollout, run.config);
   }
   csv.commit();
-  std::string csvs, names;
-  for (const Run& run : runs) {
-    csvs += (csvs.empty() ? "" : " ") + (dir / (run.label + "_rollout.csv")).string();
-    names += (names.empty() ? "" : " ") + run.config;
-  }
+  const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.config; });
   renderPlot("push.gp",
-             {{"csvs", csvs}, {"names", names}, {"pushes", pushes},
+             {{"csvs", in.csvs}, {"names", in.names}, {"pushes", pushes},
               {"title", model->name() + ": " + std::to_string(s.pushes) + " pushes of " +
                             formatNumber(s.push_force, 6) + " N for " +
                             formatNumber(s.push_duration, 6) + " s along trunk x"}},

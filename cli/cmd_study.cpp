@@ -7,7 +7,6 @@
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "terrain/scenario.hpp"
-#include "terrain/scenario.hpp"
 
 namespace trotlab::cli {
 

@@ -239,18 +239,10 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
       ref.v = R_HB.transpose() * ref.v;
       ref.a = R_HB.transpose() * ref.a;
     }
+    // Out of reach (or singular): the closest reachable pose, at rest.
     JointReference jr;
-    try {
-      jr = calcJointReference(model.legKinematics(leg), leg, ref,
-                              q_ref_prev_.segment<3>(3 * leg),
-                              model.getNominalJointAngles().segment<3>(3 * leg), s.ik);
-    } catch (const InputError&) {
-      // Out of reach (or singular): track the closest reachable pose, at rest.
-      const IkResult sol = solveLegIk(model.legKinematics(leg), ref.p,
-                                      q_ref_prev_.segment<3>(3 * leg),
-                                      model.getNominalJointAngles().segment<3>(3 * leg), s.ik);
-      jr.q = sol.q.allFinite() ? sol.q : Vec3(q_ref_prev_.segment<3>(3 * leg));
-    }
+    tryCalcJointReference(model.legKinematics(leg), leg, ref, q_ref_prev_.segment<3>(3 * leg),
+                          model.getNominalJointAngles().segment<3>(3 * leg), s.ik, jr);
     out_.q_d.segment<3>(3 * leg) = jr.q;
     out_.qd_d.segment<3>(3 * leg) = jr.qd;
     out_.qdd_d.segment<3>(3 * leg) = jr.qdd;

@@ -127,29 +127,46 @@ double calcSwingApexHeight(const Terrain& terrain, const Vec3& p_L, const Vec3& 
   return std::min(h, max_height);
 }
 
-JointReference calcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
-                                  const Vec3& q_seed, const Vec3& q_nominal, const IkSettings& ik) {
+bool tryCalcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
+                           const Vec3& q_seed, const Vec3& q_nominal, const IkSettings& ik,
+                           JointReference& out, std::string* why) {
   const IkResult sol = solveLegIk(kin, ref.p, q_seed, q_nominal, ik);
+  out = JointReference{};
+  out.q = sol.q.allFinite() ? sol.q : q_seed;
   if (!sol.success) {
-    throw InputError("leg " + std::string(kLegNames[leg]) + ": foot target (" + fmt(ref.p.x()) +
-                     ", " + fmt(ref.p.y()) + ", " + fmt(ref.p.z()) +
-                     ") m in the trunk frame is out of reach within the joint limits (closest " +
-                     fmt(sol.error) + " m away)");
+    if (why) {
+      *why = "leg " + std::string(kLegNames[leg]) + ": foot target (" + fmt(ref.p.x()) + ", " +
+             fmt(ref.p.y()) + ", " + fmt(ref.p.z()) +
+             ") m in the trunk frame is out of reach within the joint limits (closest " +
+             fmt(sol.error) + " m away)";
+    }
+    return false;
   }
-  JointReference jr;
-  jr.q = sol.q;
-  const Mat3 J = kin.calcFootJacobian(jr.q);
+  const Mat3 J = kin.calcFootJacobian(out.q);
   // Smallest singular value of J, from the eigenvalues of J^T J.
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(J.transpose() * J, Eigen::EigenvaluesOnly);
   const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
   if (!(sigma_min > 1e-4)) {
-    throw InputError("leg " + std::string(kLegNames[leg]) +
-                     ": singular at the foot target (smallest singular value of J " +
-                     fmt(sigma_min) + " m/rad)");
+    if (why) {
+      *why = "leg " + std::string(kLegNames[leg]) +
+             ": singular at the foot target (smallest singular value of J " + fmt(sigma_min) +
+             " m/rad)";
+    }
+    return false;
   }
   const Eigen::PartialPivLU<Mat3> lu(J);
-  jr.qd = lu.solve(ref.v);
-  jr.qdd = lu.solve(ref.a - kin.calcFootBiasAcceleration(jr.q, jr.qd));
+  out.qd = lu.solve(ref.v);
+  out.qdd = lu.solve(ref.a - kin.calcFootBiasAcceleration(out.q, out.qd));
+  return true;
+}
+
+JointReference calcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
+                                  const Vec3& q_seed, const Vec3& q_nominal, const IkSettings& ik) {
+  JointReference jr;
+  std::string why;
+  if (!tryCalcJointReference(kin, leg, ref, q_seed, q_nominal, ik, jr, &why)) {
+    throw InputError(why);
+  }
   return jr;
 }
 

@@ -13,6 +13,7 @@
 // continuous, so q_d, qd_d and qdd_d have no steps; only the jerk steps (by 60 pi h_s / T_sw^3
 // vertically at lift-off/touchdown).
 #include <array>
+#include <string>
 
 #include "control/gait.hpp"
 #include "models/kinematics.hpp"
@@ -78,5 +79,12 @@ struct JointReference {
 JointReference calcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
                                   const Vec3& q_seed, const Vec3& q_nominal,
                                   const IkSettings& ik = {});
+
+/// The same without throwing: false if the target is out of reach or the leg singular
+/// there; `out` then holds the closest reachable pose (the bounded IK's answer) at rest
+/// (qd = qdd = 0) and `why`, if given, the message calcJointReference would throw.
+bool tryCalcJointReference(const LegKinematics& kin, int leg, const FootReference& ref,
+                           const Vec3& q_seed, const Vec3& q_nominal, const IkSettings& ik,
+                           JointReference& out, std::string* why = nullptr);
 
 }  // namespace trotlab

@@ -5,7 +5,6 @@
 
 #include "control/foothold_evaluation.hpp"
 #include "control/locomotion_controller.hpp"
-#include "control/swing.hpp"
 
 namespace trotlab {
 

@@ -278,6 +278,25 @@ TEST_P(JointRef, MapsToFootMotionAndMatchesTimeDerivatives) {
   EXPECT_THROW(calcJointReference(model->legKinematics(LF), LF, far, q_nom.head<3>(),
                                   q_nom.head<3>()),
                InputError);
+  // Without throwing: the closest reachable pose, at rest. The leg then points straight
+  // down as far as its joint ranges allow, so the foot is nearer the target than at the
+  // nominal pose; the joints are inside their limits.
+  far.v = Vec3(0.3, 0.0, -0.2);
+  JointReference jr;
+  std::string why;
+  EXPECT_FALSE(tryCalcJointReference(model->legKinematics(LF), LF, far, q_nom.head<3>(),
+                                     q_nom.head<3>(), IkSettings{}, jr, &why));
+  EXPECT_NE(why.find("out of reach"), std::string::npos) << why;
+  EXPECT_EQ(jr.qd, Vec3::Zero());
+  EXPECT_EQ(jr.qdd, Vec3::Zero());
+  const LegKinematics& kin = model->legKinematics(LF);
+  EXPECT_LT((kin.calcFootPosition(jr.q) - far.p).norm(),
+            (kin.calcFootPosition(q_nom.head<3>()) - far.p).norm() - 0.1);
+  const Vec12 lo = model->getJointLowerLimits(), hi = model->getJointUpperLimits();
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_GE(jr.q[j], lo[j] - 1e-9);
+    EXPECT_LE(jr.q[j], hi[j] + 1e-9);
+  }
 }
 
 // The World swing path (calcSwingPath): ends at rest on the two footholds, apex h above the
