@@ -189,6 +189,9 @@ class FootholdEvaluator {
   /// Hip (HAA joint origin) in the trunk frame B.
   const Vec3& getHipInTrunk() const { return p_B_hip_; }
   bool usesClosedFormIk() const { return closed_form_; }
+  /// Cell indices (row-major) in the order the optimal cell is searched: by distance to the
+  /// centre, ties by the smaller sideways offset, then by index.
+  const std::vector<int>& getCellOrder() const { return order_; }
 
  private:
   FootholdEvaluationSettings s_;

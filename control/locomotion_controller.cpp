@@ -65,10 +65,20 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
     const Mat3 S = skew(b.p_WBcm - data_->p_WC);
     I_B_ += b.I_Bcm_W + b.mass * S.transpose() * S;
   }
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Vec2 reach = calcVerticalReach(model_->legKinematics(leg),
+                                         model_->getNominalFootPositions()[leg],
+                                         x.q.segment<3>(3 * leg), settings_.trunk.workspace_stride,
+                                         settings_.ik);
+    // Foot up by reach.x() = CoM that much lower above it; margins inside both ends.
+    const double m = std::min(settings_.trunk.workspace_margin, 0.5 * (reach.x() + reach.y()));
+    com_above_foot_[leg] = Vec2(com_height_ - reach.x() + m, com_height_ + reach.y() - m);
+  }
   terrain_ = std::make_shared<FlatTerrain>(0.0);
   mpc_ = std::make_unique<MpcController>(model_->getTotalMass(), I_B_, com_height_,
                                          model_->getNominalFootPositions(), gait_,
                                          settings_.mpc, settings_.mpc_formulation);
+  mpc_->setHeightBounds(com_above_foot_);
   reset(x);
 }
 
@@ -87,6 +97,8 @@ void LocomotionController::reset(const RobotState& x0) {
   mpc_log_.clear();
   // Footholds: where the feet stand now; the ground reference is their mean height.
   ground_ = 0.0;
+  height_lo_ = -1e300;
+  height_hi_ = 1e300;
   calcFootKinematics(*model_, *data_);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const Vec3& p = data_->p_WF[leg];
@@ -119,7 +131,8 @@ Vec3 LocomotionController::findFoothold(int leg, const Vec3& p_nominal_W,
                                         bool current_swing) const {
   if (adjuster_) {
     // A later touchdown lifts off from the current one: no known lift-off point then.
-    return adjuster_(leg, p_nominal_W, yaw_now_, current_swing ? &liftoff_W_[leg] : nullptr);
+    return adjuster_(leg, p_nominal_W, yaw_now_, current_swing ? &liftoff_W_[leg] : nullptr,
+                     v_cmd_W_);
   }
   return Vec3(p_nominal_W.x(), p_nominal_W.y(),
               terrain_->findHeight(p_nominal_W.x(), p_nominal_W.y()));
@@ -132,8 +145,14 @@ void LocomotionController::updateAdaptation(const ControllerInput& in,
   if (!in.walking) return;
   const Model& model = *model_;
   const Vec3 v_cmd_W = R_WH * Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0);
+  v_cmd_W_ = v_cmd_W;
   const Vec3 half_step = 0.5 * gait_.getStanceDuration() * v_cmd_W;  // l_s / 2
   const Vec3 v_xy(in.x.u[3], in.x.u[4], 0.0);
+  // Footstep velocity feedback: the capture-point offset sqrt(dz/g) (v - v_cmd) of the
+  // linear inverted pendulum. Plain (4.3) puts the foot under the hip at touchdown whatever
+  // the velocity error, and a trot's diagonal support line cannot stop a sideways drift.
+  const Vec3 capture = settings_.legs.capture_gain * std::sqrt(com_height_ / kGravity) *
+                       (v_xy - v_cmd_W);
   double ground = 0.0;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     Adaptation& a = adapt_[leg];
@@ -152,7 +171,7 @@ void LocomotionController::updateAdaptation(const ControllerInput& in,
       Vec3 p_hat = in.x.p_WB + R_WH * model.getNominalFootPositions()[leg] + half_step +
                    phase[leg].remaining * v_xy;
       p_hat.z() = 0.0;
-      a.target_W = findFoothold(leg, p_hat, true);
+      a.target_W = findFoothold(leg, p_hat + capture, true);
       const Vec3 d = R_WH.transpose() * (a.target_W - p_hat);
       a.to = Vec3(d.x(), d.y(), a.to.z());
       if (world_swing_) {
@@ -171,6 +190,16 @@ void LocomotionController::updateAdaptation(const ControllerInput& in,
                                                         model.description().legs[leg].foot_radius
                                                   : a.target_W.z()));
   }
+  // CoM heights that keep every foot within reach (a foot on a beam needs the trunk higher
+  // than the mean ground height says).
+  std::array<double, kNumLegs> z_feet;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Adaptation& a = adapt_[leg];
+    z_feet[leg] = a.swing || !out_.stance[leg]
+                      ? a.target_W.z()
+                      : data_->p_WF[leg].z() - model.description().legs[leg].foot_radius;
+  }
+  findHeightBounds(z_feet, com_above_foot_, height_lo_, height_hi_);
   // Heights relative to the ground reference under the robot.
   const double dg = ground - ground_;
   ground_ = ground;
@@ -351,7 +380,8 @@ Wrench LocomotionController::calcPdWrench(const ControllerInput& in, double dt, 
   // The trunk follows the ground under the feet through a first-order lag (the ground
   // reference steps when a foothold target moves onto or off an obstacle).
   const double tau = s.trunk.height_time_constant;
-  z_ref_ += (tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0) * (ground_ + com_height_ - z_ref_);
+  const double z_target = clampToBounds(ground_ + com_height_, height_lo_, height_hi_);
+  z_ref_ += (tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0) * (z_target - z_ref_);
   r_ref_.z() = z_ref_;
   const Vec2 lag = r_ref_.head<2>() - data.p_WC.head<2>();
   if (lag.norm() > s.trunk.max_position_error) {

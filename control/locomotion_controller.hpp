@@ -35,6 +35,9 @@ struct TrunkPdSettings {
   double max_position_error = 0.1;  ///< [m] the xy reference is kept this close to the CoM
   double height_time_constant = 0.15;  ///< [s] the height reference follows the terrain
                                        ///< under the feet through this first-order lag
+  double workspace_stride = 0.20;  ///< [m] the height reference keeps every foot reachable
+                                   ///< over this travel under its hip ...
+  double workspace_margin = 0.03;  ///< [m] ... and this far inside the reachable heights
   template <class V>
   void visit(V& v) {
     v.field("kp_xy", kp_xy, "1/s^2", Range::closed(0, 1e4), "CoM xy stiffness");
@@ -49,6 +52,11 @@ struct TrunkPdSettings {
             "xy reference leash");
     v.field("height_time_constant", height_time_constant, "s", Range::closed(0, 10),
             "first-order lag of the height reference behind the terrain under the feet");
+    v.field("workspace_stride", workspace_stride, "m", Range::closed(0, 1),
+            "on uneven footholds the height reference is kept where every foot stays "
+            "reachable over this fore-aft travel about its nominal position");
+    v.field("workspace_margin", workspace_margin, "m", Range::closed(0, 0.5),
+            "distance kept inside those reachable heights");
   }
 };
 
@@ -67,6 +75,8 @@ struct LegGainSettings {
   double probe_speed = 0.5;   ///< [m/s] on terrain, a foot without contact at the end of its
                               ///< swing reaches down at this speed ...
   double probe_depth = 0.10;  ///< [m] ... this far below the target foothold
+  double capture_gain = 1.0;  ///< [-] footstep velocity feedback: the (4.3) prediction is
+                              ///< moved by capture_gain sqrt(dz/g) (v - v_cmd)
   template <class V>
   void visit(V& v) {
     v.field("swing_frequency", swing_frequency, "rad/s", Range::closed(0, 200),
@@ -89,6 +99,10 @@ struct LegGainSettings {
             "on terrain: a foot still without contact after its swing reaches down this fast");
     v.field("probe_depth", probe_depth, "m", Range::closed(0, 1),
             "on terrain: how far below the target foothold it reaches");
+    v.field("capture_gain", capture_gain, "-", Range::closed(0, 5),
+            "footstep velocity feedback: the predicted foothold moves by capture_gain "
+            "sqrt(dz/g) (v - v_cmd), the capture-point offset of the linear inverted "
+            "pendulum of height dz (0 = the plain (4.3) prediction)");
   }
 };
 
@@ -177,8 +191,10 @@ class LocomotionController {
   /// Foothold adjustment (4.3.3-4.3.4, 5.3): given a leg, its predicted (nominal) foothold
   /// in World, the heading and (if known) the lift-off point of the swing that lands there,
   /// returns the foothold to use (World, on the terrain surface).
+  /// The commanded horizontal velocity v_W (World) lets it look at the swings around the
+  /// foothold.
   using FootholdAdjuster = std::function<Vec3(int leg, const Vec3& p_nominal_W, double yaw,
-                                              const Vec3* p_liftoff_W)>;
+                                              const Vec3* p_liftoff_W, const Vec3& v_W)>;
   /// The terrain the controller knows (perfect map). Without an adjuster, footholds keep
   /// their nominal xy and take the terrain height; the trunk height follows the terrain.
   /// With a terrain the swing feet follow calcSwingPath() in World from the lift-off point
@@ -235,6 +251,11 @@ class LocomotionController {
   std::array<Vec3, kNumLegs> stance_W_;  ///< foot centre held in stance (world swing) [m]
   std::array<bool, kNumLegs> was_stance_{};
   double yaw_now_ = 0.0;  ///< heading at this tick [rad]
+  /// CoM height above each foot's contact point that keeps the foot reachable (trunk
+  /// level, nominal fore-aft travel), and the resulting bounds on the CoM height now [m].
+  std::array<Vec2, kNumLegs> com_above_foot_;
+  double height_lo_ = -1e300, height_hi_ = 1e300;
+  Vec3 v_cmd_W_ = Vec3::Zero();  ///< commanded horizontal velocity at this tick, World [m/s]
   std::array<Vec3, kNumLegs> liftoff_W_;  ///< where each foot last stood [m]
   void updateAdaptation(const ControllerInput& in, const std::array<LegPhase, kNumLegs>& phase,
                         const Mat3& R_WH);

@@ -218,6 +218,13 @@ MpcProblem MpcController::buildProblem(const MpcInput& in) const {
     const double sy = -abc.y() * std::sin(psi) + abc.z() * std::cos(psi);
     rpy_ref[j] = Vec3(std::atan(sy), -std::atan(sx), psi);
     z_ref[j] = abc.x() + abc.y() * centre.x() + abc.z() * centre.y() + dz;
+    if (has_height_bounds_) {
+      std::array<double, kNumLegs> z_feet;
+      for (int leg = 0; leg < kNumLegs; ++leg) z_feet[leg] = p[leg].z();
+      double lo, hi;
+      findHeightBounds(z_feet, com_above_foot_, lo, hi);
+      z_ref[j] = clampToBounds(z_ref[j], lo, hi);
+    }
   }
   pb.x_ref.resize(N);
   const Vec3 g(0, 0, -kGravity);

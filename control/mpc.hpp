@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/gait.hpp"
+#include "control/workspace.hpp"
 #include "core/settings.hpp"
 #include "core/types.hpp"
 #include <Eigen/Sparse>
@@ -142,6 +143,13 @@ class MpcController {
   /// Maps a predicted (nominal) foothold in World to the one used (terrain-aware contact
   /// sequence, 5.3); default: same xy on flat ground z = 0.
   void setFootholdFunction(std::function<Vec3(int, const Vec3&)> f) { foothold_fn_ = std::move(f); }
+  /// Per leg the least (x) and most (y) CoM height above its foothold that keeps the foot
+  /// reachable; the height reference z_ref of the plane is clamped into them
+  /// (findHeightBounds). Default: unbounded.
+  void setHeightBounds(const std::array<Vec2, kNumLegs>& com_above_foot) {
+    com_above_foot_ = com_above_foot;
+    has_height_bounds_ = true;
+  }
   /// The next solve also writes its QP (matrices and bounds) as JSON, see takeQpExport().
   void requestQpExport() { export_requested_ = true; }
   /// The exported QP of the last solve that was asked for one (empty if none); format:
@@ -166,6 +174,8 @@ class MpcController {
   MpcFormulation formulation_;
   std::unique_ptr<SparseImpl> sparse_;
   std::function<Vec3(int, const Vec3&)> foothold_fn_;
+  std::array<Vec2, kNumLegs> com_above_foot_{};
+  bool has_height_bounds_ = false;
   // Warm start of the condensed QP: the last solve's active constraints as
   // (time of their interval from that solve's start, leg, pyramid row), and its gait time.
   struct ActiveKey {

@@ -1,7 +1,7 @@
 # Terrain study (thesis 4.4, 5.5): both robots trot across the beam scenario of Fig. 5.7 at
 # 0.4 m/s, f_s = 1.4 Hz, D_f = 0.6, with C1 and C5, three trials with seeded start offsets
 # (up to 5 cm sideways, 5 cm in height). Step height 15 cm: the swing apex must clear beams
-# of 10-25 cm; the controller raises it further where the terrain on a swing's path needs
+# of 15-20 cm; the controller raises it further where the terrain on a swing's path needs
 # it (legs.swing_clearance, legs.max_step_height).
 #   trotlab study terrain --config examples/study_terrain.yaml --out out/terrain
 #   trotlab study terrain --config examples/study_terrain.yaml \

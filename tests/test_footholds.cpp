@@ -6,7 +6,12 @@
 #include <random>
 
 #include "control/foothold_evaluation.hpp"
+#include "control/swing.hpp"
+#include "control/terrain_awareness.hpp"
+#include "control/workspace.hpp"
 #include "core/error.hpp"
+#include "terrain/scenario.hpp"
+#include <yaml-cpp/yaml.h>
 #include "test_util.hpp"
 
 namespace trotlab {
@@ -379,6 +384,114 @@ TEST(Footholds, ExtractionSamplesCellCentresInTheYawedFrame) {
       EXPECT_NEAR((m.fromWorld(pw) - m.cellPoint(i, j)).norm(), 0.0, 1e-12);
     }
   }
+}
+
+// calcVerticalReach against the evaluation's closed-form reach (an IK independent of the
+// numeric one it uses): 1 mm inside the returned heights the foot is reachable at every
+// fore-aft offset -s/2, 0, s/2; 1 mm outside at least one offset is not.
+TEST(Workspace, VerticalReachAgreesWithTheClosedFormReach) {
+  const double stride = 0.2;
+  for (const std::string& name : test::robotNames()) {
+    const auto model = robot(name);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const FootholdEvaluator ev(*model, leg);
+      ASSERT_TRUE(ev.usesClosedFormIk());
+      const Vec3 p0 = model->getNominalFootPositions()[leg];
+      const Vec2 reach = calcVerticalReach(model->legKinematics(leg), p0,
+                                           model->getNominalJointAngles().segment<3>(3 * leg),
+                                           stride);
+      EXPECT_GT(reach.x(), 0.05) << name << " leg " << leg;
+      EXPECT_GT(reach.y(), 0.05) << name << " leg " << leg;
+      auto all = [&](double dz) {
+        bool ok = true;
+        for (double dx : {-0.5 * stride, 0.0, 0.5 * stride}) ok &= ev.calcReach(p0 + Vec3(dx, 0, dz));
+        return ok;
+      };
+      EXPECT_TRUE(all(reach.x() - 1e-3)) << name << " leg " << leg;
+      EXPECT_FALSE(all(reach.x() + 1e-3)) << name << " leg " << leg;
+      EXPECT_TRUE(all(-reach.y() + 1e-3)) << name << " leg " << leg;
+      EXPECT_FALSE(all(-reach.y() - 1e-3)) << name << " leg " << leg;
+    }
+  }
+}
+
+// Height bounds by hand: CoM 0.4-0.7 m above each foot; feet at 0, 0, 0.2, 0 m give
+// [0.6, 0.7]; a foot at 0.35 m crosses them and the middle is taken.
+TEST(Workspace, HeightBoundsByHand) {
+  const std::array<Vec2, kNumLegs> b{Vec2(0.4, 0.7), Vec2(0.4, 0.7), Vec2(0.4, 0.7),
+                                     Vec2(0.4, 0.7)};
+  double lo, hi;
+  findHeightBounds({0.0, 0.0, 0.2, 0.0}, b, lo, hi);
+  EXPECT_NEAR(lo, 0.6, 1e-12);
+  EXPECT_NEAR(hi, 0.7, 1e-12);
+  EXPECT_NEAR(clampToBounds(0.55, lo, hi), 0.6, 1e-12);
+  EXPECT_NEAR(clampToBounds(0.65, lo, hi), 0.65, 1e-12);
+  EXPECT_NEAR(clampToBounds(0.9, lo, hi), 0.7, 1e-12);
+  findHeightBounds({0.0, 0.0, 0.35, 0.0}, b, lo, hi);
+  EXPECT_NEAR(clampToBounds(0.6, lo, hi), 0.725, 1e-12);
+}
+
+// The adjuster's swing-reach lookahead on a 20 cm step up for HyQ's LF leg, nominal
+// foothold 8 cm in front of the face, trotting at 0.4 m/s: the plain evaluation's optimum
+// leaves a next swing HyQ's front leg cannot follow (HFE stops at +70 deg), checked here
+// with the numeric IK at the lookahead's sample points of each swing; with the lookahead the
+// foothold it returns passes the same check.
+TEST(Footholds, SwingReachLookaheadAvoidsAFootholdItCannotLeave) {
+  const auto model = robot("hyq");
+  const auto terrain = std::shared_ptr<const Terrain>(buildScenario(YAML::Load(R"(
+resolution: 0.02
+extent: [-1.0, -1.0, 2.0, 1.0]
+obstacles:
+  - {type: step, x: 0.5, y: 0.0, yaw: 0.0, height: 0.20}
+)"), "test"));
+  ControllerSettings cs;
+  cs.gait.step_height = 0.15;
+  const int leg = LF;
+  const Vec3 v(0.4, 0.0, 0.0);
+  const double T = 1.0 / cs.gait.step_frequency, T_st = cs.gait.duty_factor * T,
+               T_sw = T - T_st;
+  const Vec3 nominal(0.42, model->getNominalFootPositions()[leg].y(), 0.0);
+  const Vec3 liftoff = nominal - Vec3(T * v.x(), 0, 0);
+  auto plain = makeFootholdAdjuster(model, terrain, cs, {}, SwingReachSettings{0});
+  auto look = makeFootholdAdjuster(model, terrain, cs, {}, SwingReachSettings{});
+  const Vec3 c0 = plain(leg, nominal, 0.0, &liftoff, v);
+  const Vec3 c1 = look(leg, nominal, 0.0, &liftoff, v);
+  // Independent check: both swings around c (from the lift-off, and on to the next nominal
+  // foothold one stride ahead), hip moving with the nominal trot over the nominal foothold,
+  // at the mean height of each swing's ends.
+  const double r = model->description().legs[leg].foot_radius;
+  const Vec3 up(0, 0, r);
+  const Vec3 p_B_hip = model->legKinematics(leg).getHipPosition();
+  auto reachable = [&](const Vec3& c) {
+    auto hip = [&](double z) {
+      return calcNominalHipPosition(*model, leg, Vec3(nominal.x(), nominal.y(), z), 0);
+    };
+    const Vec3 next(nominal.x() + T * v.x(), nominal.y(),
+                    terrain->findHeight(nominal.x() + T * v.x(), nominal.y()));
+    const std::array<std::array<Vec3, 3>, 2> swings{
+        std::array<Vec3, 3>{liftoff, c, hip(0.5 * c.z()) - 0.5 * T_st * v - T_sw * v},
+        std::array<Vec3, 3>{c, next, hip(0.5 * (c.z() + next.z())) + 0.5 * T_st * v}};
+    for (const auto& sw : swings) {
+      const double apex = calcSwingApexHeight(*terrain, sw[0] + up, sw[1] + up, r,
+                                              cs.gait.step_height, cs.legs.swing_clearance,
+                                              cs.legs.max_step_height);
+      const int n = SwingReachSettings{}.reach_samples;
+      for (int k = 1; k <= n; ++k) {
+        const double s = static_cast<double>(k) / (n + 1);
+        const Vec3 p = calcSwingPath(sw[0] + up, sw[1] + up, apex, s, 1.0).p;
+        const Vec3 p_BF = p - (sw[2] + s * T_sw * v) + p_B_hip;
+        const IkResult ik = solveLegIk(model->legKinematics(leg), p_BF,
+                                       model->getNominalJointAngles().segment<3>(3 * leg),
+                                       model->getNominalJointAngles().segment<3>(3 * leg));
+        if (!ik.success) return false;
+      }
+    }
+    return true;
+  };
+  std::printf("[ info ] plain optimum x %.3f z %.3f, with the lookahead x %.3f z %.3f (face at "
+              "0.5)\n", c0.x(), c0.z(), c1.x(), c1.z());
+  EXPECT_FALSE(reachable(c0));
+  EXPECT_TRUE(reachable(c1));
 }
 
 TEST(Footholds, BadInputIsAnInputError) {

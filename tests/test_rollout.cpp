@@ -205,6 +205,53 @@ TEST(RolloutLog, GaitTimeStartsAfterSettling) {
   EXPECT_GT(r.samples.back().gait_time, 0.4);
 }
 
+// Footstep velocity feedback (legs.capture_gain): with a velocity error v - v_cmd the
+// predicted touchdown of a swinging foot is the (4.3) prediction
+//   p_WB + p_nom + v_cmd T_st / 2 + Delta t v    (xy, trunk level, heading 0)
+// moved by capture_gain sqrt(z_c / g) (v - v_cmd), z_c the nominal CoM height: the capture
+// point offset of the linear inverted pendulum. Checked against the formula on both robots,
+// to 1e-9 m, for gains 0, 1 and 2.
+TEST(Footholds, CaptureGainMovesThePredictionByTheCapturePointOffset) {
+  for (const std::string& robot : test::robotNames()) {
+    const auto model = test::robot(robot);
+    RobotState x;
+    x.p_WB = Vec3(0.3, -0.1, model->getNominalTrunkHeight());
+    x.q = model->getNominalJointAngles();
+    Data data(*model);
+    setState(*model, data, x);
+    const double z_c = data.p_WC.z();
+    const Vec3 v(0.5, -0.2, 0.0), v_cmd(0.2, 0.1, 0.0);
+    x.u[3] = v.x();
+    x.u[4] = v.y();
+    const int leg = 0;  // LF
+    ControllerSettings cs;
+    const GaitSchedule gait(findGaitSequence("trot"), cs.gait.step_frequency,
+                            cs.gait.duty_factor);
+    const double t = gait.findLiftoffTime(leg, 2) + 0.25 * gait.getSwingDuration();
+    const LegPhase ph = gait.findLegPhase(leg, t);
+    ASSERT_TRUE(ph.swing);
+    ControllerInput in;
+    in.t = in.gait_time = t;
+    in.walking = true;
+    in.x = x;
+    in.command.v_H = v_cmd;
+    for (int l = 0; l < kNumLegs; ++l) in.contact[l] = !gait.findLegPhase(l, t).swing;
+    Vec2 plain = (x.p_WB + model->getNominalFootPositions()[leg] +
+                  0.5 * gait.getStanceDuration() * v_cmd + ph.remaining * v)
+                     .head<2>();
+    for (double gain : {0.0, 1.0, 2.0}) {
+      cs.legs.capture_gain = gain;
+      LocomotionController ctrl(model, findConfiguration("C1"), cs, findGaitSequence("trot"));
+      ctrl.reset(x);
+      const ControllerOutput& out = ctrl.update(in);
+      const Vec2 expected =
+          plain + gain * std::sqrt(z_c / kGravity) * (v - v_cmd).head<2>();
+      EXPECT_NEAR(out.foothold[leg].x(), expected.x(), 1e-9) << robot << " gain " << gain;
+      EXPECT_NEAR(out.foothold[leg].y(), expected.y(), 1e-9) << robot << " gain " << gain;
+    }
+  }
+}
+
 // Terrain-aware trotting on a heightmap course of low obstacles (an 8 cm bar, a 5 cm step
 // up, an 8 cm gap, a 10 cm yawed beam) at 0.4 m/s: the robot reaches the end without
 // falling, and the World swing paths land where the controller planned: every touchdown

@@ -433,8 +433,9 @@ TEST(Scenario, BeamExampleLoads) {
     prev = on;
   }
   EXPECT_EQ(beams, 7);
-  EXPECT_GE(top_min, 0.10 - 1e-12);
-  EXPECT_LE(top_max, 0.25 + 1e-12);
+  // 20 x 120 x 15 cm beams lying flat (15 cm high) or on edge (20 cm high).
+  EXPECT_NEAR(top_min, 0.15, 1e-12);
+  EXPECT_NEAR(top_max, 0.20, 1e-12);
   // Beams lie between 1.0 and 5.5 m: about 10 s at 0.4 m/s.
   for (int j = 0; j < m->cols(); ++j) {
     for (int i = 0; i < m->rows(); ++i) {

@@ -1,0 +1,51 @@
+#include "control/workspace.hpp"
+
+#include <algorithm>
+
+namespace trotlab {
+
+Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const Vec3& q_nominal,
+                       double stride, const IkSettings& ik) {
+  const std::array<double, 3> dx{-0.5 * stride, 0.0, 0.5 * stride};
+  auto reachable = [&](double dz) {
+    for (double x : dx) {
+      if (!solveLegIk(kin, p_BF_nominal + Vec3(x, 0.0, dz), q_nominal, q_nominal, ik).success) {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (!reachable(0.0)) return Vec2::Zero();
+  Vec2 out;
+  for (int dir = 0; dir < 2; ++dir) {
+    const double sign = dir == 0 ? 1.0 : -1.0;
+    double lo = 0.0, hi = 1.0;  // [m] reachable, unreachable
+    if (reachable(sign * hi)) {
+      out[dir] = hi;
+      continue;
+    }
+    for (int it = 0; it < 30 && hi - lo > 1e-4; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (reachable(sign * mid) ? lo : hi) = mid;
+    }
+    out[dir] = lo;
+  }
+  return out;
+}
+
+void findHeightBounds(const std::array<double, kNumLegs>& z_feet,
+                      const std::array<Vec2, kNumLegs>& com_above_foot, double& lo, double& hi) {
+  lo = -1e300;
+  hi = 1e300;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    lo = std::max(lo, z_feet[leg] + com_above_foot[leg].x());
+    hi = std::min(hi, z_feet[leg] + com_above_foot[leg].y());
+  }
+}
+
+double clampToBounds(double z, double lo, double hi) {
+  if (lo > hi) return 0.5 * (lo + hi);  // no height reaches every foot: split the shortfall
+  return std::clamp(z, lo, hi);
+}
+
+}  // namespace trotlab

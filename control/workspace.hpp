@@ -1,0 +1,25 @@
+#pragma once
+// Leg workspace queries for the height reference: on uneven footholds (a foot on a beam, the
+// others on the ground) the trunk must stand where every foot stays reachable.
+#include <array>
+
+#include "core/types.hpp"
+#include "models/kinematics.hpp"
+
+namespace trotlab {
+
+/// How far a leg's foot can move up (x) and down (y) from p_BF_nominal (trunk frame) and stay
+/// reachable within the joint limits at every fore-aft offset -stride/2, 0, +stride/2 (zero
+/// if the nominal travel itself is out of reach). Bisection to 0.1 mm, at most 1 m.
+Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const Vec3& q_nominal,
+                       double stride, const IkSettings& ik = {});
+
+/// The CoM heights [lo, hi] that keep every foot reachable: foot contact heights z_feet and
+/// per leg the CoM height above the foot allowed (x = least, y = most).
+void findHeightBounds(const std::array<double, kNumLegs>& z_feet,
+                      const std::array<Vec2, kNumLegs>& com_above_foot, double& lo, double& hi);
+
+/// z clamped into [lo, hi]; the middle if the bounds cross (no height reaches every foot).
+double clampToBounds(double z, double lo, double hi);
+
+}  // namespace trotlab
