@@ -94,6 +94,8 @@ RolloutSettings baseRollout(const StudySettings& s, double duration) {
   RolloutSettings r;
   r.command.v_H = Vec3(s.vf, 0.0, 0.0);
   r.duration = duration;
+  r.line_gain = s.line_gain;
+  r.heading_gain = s.heading_gain;
   return r;
 }
 

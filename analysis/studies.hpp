@@ -24,6 +24,8 @@ struct StudySettings {
   double push_interval = 2.0;    ///< [s]
   int pushes = 3;
   int jobs = 2;                  ///< rollouts run in parallel
+  double line_gain = 0.0;        ///< [1/s] operator steering onto the start line (terrain)
+  double heading_gain = 0.0;     ///< [1/s] operator steering onto heading +x (terrain)
   template <class V>
   void visit(V& v) {
     v.field("vf", vf, "m/s", Range::closed(-3, 3), "forward velocity");
@@ -39,6 +41,11 @@ struct StudySettings {
     v.field("push_interval", push_interval, "s", Range::openLow(0, 3600), "time between pushes");
     v.field("pushes", pushes, "-", Range::closed(0, 100), "number of pushes");
     v.field("jobs", jobs, "-", Range::closed(1, 64), "parallel rollouts");
+    v.field("line_gain", line_gain, "1/s", Range::closed(0, 20),
+            "operator steering: sideways command -line_gain * offset from the start line "
+            "along +x (terrain study default 1)");
+    v.field("heading_gain", heading_gain, "1/s", Range::closed(0, 20),
+            "operator steering: yaw rate command -heading_gain * yaw (terrain study default 1)");
   }
 };
 

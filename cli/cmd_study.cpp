@@ -179,6 +179,8 @@ void addStudyCommand(CLI::App& app) {
     StudySettings s;
     s.vf = 0.4;
     s.duration = 14.0;
+    s.line_gain = 1.0;     // an operator keeps the robot on the course
+    s.heading_gain = 1.0;
     StudyBase base;
     loadStudyConfig(*terr, a, s, base);
     checkRange("--trials", a.trials, "", Range::closed(1, 1000));

@@ -1,6 +1,6 @@
 # Terrain study (thesis 4.4, 5.5): both robots trot across the beam scenario of Fig. 5.7 at
 # 0.4 m/s, f_s = 1.4 Hz, D_f = 0.6, with C1 and C5, three trials with seeded start offsets
-# (up to 5 cm sideways, 5 cm in height). Step height 15 cm: the swing apex must clear beams
+# (up to 5 cm sideways, 0.05 rad in heading). Step height 15 cm: the swing apex must clear beams
 # of 15-20 cm; the controller raises it further where the terrain on a swing's path needs
 # it (legs.swing_clearance, legs.max_step_height).
 #   trotlab study terrain --config examples/study_terrain.yaml --out out/terrain
@@ -17,3 +17,8 @@ study:
   df: 0.6
   hs: 0.15
   duration: 14.0
+  # An operator keeps the robot on its start line along +x (sideways command -1/s * offset,
+  # yaw rate -1/s * yaw, bounded): without it the trunk drifts sideways by up to 0.6 m and
+  # walks around the ends of the 1.2 m wide beams.
+  line_gain: 1.0
+  heading_gain: 1.0

@@ -143,6 +143,16 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     in.command = s.command;
     in.command.v_H *= ramp;
     in.command.yaw_rate *= ramp;
+    if (in.walking) {  // operator steering back onto the line (terrain crossings)
+      const double e_y = smp.x.p_WB.y() - s.start.y(), e_yaw = smp.rpy.z();
+      const double c = std::cos(e_yaw), sn = std::sin(e_yaw);
+      // Sideways World velocity -k e_y, into the horizontal frame (heading e_yaw).
+      const double vy_W = std::clamp(-s.line_gain * e_y, -s.max_steer_velocity,
+                                     s.max_steer_velocity);
+      in.command.v_H += Vec3(sn * vy_W, c * vy_W, 0.0);
+      in.command.yaw_rate += std::clamp(-s.heading_gain * e_yaw, -s.max_steer_yaw_rate,
+                                        s.max_steer_yaw_rate);
+    }
     const bool want_export = res.qp_export.empty() && s.export_qp_at >= 0.0 &&
                              t + 1e-12 >= s.export_qp_at && controller.configuration().mpc;
     if (want_export) controller.mpc()->requestQpExport();

@@ -34,6 +34,13 @@ struct RolloutSettings {
   double export_qp_at = -1.0;  ///< [s] export the first MPC QP solved at or after this time
   Vec3 start = Vec3::Zero();   ///< start pose on the terrain: x [m], y [m], yaw [rad]
   bool log_mpc = false;        ///< keep each MPC solve's reference and prediction
+  /// Operator steering (terrain crossings): the command gets a sideways velocity
+  /// -line_gain e_y and a yaw rate -heading_gain e_yaw that bring the trunk back onto the
+  /// line y = start y along World +x (the scenarios' walking direction), each bounded.
+  double line_gain = 0.0;      ///< [1/s] 0 = off
+  double heading_gain = 0.0;   ///< [1/s] 0 = off
+  double max_steer_velocity = 0.2;   ///< [m/s] bound of the added sideways command
+  double max_steer_yaw_rate = 0.5;   ///< [rad/s] bound of the added yaw rate
   template <class V>
   void visit(V& v) {
     v.field("duration", duration, "s", Range::openLow(0.0, 3600.0), "walking time");
@@ -46,6 +53,15 @@ struct RolloutSettings {
     v.field("vf", command.v_H.x(), "m/s", Range::closed(-3.0, 3.0), "forward velocity V_f,x");
     v.field("vy", command.v_H.y(), "m/s", Range::closed(-2.0, 2.0), "lateral velocity V_f,y");
     v.field("yaw_rate", command.yaw_rate, "rad/s", Range::closed(-3.0, 3.0), "yaw rate");
+    v.field("line_gain", line_gain, "1/s", Range::closed(0.0, 20.0),
+            "operator steering: sideways command -line_gain * offset from the line y = start "
+            "y along +x (0 = off)");
+    v.field("heading_gain", heading_gain, "1/s", Range::closed(0.0, 20.0),
+            "operator steering: yaw rate command -heading_gain * yaw (0 = off)");
+    v.field("max_steer_velocity", max_steer_velocity, "m/s", Range::closed(0.0, 2.0),
+            "bound of the steering sideways command");
+    v.field("max_steer_yaw_rate", max_steer_yaw_rate, "rad/s", Range::closed(0.0, 3.0),
+            "bound of the steering yaw rate");
   }
 };
 

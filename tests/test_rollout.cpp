@@ -205,6 +205,37 @@ TEST(RolloutLog, GaitTimeStartsAfterSettling) {
   EXPECT_GT(r.samples.back().gait_time, 0.4);
 }
 
+// Operator steering (RolloutSettings::line_gain, heading_gain): started on the line y = 0
+// but yawed by 0.1 rad, HyQReal C1 trotting at 0.4 m/s on flat ground comes back onto the
+// line heading +x: after 8 s |y| < 2 cm and |yaw| < 0.02 rad (measured 1.3 cm, 0.0004 rad);
+// without steering the heading error stays (|yaw| > 0.05 rad; 0.100) and y grows past 10 cm
+// (0.29 m).
+TEST(RolloutSteering, BringsTheTrunkBackOntoTheLine) {
+  const auto model = test::robot("hyqreal");
+  for (double gain : {0.0, 1.0}) {
+    Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                              findGaitSequence("trot"));
+    RolloutSettings rs;
+    rs.duration = 8.0;
+    rs.command.v_H.x() = 0.4;
+    rs.start = Vec3(0.0, 0.0, 0.1);
+    rs.line_gain = rs.heading_gain = gain;
+    const RolloutResult r = runRollout(plant, ctrl, rs);
+    ASSERT_EQ(r.status, "ok") << r.reason;
+    const RolloutSample& last = r.samples.back();
+    std::printf("[ info ] steering gain %.1f: y %.4f m, yaw %.4f rad after %.1f s\n", gain,
+                last.x.p_WB.y(), last.rpy.z(), last.t);
+    if (gain > 0.0) {
+      EXPECT_LT(std::abs(last.x.p_WB.y()), 0.02);
+      EXPECT_LT(std::abs(last.rpy.z()), 0.02);
+    } else {
+      EXPECT_GT(std::abs(last.rpy.z()), 0.05);
+      EXPECT_GT(std::abs(last.x.p_WB.y()), 0.10);
+    }
+  }
+}
+
 // Footstep velocity feedback (legs.capture_gain): with a velocity error v - v_cmd the
 // predicted touchdown of a swinging foot is the (4.3) prediction
 //   p_WB + p_nom + v_cmd T_st / 2 + Delta t v    (xy, trunk level, heading 0)
