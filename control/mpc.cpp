@@ -216,7 +216,7 @@ MpcProblem MpcController::buildProblem(const MpcInput& in) const {
     // Slopes along the heading and across it.
     const double sx = abc.y() * std::cos(psi) + abc.z() * std::sin(psi);
     const double sy = -abc.y() * std::sin(psi) + abc.z() * std::cos(psi);
-    rpy_ref[j] = Vec3(std::atan(sy), -std::atan(sx), psi);
+    rpy_ref[j] = Vec3(s_.attitude_gain * std::atan(sy), -s_.attitude_gain * std::atan(sx), psi);
     z_ref[j] = abc.x() + abc.y() * centre.x() + abc.z() * centre.y() + dz;
     if (has_height_bounds_) {
       std::array<double, kNumLegs> z_feet;

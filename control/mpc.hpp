@@ -48,6 +48,8 @@ struct MpcSettings {
   double f_max = 2000.0;            ///< u_max on F_z [N]
   double height_offset = -1.0;      ///< Delta z [m] CoM above the foothold plane; < 0: nominal
   int max_qp_iterations = 2000;     ///< active-set changes / IPM iterations (<= 200) per solve
+  double attitude_gain = 1.0;       ///< [-] share of the footholds plane's roll and pitch in
+                                    ///< the attitude reference (1 = the plane, 0 = level)
   template <class V>
   void visit(V& v) {
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
@@ -69,6 +71,9 @@ struct MpcSettings {
     v.field("f_max", f_max, "N", Range::openLow(0, 1e5), "u_max");
     v.field("height_offset", height_offset, "m", Range::closed(-1, 5),
             "Delta z (negative: the nominal CoM height)");
+    v.field("attitude_gain", attitude_gain, "-", Range::closed(0, 1),
+            "share of the footholds plane's roll and pitch in the attitude reference "
+            "(1 = follow the plane as in (5.5)-(5.8), 0 = keep the trunk level)");
     v.field("max_qp_iterations", max_qp_iterations, "-", Range::closed(1, 10000),
             "QP iterations per solve (beyond: failed solve, fallback)");
   }

@@ -22,3 +22,8 @@ study:
   # walks around the ends of the 1.2 m wide beams.
   line_gain: 1.0
   heading_gain: 1.0
+# The MPC keeps the trunk level here: on beams the plane through the four footholds tilts
+# with every beam a foot stands on (it is no slope), and following it ((5.5)-(5.8),
+# attitude_gain 1) crossed in 1 of 16 trials against 7 of 16 level (8 trials per robot).
+mpc:
+  attitude_gain: 0.0

@@ -190,6 +190,36 @@ TEST(Mpc, ContactSequenceAndReferenceMatchHandComputation) {
   }
 }
 
+// Attitude reference (5.5)-(5.8) on the plane z = 0.2 x + 0.1 y through four footholds:
+// pitch -atan(0.2) and roll atan(0.1) (heading 0) scaled by mpc.attitude_gain (1 = the
+// thesis' plane, 0 = level trunk); the height stays Delta z above the plane at the
+// footholds' centre whatever the gain.
+TEST(Mpc, AttitudeGainScalesThePlaneAttitude) {
+  const Model& model = *hyqreal();
+  for (double gain : {1.0, 0.5, 0.0}) {
+    MpcSettings s;
+    s.attitude_gain = gain;
+    MpcController mpc = makeMpc(model, MpcFormulation::Condensed, s);
+    MpcInput in;
+    in.walking = false;
+    in.stance = {true, true, true, true};
+    auto plane = [](double x, double y) { return 0.2 * x + 0.1 * y; };
+    const double hx = 0.45, hy = 0.25;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const double x = (leg < 2 ? hx : -hx) + 0.1, y = (leg % 2 == 0 ? hy : -hy) - 0.2;
+      in.p_contact[leg] = Vec3(x, y, plane(x, y));
+    }
+    in.p_WC = Vec3(0.1, -0.2, plane(0.1, -0.2) + 0.45);
+    in.p_WB = in.p_WC;
+    const MpcProblem pb = mpc.buildProblem(in);
+    for (const MpcState& x : pb.x_ref) {
+      EXPECT_NEAR(x[0], gain * std::atan(0.1), 1e-9) << gain;
+      EXPECT_NEAR(x[1], -gain * std::atan(0.2), 1e-9) << gain;
+      EXPECT_NEAR(x[5], plane(0.1, -0.2) + 0.45, 1e-9) << gain;
+    }
+  }
+}
+
 // With zero weights on everything but the height, the MPC holds a standing robot: at rest
 // at the reference height over four feet placed symmetrically about the CoM, the optimum
 // is the minimum-norm support: equal forces on the four feet (1e-8 relative), together m g
