@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/rollout_report.hpp"
+#include "control/foothold_evaluation.hpp"
 
 namespace trotlab {
 
@@ -53,6 +54,7 @@ struct StudySettings {
 struct StudyBase {
   ControllerSettings controller;
   PlantSettings plant;
+  FootholdEvaluationSettings footholds;  ///< terrain runs: the foothold evaluation (4.2.2)
   std::string sequence = "trot";
 };
 

@@ -28,7 +28,7 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
     const YAML::Node cfg = loadConfig(a.config, {"robot", "controllers", "study", "gait",
                                                  "trunk", "mapper", "legs", "ik", "mpc",
                                                  "plant", "mpc_formulation", "scenario",
-                                                 "trials", "seed"});
+                                                 "trials", "seed", "footholds"});
     const std::string w = a.config + ": ";
     if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
     if (cfg["controllers"] && !given(app, "--controllers")) {
@@ -48,6 +48,7 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
     readSettings(cfg["ik"], w + "ik", base.controller.ik);
     readSettings(cfg["mpc"], w + "mpc", base.controller.mpc);
     readSettings(cfg["plant"], w + "plant", base.plant);
+    readSettings(cfg["footholds"], w + "footholds", base.footholds);
   }
   const StudySettings& f = a.flags;
   if (given(app, "--vf")) s.vf = f.vf;
@@ -71,7 +72,7 @@ void addCommonFlags(CLI::App& sub, StudyArgs& a) {
       ->capture_default_str();
   sub.add_option("--config", a.config,
                  "YAML: robot, controllers, gait, mpc_formulation and sections study, trunk, "
-                 "mapper, legs, ik, mpc, plant; flags override it");
+                 "mapper, legs, ik, mpc, plant, footholds (terrain runs); flags override it");
   sub.add_option("--out", a.out, "output directory")->required();
   StudySettings s;
   sub.footer("study section (key [unit] = default  range  meaning):\n" + documentSettings(s));

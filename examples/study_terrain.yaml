@@ -27,3 +27,10 @@ study:
 # attitude_gain 1) crossed in 1 of 16 trials against 7 of 16 level (8 trials per robot).
 mpc:
   attitude_gain: 0.0
+# Uncertainty margin of the foothold evaluation (4.2.2): 2 cells (4 cm) covers the measured
+# foothold prediction errors (apex error of a few mm on these courses) and leaves more
+# feasible footholds on the 15-20 cm beam tops; 8 trials per robot and configuration, two
+# seeds: margin 2 crossed 33 of 64, margin 3 (the evaluation's default) 23 of 64, margin 1
+# 13 of 32, margin 0 none.
+footholds:
+  margin: 2

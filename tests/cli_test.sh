@@ -252,5 +252,19 @@ for bad in "--max-margin 8" "--maps 0" "--quantile 2" "--touchdowns $T/missing.c
   expect_rejected "$N" "$TROTLAB" study margin --maps 10 $bad --out "$N"
 done
 
+# Terrain study: a short run, and its config's footholds section checked like the others.
+BEAMS=$MODELS/../examples/scenario_beams.yaml
+if expect_exit 0 "$TROTLAB" study terrain --robot hyqreal --controllers C1 --trials 1 \
+  --duration 1 --scenario "$BEAMS" --out "$T/terr"; then
+  check "study terrain writes terrain_summary.csv" test -s "$T/terr/terrain_summary.csv"
+fi
+printf 'footholds:\n  margin: 8\n' >"$T/terr_bad_margin.yaml"
+printf 'footholds:\n  margn: 2\n' >"$T/terr_bad_key.yaml"
+printf 'study:\n  line_gain: -1\n' >"$T/terr_bad_gain.yaml"
+for cfg in terr_bad_margin terr_bad_key terr_bad_gain; do
+  expect_rejected "$N" "$TROTLAB" study terrain --robot hyqreal --controllers C1 --trials 1 \
+    --duration 1 --scenario "$BEAMS" --config "$T/$cfg.yaml" --out "$N"
+done
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
