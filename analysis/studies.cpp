@@ -57,7 +57,8 @@ void executeRun(Run& run, const StudyBase& base, const StudySettings& s) {
   Plant plant(run.model, terrain, base.plant);
   LocomotionController controller(run.model, findConfiguration(run.config), cs,
                                   findGaitSequence(base.sequence));
-  if (run.terrain) setupTerrainAwareness(controller, run.model, run.terrain, base.footholds);
+  if (run.terrain) setupTerrainAwareness(controller, run.model, run.terrain, base.footholds,
+                                        base.swing_reach);
   run.result = runRollout(plant, controller, run.rollout, run.switches);
 }
 

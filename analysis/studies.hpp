@@ -7,6 +7,7 @@
 
 #include "analysis/rollout_report.hpp"
 #include "control/foothold_evaluation.hpp"
+#include "control/terrain_awareness.hpp"
 
 namespace trotlab {
 
@@ -55,6 +56,7 @@ struct StudyBase {
   ControllerSettings controller;
   PlantSettings plant;
   FootholdEvaluationSettings footholds;  ///< terrain runs: the foothold evaluation (4.2.2)
+  SwingReachSettings swing_reach;        ///< terrain runs: the adjuster's reach lookahead
   std::string sequence = "trot";
 };
 

@@ -28,7 +28,8 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
     const YAML::Node cfg = loadConfig(a.config, {"robot", "controllers", "study", "gait",
                                                  "trunk", "mapper", "legs", "ik", "mpc",
                                                  "plant", "mpc_formulation", "scenario",
-                                                 "trials", "seed", "footholds"});
+                                                 "trials", "seed", "footholds",
+                                                 "swing_reach"});
     const std::string w = a.config + ": ";
     if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
     if (cfg["controllers"] && !given(app, "--controllers")) {
@@ -49,6 +50,7 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
     readSettings(cfg["mpc"], w + "mpc", base.controller.mpc);
     readSettings(cfg["plant"], w + "plant", base.plant);
     readSettings(cfg["footholds"], w + "footholds", base.footholds);
+    readSettings(cfg["swing_reach"], w + "swing_reach", base.swing_reach);
   }
   const StudySettings& f = a.flags;
   if (given(app, "--vf")) s.vf = f.vf;
@@ -72,7 +74,8 @@ void addCommonFlags(CLI::App& sub, StudyArgs& a) {
       ->capture_default_str();
   sub.add_option("--config", a.config,
                  "YAML: robot, controllers, gait, mpc_formulation and sections study, trunk, "
-                 "mapper, legs, ik, mpc, plant, footholds (terrain runs); flags override it");
+                 "mapper, legs, ik, mpc, plant, footholds and swing_reach (terrain runs); flags "
+                 "override it");
   sub.add_option("--out", a.out, "output directory")->required();
   StudySettings s;
   sub.footer("study section (key [unit] = default  range  meaning):\n" + documentSettings(s));
