@@ -8,8 +8,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 
 #include "analysis/margin_study.hpp"
+#include "control/terrain_awareness.hpp"
+#include "terrain/scenario.hpp"
 
 namespace {
 
@@ -81,5 +84,50 @@ void BM_FootholdEvaluationFlat(benchmark::State& st) {
 }
 BENCHMARK(BM_FootholdEvaluationFlat)->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);
+
+// The controller's foothold adjuster (setupTerrainAwareness): extraction of the map, the
+// evaluation and the swing-reach lookahead (reach_samples 0 = off, 16 = default), HyQ LF
+// trotting at 0.4 m/s along the beam course of examples/scenario_beams.yaml: nominal
+// footholds every 1 cm from x = 1.0 to 5.3 m at y = 0.2, lift-off one stride behind. Same
+// counters as above, over the 430 footholds cycled.
+void BM_FootholdAdjuster(benchmark::State& st) {
+  const auto model = Model::load("hyq");
+  const std::shared_ptr<const Terrain> terrain =
+      loadScenario(std::filesystem::path(__FILE__).parent_path().parent_path() / "examples" /
+                   "scenario_beams.yaml");
+  ControllerSettings cs;
+  cs.gait.step_height = 0.15;
+  SwingReachSettings reach;
+  reach.reach_samples = static_cast<int>(st.range(0));
+  FootholdEvaluationSettings fs;
+  fs.margin = 2;
+  auto adjust = makeFootholdAdjuster(model, terrain, cs, fs, reach);
+  const Vec3 v(0.4, 0.0, 0.0);
+  const double stride = v.x() / cs.gait.step_frequency;
+  std::vector<Vec3> nominal, liftoff;
+  for (double x = 1.0; x < 5.3; x += 0.01) {
+    nominal.emplace_back(x, 0.2, 0.0);
+    liftoff.emplace_back(x - stride, 0.2, terrain->findHeight(x - stride, 0.2));
+  }
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(adjust(LF, nominal[k], 0.0, &liftoff[k], v));
+    if (++k == nominal.size()) k = 0;
+  }
+  std::vector<double> us;
+  for (int i = 0; i < 4300; ++i) {
+    const std::size_t j = i % nominal.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(adjust(LF, nominal[j], 0.0, &liftoff[j], v));
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  st.counters["med_us"] = us[us.size() / 2];
+  st.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * us.size())];
+  st.counters["max_us"] = us.back();
+}
+BENCHMARK(BM_FootholdAdjuster)->Arg(0)->Arg(16)->ArgName("reach_samples")
+    ->Unit(benchmark::kMicrosecond)->Repetitions(3)->ReportAggregatesOnly(true);
 
 }  // namespace
