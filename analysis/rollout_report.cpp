@@ -91,6 +91,7 @@ void writeTimeSeries(const std::filesystem::path& path, const Model& model,
     h.push_back("stance_" + l + "[-]");
     for (const char* c : {"x", "y", "z"}) h.push_back("fd_" + l + "_" + c + "[N]");
     for (const char* c : {"x", "y"}) h.push_back("foothold_" + l + "_" + c + "[m]");
+    for (const char* c : {"x", "y", "z"}) h.push_back("foot_" + l + "_" + c + "[m]");
   }
   const auto labels = model.jointLabels();
   for (const auto& l : labels) h.push_back("q_" + l + "[rad]");
@@ -120,6 +121,7 @@ void writeTimeSeries(const std::filesystem::path& path, const Model& model,
       row.push_back(s.ctrl.stance[leg] ? 1.0 : 0.0);
       for (int i = 0; i < 3; ++i) row.push_back(s.ctrl.F_d[leg][i]);
       for (int i = 0; i < 2; ++i) row.push_back(s.ctrl.foothold[leg][i]);
+      for (int i = 0; i < 3; ++i) row.push_back(s.ctrl.p_WF[leg][i]);
     }
     for (int j = 0; j < kNumJoints; ++j) row.push_back(s.x.q[j]);
     for (int j = 0; j < kNumJoints; ++j) row.push_back(s.x.u[6 + j]);

@@ -277,6 +277,7 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
     out_.qdd_d.segment<3>(3 * leg) = jr.qdd;
   }
   q_ref_prev_ = out_.q_d;
+  out_.p_WF = data.p_WF;
   predictFootholds(in, phase);
 
   // Contact points on the ground.

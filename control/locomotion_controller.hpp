@@ -161,6 +161,7 @@ struct ControllerOutput {
   std::array<Vec3, kNumLegs> F_d;        ///< desired GRFs [N]
   std::array<bool, kNumLegs> stance{};   ///< legs given to the torque mapper
   std::array<Vec3, kNumLegs> foothold;   ///< predicted touchdown (swing) or contact point
+  std::array<Vec3, kNumLegs> p_WF;       ///< measured foot (sphere) centres, World [m]
   Vec12 q_d = Vec12::Zero(), qd_d = Vec12::Zero(), qdd_d = Vec12::Zero();
   QpStatus mapper_status = QpStatus::Solved;
   std::vector<TouchdownEvent> touchdowns;  ///< touchdowns detected this tick

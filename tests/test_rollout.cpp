@@ -205,6 +205,34 @@ TEST(RolloutLog, GaitTimeStartsAfterSettling) {
   EXPECT_GT(r.samples.back().gait_time, 0.4);
 }
 
+// The logged foot centres (ControllerOutput::p_WF, the controller's own kinematics) agree
+// with the plant's (Simbody's) contact points on flat ground, p + r z, in every sample with
+// contact of a 2 s trot: to 1 mm, because the plant evaluates contact at the start of its
+// last 1 ms step (measured up to 0.25 mm; a wrong link offset would be centimetres).
+TEST(RolloutLog, FootCentresAgreeWithThePlantsContactPoints) {
+  const auto model = test::robot("hyqreal");
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  RolloutSettings rs;
+  rs.duration = 2.0;
+  rs.command.v_H.x() = 0.4;
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_EQ(r.status, "ok");
+  int checked = 0;
+  for (const RolloutSample& smp : r.samples) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (!smp.contact[leg].active) continue;
+      const double rf = model->description().legs[leg].foot_radius;
+      EXPECT_LT((smp.ctrl.p_WF[leg] - (smp.contact[leg].point_W + rf * Vec3::UnitZ())).norm(),
+                1e-3)
+          << smp.t << " " << leg;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
 // Operator steering (RolloutSettings::line_gain, heading_gain): started on the line y = 0
 // but yawed by 0.1 rad, HyQReal C1 trotting at 0.4 m/s on flat ground comes back onto the
 // line heading +x: after 8 s |y| < 2 cm and |yaw| < 0.02 rad (measured 1.3 cm, 0.0004 rad);
