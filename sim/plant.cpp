@@ -147,7 +147,11 @@ void Plant::step(double h) {
     // it never stores more than (mu f_n)^2 / (2 k_t), so sliding only dissipates.
     Vec3 e = p_g - anchor_[leg];
     e -= n.dot(e) * n;
-    const double f_t_max = cs.friction * f_n;
+    // Coulomb bound from the normal force, but never below the spring's share k_n pen: with
+    // a light foot the explicit damping term alternates from step to step (the normal force
+    // drops to zero every other step while the foot stays pressed in), and a bound that
+    // drops with it would drag the anchor every other step, so a loaded foot would creep.
+    const double f_t_max = cs.friction * std::max(f_n, cs.stiffness * pen);
     fc.sliding = false;
     if (cs.tangential_stiffness * e.norm() > f_t_max) {
       e *= f_t_max / (cs.tangential_stiffness * e.norm());

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -231,6 +232,52 @@ TEST(RolloutLog, FootCentresAgreeWithThePlantsContactPoints) {
     }
   }
   EXPECT_GT(checked, 1000);
+}
+
+// Stance feet stay put on beam tops: HyQ with C5 trotting onto the beam course of
+// examples/scenario_beams.yaml (the first two beams, 5 s). A foot flexed under a beam-top
+// stance has little effective mass, and the explicit normal damper then zeroes the normal
+// force every other plant step; the Coulomb bound must not follow it down, or the stiction
+// anchor is dragged and the loaded foot creeps off the beam (with that bound: 21 cm, and the
+// robot fell). Every stance: the foot centre moves less than 1.5 cm in World (measured
+// 0.8 cm).
+TEST(Terrain, StanceFeetDoNotCreepOnBeamTops) {
+  const auto terrain = std::shared_ptr<const Terrain>(
+      loadScenario(std::filesystem::path(__FILE__).parent_path().parent_path() / "examples" /
+                   "scenario_beams.yaml"));
+  const auto model = test::robot("hyq");
+  Plant plant(model, terrain, PlantSettings{});
+  ControllerSettings cs;
+  cs.gait.step_height = 0.15;
+  cs.mpc.attitude_gain = 0.0;
+  LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
+  FootholdEvaluationSettings fs;
+  fs.margin = 2;
+  setupTerrainAwareness(ctrl, model, terrain, fs);
+  RolloutSettings rs;
+  rs.duration = 5.0;
+  rs.command.v_H.x() = 0.4;
+  rs.line_gain = rs.heading_gain = 1.0;
+  rs.start = Vec3(0.0, -0.0236129159, -0.0191987233);  // trial 2 of the terrain study, seed 7
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  double max_slip = 0.0;
+  int stances = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    bool in = false;
+    Vec3 start = Vec3::Zero();
+    for (const RolloutSample& smp : r.samples) {
+      if (smp.ctrl.stance[leg] && !in) start = smp.ctrl.p_WF[leg], ++stances;
+      if (smp.ctrl.stance[leg]) {
+        max_slip = std::max(max_slip, (smp.ctrl.p_WF[leg] - start).head<2>().norm());
+      }
+      in = smp.ctrl.stance[leg];
+    }
+  }
+  std::printf("[ info ] hyq C5 onto the beams: %s, %d stances, max stance foot travel %.4f m\n",
+              r.status.c_str(), stances, max_slip);
+  EXPECT_EQ(r.status, "ok") << r.reason;
+  EXPECT_GT(stances, 25);
+  EXPECT_LT(max_slip, 0.015);
 }
 
 // Operator steering (RolloutSettings::line_gain, heading_gain): started on the line y = 0
