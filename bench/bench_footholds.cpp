@@ -31,6 +31,24 @@ struct Maps {
   }
 };
 
+// Times `calls` single calls of f(i) one by one; puts their median, 99th percentile and
+// maximum into the counters med_us, p99_us, max_us.
+template <class F>
+void timeSingleCalls(benchmark::State& st, int calls, F f) {
+  std::vector<double> us;
+  us.reserve(static_cast<std::size_t>(calls));
+  for (int i = 0; i < calls; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f(i);
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  st.counters["med_us"] = us[us.size() / 2];
+  st.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * us.size())];
+  st.counters["max_us"] = us.back();
+}
+
 const Maps& maps() {
   static const Maps m;
   return m;
@@ -49,20 +67,10 @@ void BM_FootholdEvaluation(benchmark::State& st) {
     if (++k == m.maps.size()) k = 0;
   }
   // Single evaluations timed one by one: median and tail.
-  std::vector<double> us;
-  us.reserve(10000);
-  for (int i = 0; i < 10000; ++i) {
-    const FootholdMap& map = m.maps[i % m.maps.size()];
-    const auto t0 = std::chrono::steady_clock::now();
-    ev.evaluate(map, {}, out);
+  timeSingleCalls(st, 10000, [&](int i) {
+    ev.evaluate(m.maps[i % m.maps.size()], {}, out);
     benchmark::DoNotOptimize(out.optimal_row);
-    const auto t1 = std::chrono::steady_clock::now();
-    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-  }
-  std::sort(us.begin(), us.end());
-  st.counters["med_us"] = us[us.size() / 2];
-  st.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * us.size())];
-  st.counters["max_us"] = us.back();
+  });
   double feasible = 0;
   for (const auto& map : m.maps) feasible += ev.evaluate(map).feasibleCount();
   st.counters["feasible_per_map"] = feasible / m.maps.size();
@@ -114,18 +122,10 @@ void BM_FootholdAdjuster(benchmark::State& st) {
     benchmark::DoNotOptimize(adjust(LF, nominal[k], 0.0, &liftoff[k], v));
     if (++k == nominal.size()) k = 0;
   }
-  std::vector<double> us;
-  for (int i = 0; i < 4300; ++i) {
-    const std::size_t j = i % nominal.size();
-    const auto t0 = std::chrono::steady_clock::now();
+  timeSingleCalls(st, 4300, [&](int i) {
+    const std::size_t j = static_cast<std::size_t>(i) % nominal.size();
     benchmark::DoNotOptimize(adjust(LF, nominal[j], 0.0, &liftoff[j], v));
-    const auto t1 = std::chrono::steady_clock::now();
-    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-  }
-  std::sort(us.begin(), us.end());
-  st.counters["med_us"] = us[us.size() / 2];
-  st.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * us.size())];
-  st.counters["max_us"] = us.back();
+  });
 }
 BENCHMARK(BM_FootholdAdjuster)->Arg(0)->Arg(16)->ArgName("reach_samples")
     ->Unit(benchmark::kMicrosecond)->Repetitions(3)->ReportAggregatesOnly(true);

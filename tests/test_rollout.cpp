@@ -192,16 +192,10 @@ TEST(Push, OutsideTheRolloutIsAnInputError) {
 // The logged gait time is zero while settling and t - settle afterwards (the CSV column
 // gait_t[s]).
 TEST(RolloutLog, GaitTimeStartsAfterSettling) {
-  const auto model = Model::load("hyqreal");
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
-                            findGaitSequence("trot"));
-  RolloutSettings rs;
-  rs.duration = 0.5;
-  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const RolloutResult r = rollout("hyqreal", "C1", 0.0, 0.5).result;
   ASSERT_EQ(r.status, "ok");
   for (const RolloutSample& smp : r.samples) {
-    EXPECT_NEAR(smp.gait_time, std::max(0.0, smp.t - rs.settle), 1e-12) << smp.t;
+    EXPECT_NEAR(smp.gait_time, std::max(0.0, smp.t - RolloutSettings{}.settle), 1e-12) << smp.t;
   }
   EXPECT_GT(r.samples.back().gait_time, 0.4);
 }
@@ -212,13 +206,7 @@ TEST(RolloutLog, GaitTimeStartsAfterSettling) {
 // last 1 ms step (measured up to 0.25 mm; a wrong link offset would be centimetres).
 TEST(RolloutLog, FootCentresAgreeWithThePlantsContactPoints) {
   const auto model = test::robot("hyqreal");
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
-                            findGaitSequence("trot"));
-  RolloutSettings rs;
-  rs.duration = 2.0;
-  rs.command.v_H.x() = 0.4;
-  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const RolloutResult r = rollout("hyqreal", "C1", 0.4, 2.0).result;
   ASSERT_EQ(r.status, "ok");
   int checked = 0;
   for (const RolloutSample& smp : r.samples) {
