@@ -198,7 +198,13 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::vector<Vec3> starts;
-  for (int k = 0; k < trials; ++k) starts.push_back(Vec3(0.0, 0.05 * U(rng), 0.05 * U(rng)));
+  for (int k = 0; k < trials; ++k) {
+    // Drawn in sequence: the order of evaluation of two draws in one argument list is
+    // unspecified, and the starts must not depend on the compiler.
+    const double y = 0.05 * U(rng);
+    const double yaw = 0.05 * U(rng);
+    starts.push_back(Vec3(0.0, y, yaw));
+  }
   std::vector<Run> runs;
   for (const auto& robot : robots) {
     const auto model = Model::load(robot);

@@ -246,7 +246,7 @@ TEST(Terrain, StanceFeetDoNotCreepOnBeamTops) {
   rs.duration = 5.0;
   rs.command.v_H.x() = 0.4;
   rs.line_gain = rs.heading_gain = 1.0;
-  rs.start = Vec3(0.0, -0.0236129159, -0.0191987233);  // trial 2 of the terrain study, seed 7
+  rs.start = Vec3(0.0, -0.0236129159, -0.0191987233);  // y, yaw: one of the study's starts
   const RolloutResult r = runRollout(plant, ctrl, rs);
   double max_slip = 0.0;
   int stances = 0;
