@@ -24,14 +24,14 @@ study:
   heading_gain: 1.0
 # The MPC keeps the trunk level here: on beams the plane through the four footholds tilts
 # with every beam a foot stands on (it is no slope), and following it ((5.5)-(5.8),
-# attitude_gain 1) crossed in 1 of 16 trials against 7 of 16 level (8 trials per robot,
-# measured before the plant's stiction fix of the same day).
+# attitude_gain 1) C5 crossed in 10 of 32 trials against 21 of 32 level (8 trials per
+# robot, seeds 1 and 7).
 mpc:
   attitude_gain: 0.0
 # Uncertainty margin of the foothold evaluation (4.2.2): 2 cells (4 cm) covers the measured
 # foothold prediction errors (apex error of a few mm on these courses) and leaves more
-# feasible footholds on the 15-20 cm beam tops; 8 trials per robot and configuration, two
-# seeds: margin 2 crossed 33 of 64, margin 3 (the evaluation's default) 23 of 64, margin 1
-# 13 of 32, margin 0 none (measured before the plant's stiction fix).
+# feasible footholds on the 15-20 cm beam tops; 8 trials per robot and configuration, seeds
+# 1 and 7: margin 2 crossed 36 of 64, margin 3 (the evaluation's default) 23 of 64 (an
+# earlier plant: margin 1 13 of 32, margin 0 none).
 footholds:
   margin: 2
