@@ -74,23 +74,23 @@ LocomotionController::FootholdAdjuster makeFootholdAdjuster(
     // as far ahead at lift-off.
     const Vec3 v(v_W.x(), v_W.y(), 0.0);
     const Vec3 half_step = 0.5 * T_st * v, swing_travel = T_sw * v;
+    // The trunk goes where the nominal foothold says, wherever the foot lands; over a swing
+    // it stands at the mean height of the swing's two ends (the other feet share the ground
+    // reference).
+    auto hipOver = [&](double z) {
+      return calcNominalHipPosition(*model, leg, Vec3(nominal.x(), nominal.y(), z), yaw);
+    };
+    const Vec2 n_xy = nominal.head<2>() + T * v.head<2>();
+    const Vec3 next(n_xy.x(), n_xy.y(), map->findHeight(n_xy.x(), n_xy.y()));
     for (int k : evaluator.getCellOrder()) {
       if (!ev.feasible[k]) continue;
       const Vec3 c = fm.toWorld(fm.cellPoint(k / fm.cells, k % fm.cells));
-      // The trunk goes where the nominal foothold says, wherever the foot lands; over a
-      // swing it stands at the mean height of the swing's two ends (the other feet share
-      // the ground reference).
-      auto hipOver = [&](double z) {
-        return calcNominalHipPosition(*model, leg, Vec3(nominal.x(), nominal.y(), z), yaw);
-      };
       if (p_liftoff_W &&
           !isSwingReachable(evaluator, *map, leg_settings, h_s, *p_liftoff_W, c,
                             hipOver(0.5 * (p_liftoff_W->z() + c.z())) - half_step - swing_travel,
                             swing_travel, yaw, samples)) {
         continue;
       }
-      const Vec2 n_xy = nominal.head<2>() + T * v.head<2>();
-      const Vec3 next(n_xy.x(), n_xy.y(), map->findHeight(n_xy.x(), n_xy.y()));
       if (!isSwingReachable(evaluator, *map, leg_settings, h_s, c, next,
                             hipOver(0.5 * (c.z() + next.z())) + half_step, swing_travel, yaw,
                             samples)) {
