@@ -305,9 +305,31 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
     out_.w_d.moment += out_.w_l.moment;
   }
 
-  // --- Torque mapper (5.2) on the stance feet.
-  const TorqueMapperResult tm =
-      solveTorqueMapper(s.mapper, out_.w_d, p_contact, data.p_WC, out_.stance, normals);
+  // --- Torque mapper (5.2) on the stance feet, within the actuators' limits if it can be.
+  ActuatorLimits limits;
+  if (s.mapper.torque_limit > 0.0) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const int c = 6 + 3 * leg;
+      limits.J[leg] = data.J_c.block<3, 3>(3 * leg, c);
+      Vec3 bias = data.h.segment<3>(c);
+      if (config_.li) {
+        bias += s.legs.stance_kp * (out_.q_d.segment<3>(3 * leg) - in.x.q.segment<3>(3 * leg)) +
+                s.legs.stance_kd * (out_.qd_d.segment<3>(3 * leg) - in.x.u.segment<3>(c));
+      }
+      limits.bias[leg] = bias;
+      for (int j = 0; j < 3; ++j) {
+        limits.tau_max[leg][j] =
+            s.mapper.torque_limit * model.description().legs[leg].joints[j].effort;
+      }
+    }
+  }
+  TorqueMapperResult tm = solveTorqueMapper(s.mapper, out_.w_d, p_contact, data.p_WC,
+                                            out_.stance, normals,
+                                            s.mapper.torque_limit > 0.0 ? &limits : nullptr);
+  if (tm.status != QpStatus::Solved && s.mapper.torque_limit > 0.0) {
+    // Limits and the friction cone cannot all hold: the unlimited distribution (clipped).
+    tm = solveTorqueMapper(s.mapper, out_.w_d, p_contact, data.p_WC, out_.stance, normals);
+  }
   out_.mapper_status = tm.status;
   out_.F_d = tm.F;
 

@@ -19,7 +19,8 @@ void tangents(const Vec3& n, Vec3& t1, Vec3& t2) {
 QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
                               const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
                               const std::array<bool, kNumLegs>& stance,
-                              const std::array<Vec3, kNumLegs>& normals) {
+                              const std::array<Vec3, kNumLegs>& normals,
+                              const ActuatorLimits* limits) {
   int n_st = 0;
   for (bool b : stance) n_st += b;
   const int n = 3 * n_st;
@@ -40,8 +41,9 @@ QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
   qp.g = -2.0 * B.transpose() * L.asDiagonal() * w_d.stacked();
   qp.A_eq.resize(0, n);
   qp.b_eq.resize(0);
-  qp.A_in = Eigen::MatrixXd::Zero(6 * n_st, n);
-  qp.b_in = Eigen::VectorXd::Zero(6 * n_st);
+  const int rows_leg = limits ? 12 : 6;
+  qp.A_in = Eigen::MatrixXd::Zero(rows_leg * n_st, n);
+  qp.b_in = Eigen::VectorXd::Zero(rows_leg * n_st);
   int row = 0;
   col = 0;
   for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -58,6 +60,18 @@ QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
     qp.b_in[row++] = s.f_min;
     qp.A_in.block<1, 3>(row, col) = -nn.transpose();  // -F.n >= -F_max
     qp.b_in[row++] = -s.f_max;
+    if (limits) {
+      // -tau_max <= -J^T F + bias <= tau_max, per joint.
+      const Mat3 JT = limits->J[leg].transpose();
+      const Vec3& b = limits->bias[leg];
+      const Vec3& t = limits->tau_max[leg];
+      qp.A_in.block<3, 3>(row, col) = JT;  // J^T F >= bias - tau_max
+      qp.b_in.segment<3>(row) = b - t;
+      row += 3;
+      qp.A_in.block<3, 3>(row, col) = -JT;  // -J^T F >= -(bias + tau_max)
+      qp.b_in.segment<3>(row) = -(b + t);
+      row += 3;
+    }
     col += 3;
   }
   return qp;
@@ -66,13 +80,14 @@ QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
 TorqueMapperResult solveTorqueMapper(const TorqueMapperSettings& s, const Wrench& w_d,
                                      const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
                                      const std::array<bool, kNumLegs>& stance,
-                                     const std::array<Vec3, kNumLegs>& normals) {
+                                     const std::array<Vec3, kNumLegs>& normals,
+                                     const ActuatorLimits* limits) {
   TorqueMapperResult r;
   r.F.fill(Vec3::Zero());
   int n_st = 0;
   for (bool b : stance) n_st += b;
   if (n_st == 0) return r;
-  const QpProblem qp = buildTorqueMapperQp(s, w_d, p_WF, p_WC, stance, normals);
+  const QpProblem qp = buildTorqueMapperQp(s, w_d, p_WF, p_WC, stance, normals, limits);
   const QpSolution sol = solveDenseQp(qp);
   r.status = sol.status;
   if (!sol.ok()) return r;  // caller decides the fallback

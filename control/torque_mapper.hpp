@@ -16,6 +16,8 @@ struct TorqueMapperSettings {
   double weight_force = 1.0;   ///< L on the force rows [1/N^2]
   double weight_moment = 20.0;  ///< L on the moment rows [1/(N m)^2]
   double regularization = 1e-6;  ///< K on the forces [1/N^2]
+  double torque_limit = 0.95;  ///< [-] share of each joint's effort limit the stance torques
+                               ///< of (5.3) may use (0 = no actuator limits in the QP)
   template <class V>
   void visit(V& v) {
     v.field("friction", friction, "-", Range::openLow(0.0, 3.0), "friction coefficient mu");
@@ -25,6 +27,8 @@ struct TorqueMapperSettings {
     v.field("weight_moment", weight_moment, "1/(N*m)^2", Range::closed(0.0, 1e6),
             "L (moment rows)");
     v.field("regularization", regularization, "1/N^2", Range::openLow(0.0, 1e3), "K");
+    v.field("torque_limit", torque_limit, "-", Range::closed(0.0, 1.0),
+            "share of the joints' effort limits the stance torques may use (0 = unlimited)");
   }
 };
 
@@ -34,18 +38,30 @@ struct TorqueMapperResult {
   QpStatus status = QpStatus::Solved;
 };
 
+/// Actuator limits of the stance legs: the joint torques tau_i = -J_i^T F_i + bias_i of
+/// (5.3) (J_i the leg's 3x3 block of J_c, bias_i the other torque terms such as h_a) must
+/// stay within +-tau_max_i.
+struct ActuatorLimits {
+  std::array<Mat3, kNumLegs> J;         ///< foot Jacobian blocks (World, w.r.t. the leg's q)
+  std::array<Vec3, kNumLegs> bias;      ///< [N m]
+  std::array<Vec3, kNumLegs> tau_max;   ///< [N m] > 0
+};
+
 /// Solves (5.2): min |B F - w_d|_L^2 + |F|_K^2 s.t. |F_x|, |F_y| <= mu F_z,
 /// F_min <= F_z <= F_max for the feet with stance[i]; world-z normals (flat ground) or the
 /// given terrain normals. p_WF: foot positions, p_WC: CoM, w_d about the CoM in World.
+/// With `limits`, also |-J_i^T F_i + bias_i| <= tau_max_i per joint.
 TorqueMapperResult solveTorqueMapper(const TorqueMapperSettings& s, const Wrench& w_d,
                                      const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
                                      const std::array<bool, kNumLegs>& stance,
-                                     const std::array<Vec3, kNumLegs>& normals);
+                                     const std::array<Vec3, kNumLegs>& normals,
+                                     const ActuatorLimits* limits = nullptr);
 
 /// Builds the QP of (5.2) (for tests and export); variables are the stance feet's forces.
 QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
                               const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
                               const std::array<bool, kNumLegs>& stance,
-                              const std::array<Vec3, kNumLegs>& normals);
+                              const std::array<Vec3, kNumLegs>& normals,
+                              const ActuatorLimits* limits = nullptr);
 
 }  // namespace trotlab

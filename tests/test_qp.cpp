@@ -600,6 +600,63 @@ TEST(TorqueMapper, UnachievablePullStaysFeasible) {
   }
 }
 
+// Actuator limits (ActuatorLimits, mapper.torque_limit): on 200 random stance sets with
+// random leg Jacobians and biases, limits set to 60 % of the torques the unlimited solution
+// needs hold to 1e-6 N m, and the achieved wrench error is never smaller than without
+// limits (they only remove choices); limits 10 times those torques change nothing (1e-6 N).
+TEST(TorqueMapper, ActuatorLimitsHoldAndCostOnlyWhenActive) {
+  std::mt19937 rng(2207);
+  const TorqueMapperSettings s;
+  int active = 0, binding = 0;
+  for (int k = 0; k < 200; ++k) {
+    const MapperCase c = makeMapperCase(rng, s);
+    const Wrench w_d = wrenchOf(c.F_star, c.p_WF, c.p_WC, c.stance);
+    const TorqueMapperResult free = solveTorqueMapper(s, w_d, c.p_WF, c.p_WC, c.stance, c.normals);
+    ASSERT_EQ(free.status, QpStatus::Solved);
+    ActuatorLimits tight, loose;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      Mat3 J;
+      for (int i = 0; i < 9; ++i) J(i / 3, i % 3) = test::uniform(rng, -0.5, 0.5);
+      const Vec3 bias(test::uniform(rng, -5, 5), test::uniform(rng, -5, 5),
+                      test::uniform(rng, -5, 5));
+      const Vec3 tau = (-J.transpose() * free.F[leg] + bias).cwiseAbs();
+      tight.J[leg] = loose.J[leg] = J;
+      tight.bias[leg] = loose.bias[leg] = bias;
+      tight.tau_max[leg] = (0.6 * tau).cwiseMax(Vec3::Constant(6.0));  // |bias| <= 5 stays feasible
+      loose.tau_max[leg] = 10.0 * tau + Vec3::Constant(1.0);
+    }
+    auto error = [&](const TorqueMapperResult& r) {
+      const Vec6 e = r.achieved.stacked() - w_d.stacked();
+      return e.head<3>().squaredNorm() * s.weight_force + e.tail<3>().squaredNorm() * s.weight_moment;
+    };
+    const TorqueMapperResult lim =
+        solveTorqueMapper(s, w_d, c.p_WF, c.p_WC, c.stance, c.normals, &tight);
+    if (lim.status != QpStatus::Solved) continue;  // limits and cones incompatible: skipped
+    ++active;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (!c.stance[leg]) continue;
+      const Vec3 tau = -tight.J[leg].transpose() * lim.F[leg] + tight.bias[leg];
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_LE(std::abs(tau[j]), tight.tau_max[leg][j] + 1e-6) << k << " " << leg << " " << j;
+      }
+    }
+    EXPECT_GE(error(lim), error(free) - 1e-6 * (1.0 + error(free))) << k;
+    double moved = 0.0;
+    for (int leg = 0; leg < kNumLegs; ++leg) moved += (lim.F[leg] - free.F[leg]).norm();
+    binding += moved > 1e-3;
+    const TorqueMapperResult same =
+        solveTorqueMapper(s, w_d, c.p_WF, c.p_WC, c.stance, c.normals, &loose);
+    ASSERT_EQ(same.status, QpStatus::Solved);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      EXPECT_NEAR((same.F[leg] - free.F[leg]).norm(), 0.0, 1e-6) << k << " " << leg;
+    }
+  }
+  std::printf("[ info ] actuator limits: %d of 200 cases solved with the tight limits, %d of "
+              "them moved by the limits\n", active, binding);
+  EXPECT_GT(active, 100);
+  EXPECT_GT(binding, active / 2);
+}
+
 TEST(TorqueMapper, NoStanceLegsGivesZeroForces) {
   const TorqueMapperSettings s;
   std::array<Vec3, kNumLegs> p, nrm;
