@@ -261,7 +261,8 @@ fi
 printf 'footholds:\n  margin: 8\n' >"$T/terr_bad_margin.yaml"
 printf 'footholds:\n  margn: 2\n' >"$T/terr_bad_key.yaml"
 printf 'study:\n  line_gain: -1\n' >"$T/terr_bad_gain.yaml"
-for cfg in terr_bad_margin terr_bad_key terr_bad_gain; do
+printf 'swing_reach:\n  reach_samples: -1\n' >"$T/terr_bad_reach.yaml"
+for cfg in terr_bad_margin terr_bad_key terr_bad_gain terr_bad_reach; do
   expect_rejected "$N" "$TROTLAB" study terrain --robot hyqreal --controllers C1 --trials 1 \
     --duration 1 --scenario "$BEAMS" --config "$T/$cfg.yaml" --out "$N"
 done

@@ -651,6 +651,21 @@ TEST(TorqueMapper, ActuatorLimitsHoldAndCostOnlyWhenActive) {
       EXPECT_NEAR((same.F[leg] - free.F[leg]).norm(), 0.0, 1e-6) << k << " " << leg;
     }
   }
+  // Limits no force within the cones can meet (1 mN m against F_z >= F_min = 10 N through
+  // a unit Jacobian) are reported as infeasible, which is what the controller's fallback to
+  // the unlimited QP relies on.
+  {
+    const MapperCase c = makeMapperCase(rng, s);
+    const Wrench w_d = wrenchOf(c.F_star, c.p_WF, c.p_WC, c.stance);
+    ActuatorLimits none;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      none.J[leg] = Mat3::Identity();
+      none.bias[leg] = Vec3::Zero();
+      none.tau_max[leg] = Vec3::Constant(1e-3);
+    }
+    EXPECT_NE(solveTorqueMapper(s, w_d, c.p_WF, c.p_WC, c.stance, c.normals, &none).status,
+              QpStatus::Solved);
+  }
   std::printf("[ info ] actuator limits: %d of 200 cases solved with the tight limits, %d of "
               "them moved by the limits\n", active, binding);
   EXPECT_GT(active, 100);
