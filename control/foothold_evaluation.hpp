@@ -37,10 +37,11 @@
 //    shin_diameter along the segment from the knee (KFE axis origin) to the foot centre,
 //    minus the part inside the foot sphere, sampled every `shin_spacing` by spheres of the
 //    tube's radius; collision if a column penetrates it by more than the tolerance, at the
-//    stance pose (touchdown on the candidate, knee from the IK) and along the swing (knee
-//    from the IK at every swing sample that is reachable). Swing samples and shin points
-//    whose lowest point is above the highest column are skipped (they assume the knee
-//    above the foot, true for the shipped robots).
+//    stance pose (touchdown on the candidate, knee from the IK) and along the swing (at
+//    `shin_swing_samples` of the swing samples, evenly spread, where reachable; knee from
+//    the IK). The checks skip only what cannot collide (a tube that cannot come below the
+//    highest column: the knee is bounded by the link lengths; pieces of the tube above
+//    every column nearby): the same answer as sphere against every column (tested).
 // Columns outside the map are unknown and never collide. Optimal foothold: among the
 // feasible cells the one nearest (Euclidean, cells) to the centre cell, ties by the smaller
 // sideways offset |i - c| (no bias to one side), then by lower index
@@ -199,6 +200,7 @@ class FootholdEvaluator {
   LegKinematics kin_;
   Vec3 q_nominal_;
   double r_foot_, threshold_;
+  double knee_reach_ = 0, shin_length_ = 0;  // max |knee - hip|, |foot centre - knee| [m]
   Vec3 p_B_hip_;
   // Closed-form IK data (frames at q = 0, in B).
   bool closed_form_ = false;

@@ -67,7 +67,15 @@ LocomotionController::FootholdAdjuster makeFootholdAdjuster(
     }
     FootholdEvaluation& ev = legs->scratch[leg];
     evaluator.evaluate(fm, query, ev);
-    if (!ev.found) return nominal;
+    if (!ev.found) {
+      // No cell passes every criterion: the nearest one that is smooth and reachable (its
+      // swing may touch an edge, and the controller's swing rises over the terrain anyway)
+      // rather than the nominal, which may be in a gap; the nominal if there is none.
+      for (int k : evaluator.getCellOrder())
+        if ((ev.reasons[k] & (kRoughness | kKinematics)) == 0)
+          return fm.toWorld(fm.cellPoint(k / fm.cells, k % fm.cells));
+      return nominal;
+    }
     if (samples == 0) return ev.p_W_optimal;
     // Swings around a candidate c: the hip stands over the nominal foothold
     // (calcNominalHipPosition) at mid-stance, l_s / 2 = v T_st / 2 behind at touchdown and

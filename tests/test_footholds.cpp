@@ -58,7 +58,11 @@ TEST(Footholds, FlatMapAllFeasibleWithinReachAndOptimalIsNominal) {
   for (const auto& name : test::robotNames()) {
     for (int leg = 0; leg < kNumLegs; ++leg) {
       LegMap st(name, leg);
-      const FootholdEvaluator ev(*st.model, leg, allReasons());
+      // A tolerance off the 1 mm grid: with round radii a sphere's reach can end exactly on
+      // a column's edge, where the two computations may round to different sides.
+      FootholdEvaluationSettings s = allReasons();
+      s.collision_tolerance = 0.00213;
+      const FootholdEvaluator ev(*st.model, leg, s);
       EXPECT_TRUE(ev.usesClosedFormIk());
       const FootholdEvaluation e = ev.evaluate(st.map);
       for (int i = 0; i < kN; ++i) {
@@ -324,6 +328,113 @@ TEST(Footholds, EarlyOutsGiveTheSameFeasibleMask) {
   }
 }
 
+// The collision criteria g_f and g_l by their definition (foothold_evaluation.hpp), with
+// none of the evaluator's pruning (max filter, box maxima, low-sample ranges, tube pieces
+// skipped, the tube clipped at the highest column): every sphere against every column.
+// The knee comes from the evaluator's closed-form IK, checked against the numeric IK above.
+struct NaiveCollisions {
+  const FootholdEvaluator& ev;
+  const FootholdMap& m;
+  Mat3 R_HB;
+  // A sphere of radius R at p (hip frame) penetrates a column of the map.
+  bool sphere(const Vec3& p, double R) const {
+    if (R <= 0.0) return false;
+    const double half = 0.5 * m.resolution;
+    for (int i = 0; i < m.cells; ++i) {
+      for (int j = 0; j < m.cells; ++j) {
+        const Vec3 c = m.cellPoint(i, j);
+        const double dx = std::max(0.0, std::abs(p.x() - c.x()) - half);
+        const double dy = std::max(0.0, std::abs(p.y() - c.y()) - half);
+        const double d2 = dx * dx + dy * dy, dz = p.z() - c.z();
+        if (d2 < R * R && (dz <= 0.0 || d2 + dz * dz < R * R)) return true;
+      }
+    }
+    return false;
+  }
+  // The shin tube from the foot centre F (minus the foot sphere) to the knee K, spheres
+  // evenly spaced at most shin_spacing apart in 4 cm pieces, as the file comment says.
+  bool tube(const Vec3& F, const Vec3& K) const {
+    const auto& s = ev.settings();
+    const double r = ev.getFootRadius(), R = 0.5 * s.shin_diameter - s.collision_tolerance;
+    const double len = (K - F).norm();
+    if (!(len > r)) return false;
+    const Vec3 u = (K - F) / len;
+    const double l = len - r;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(l / 0.04)));
+    const int per = std::max(1, static_cast<int>(std::ceil(l / pieces / s.shin_spacing)));
+    for (int q = 0; q <= pieces * per; ++q)
+      if (sphere(F + (r + l * q / (pieces * per)) * u, R)) return true;
+    return false;
+  }
+  bool knee(const Vec3& p_hip, Vec3& K) const {
+    Vec3 K_B;
+    if (!ev.calcReach(R_HB.transpose() * p_hip + ev.getHipInTrunk(), &K_B)) return false;
+    K = R_HB * (K_B - ev.getHipInTrunk());
+    return true;
+  }
+  // kFootCollision | kLegCollision bits of cell (i, j), lift-off at the default point.
+  std::uint8_t reasons(int i, int j) const {
+    const auto& s = ev.settings();
+    const double r = ev.getFootRadius();
+    const Vec3 T = m.cellPoint(i, j) + Vec3(0, 0, r);
+    const double c = 0.5 * (m.cells - 1);
+    const Vec2 lift(m.centre.x() - s.liftoff_distance, m.centre.y());
+    const int li = std::clamp(static_cast<int>(std::lround((lift.y() - m.centre.y()) / m.resolution + c)), 0, m.cells - 1);
+    const int lj = std::clamp(static_cast<int>(std::lround((lift.x() - m.centre.x()) / m.resolution + c)), 0, m.cells - 1);
+    const Vec3 L(lift.x(), lift.y(), m.height(li, lj) + r);
+    std::uint8_t why = 0;
+    Vec3 K;
+    if (knee(T, K) && tube(T, K)) why |= kLegCollision;
+    const int N = s.swing_samples;
+    std::vector<int> shin_at;
+    for (int q = 1; q <= s.shin_swing_samples; ++q)
+      shin_at.push_back(static_cast<int>(std::lround(static_cast<double>(N) * q / (s.shin_swing_samples + 1))));
+    for (int k = 1; k < N; ++k) {
+      const double th = M_PI * k / N;
+      const Vec3 p = L + (T - L) * (0.5 * (1.0 - std::cos(th))) + Vec3(0, 0, s.step_height * std::sin(th));
+      if (sphere(p, r - s.collision_tolerance)) why |= kFootCollision;
+      if (std::count(shin_at.begin(), shin_at.end(), k) && knee(p, K) && tube(p, K))
+        why |= kLegCollision;
+    }
+    return why;
+  }
+};
+
+TEST(Footholds, CollisionChecksAgreeWithANaiveReference) {
+  std::mt19937 rng(5);
+  int foot = 0, shin = 0, cells = 0;
+  for (const auto& name : test::robotNames()) {
+    for (int leg : {LF, RH}) {
+      LegMap st(name, leg);
+      // A tolerance off the 1 mm grid: with round radii a sphere's reach can end exactly on
+      // a column's edge, where the two computations may round to different sides.
+      FootholdEvaluationSettings s = allReasons();
+      s.collision_tolerance = 0.00213;
+      const FootholdEvaluator ev(*st.model, leg, s);
+      for (int trial = 0; trial < 25; ++trial) {
+        const FootholdMap m = randomMap(st, rng);
+        FootholdQuery q;
+        q.R_HB = Eigen::AngleAxisd(0.1 * (trial % 3 - 1), Vec3::UnitY()).toRotationMatrix();
+        const FootholdEvaluation e = ev.evaluate(m, q);
+        const NaiveCollisions naive{ev, m, q.R_HB};
+        for (int i = 0; i < kN; ++i) {
+          for (int j = 0; j < kN; ++j) {
+            const std::uint8_t want = naive.reasons(i, j);
+            ASSERT_EQ(e.reason(i, j) & (kFootCollision | kLegCollision), want)
+                << name << " leg " << leg << " trial " << trial << " cell " << i << "," << j;
+            foot += (want & kFootCollision) != 0;
+            shin += (want & kLegCollision) != 0;
+            ++cells;
+          }
+        }
+      }
+    }
+  }
+  // The maps exercise both criteria (neither is vacuous).
+  EXPECT_GT(foot, cells / 20);
+  EXPECT_GT(shin, cells / 50);
+}
+
 // A procedural terrain (ramps, a box, a trench), shifted by dz.
 class TestTerrain final : public Terrain {
  public:
@@ -492,6 +603,52 @@ obstacles:
               "0.5)\n", c0.x(), c0.z(), c1.x(), c1.z());
   EXPECT_FALSE(reachable(c0));
   EXPECT_TRUE(reachable(c1));
+}
+
+// With no cell feasible, the adjuster takes the nearest cell that is smooth and reachable
+// (only collisions discard it), not the nominal: a 10 cm gap under the nominal foothold and
+// a shin tube so thick (0.5 m) that it meets the ground at every cell.
+TEST(Footholds, AdjusterWithNoFeasibleCellAvoidsTheGap) {
+  const auto model = robot("hyq");
+  const auto terrain = std::shared_ptr<const Terrain>(buildScenario(YAML::Load(R"(
+resolution: 0.02
+extent: [-1.0, -1.0, 1.0, 1.0]
+obstacles:
+  - {type: gap, x: 0.0, y: 0.0, yaw: 0.0, length: 0.10, width: 2.0, depth: 0.3}
+)"), "test"));
+  ControllerSettings cs;
+  FootholdEvaluationSettings fs;
+  fs.shin_diameter = 0.5;
+  const int leg = LF;
+  const Vec3 nominal(0.0, model->getNominalFootPositions()[leg].y(), 0.0);
+  const Vec3 liftoff(-0.14, nominal.y(), 0.0);
+  auto adjust = makeFootholdAdjuster(model, terrain, cs, fs, SwingReachSettings{0});
+  const Vec3 c = adjust(leg, nominal, 0.0, &liftoff, Vec3(0.4, 0, 0));
+  // The same map evaluated directly: nothing feasible, and c is the first cell in the search
+  // order that only collisions discard.
+  fs.step_height = cs.gait.step_height;
+  const FootholdEvaluator ev(*model, leg, fs);
+  const Vec3 ground(nominal.x(), nominal.y(), terrain->findHeight(nominal.x(), nominal.y()));
+  const FootholdMap fm = extractFootholdMap(*terrain, calcNominalHipPosition(*model, leg, ground, 0.0),
+                                            0.0, nominal.head<2>());
+  FootholdQuery q;
+  const Vec3 l = fm.fromWorld(liftoff);
+  q.liftoff = Vec2(l.x(), l.y());
+  q.liftoff_height = l.z();
+  const FootholdEvaluation e = ev.evaluate(fm, q);
+  ASSERT_FALSE(e.found);
+  int want = -1;
+  for (int k : ev.getCellOrder()) {
+    if ((e.reasons[k] & (kRoughness | kKinematics)) == 0) {
+      want = k;
+      break;
+    }
+  }
+  ASSERT_GE(want, 0);
+  const Vec3 expected = fm.toWorld(fm.cellPoint(want / kN, want % kN));
+  EXPECT_NEAR((c - expected).norm(), 0.0, 1e-12);
+  EXPECT_GT(std::abs(c.x()), 0.05 + ev.getFootRadius()) << "in the gap";
+  EXPECT_NEAR(c.z(), 0.0, 1e-12);
 }
 
 TEST(Footholds, BadInputIsAnInputError) {
