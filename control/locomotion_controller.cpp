@@ -65,14 +65,24 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
     const Mat3 S = skew(b.p_WBcm - data_->p_WC);
     I_B_ += b.I_Bcm_W + b.mass * S.transpose() * S;
   }
+  const Vec12 effort = model_->getJointEffortLimits();
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const Vec2 reach = calcVerticalReach(model_->legKinematics(leg),
-                                         model_->getNominalFootPositions()[leg],
-                                         x.q.segment<3>(3 * leg), settings_.trunk.workspace_stride,
-                                         settings_.ik);
-    // Foot up by reach.x() = CoM that much lower above it; margins inside both ends.
-    const double m = std::min(settings_.trunk.workspace_margin, 0.5 * (reach.x() + reach.y()));
-    com_above_foot_[leg] = Vec2(com_height_ - reach.x() + m, com_height_ + reach.y() - m);
+    auto reachOf = [&](const FootLoad* load) {
+      return calcVerticalReach(model_->legKinematics(leg), model_->getNominalFootPositions()[leg],
+                               x.q.segment<3>(3 * leg), settings_.trunk.workspace_stride,
+                               settings_.ik, load);
+    };
+    const Vec2 reach = reachOf(nullptr);
+    // A foot on a beam flexes its knee: no higher than where it can still push its share of
+    // the weight within the torque limits (if not even at the nominal pose: no higher).
+    double up = reach.x();
+    FootLoad load;
+    load.f_z = settings_.trunk.workspace_load * model_->getTotalMass() * kGravity;
+    load.tau_max = settings_.mapper.torque_limit * effort.segment<3>(3 * leg);
+    if (load.f_z > 0.0 && (load.tau_max.array() > 0.0).all()) up = std::min(up, reachOf(&load).x());
+    // Foot up by `up` = CoM that much lower above it; margins inside both ends.
+    const double m = std::min(settings_.trunk.workspace_margin, 0.5 * (up + reach.y()));
+    com_above_foot_[leg] = Vec2(com_height_ - up + m, com_height_ + reach.y() - m);
   }
   terrain_ = std::make_shared<FlatTerrain>(0.0);
   mpc_ = std::make_unique<MpcController>(model_->getTotalMass(), I_B_, com_height_,

@@ -38,6 +38,8 @@ struct TrunkPdSettings {
   double workspace_stride = 0.20;  ///< [m] the height reference keeps every foot reachable
                                    ///< over this travel under its hip ...
   double workspace_margin = 0.03;  ///< [m] ... and this far inside the reachable heights
+  double workspace_load = 0.5;  ///< [-] ... where each foot can push this share of the
+                                ///< robot's weight within mapper.torque_limit (0 = off)
   template <class V>
   void visit(V& v) {
     v.field("kp_xy", kp_xy, "1/s^2", Range::closed(0, 1e4), "CoM xy stiffness");
@@ -57,6 +59,10 @@ struct TrunkPdSettings {
             "reachable over this fore-aft travel about its nominal position");
     v.field("workspace_margin", workspace_margin, "m", Range::closed(0, 0.5),
             "distance kept inside those reachable heights");
+    v.field("workspace_load", workspace_load, "-", Range::closed(0, 2),
+            "reachable also means able to push this share of the robot's weight up within "
+            "mapper.torque_limit of the joints' effort limits (a deeply flexed knee on a beam "
+            "cannot); 0 = joint limits only");
   }
 };
 

@@ -5,12 +5,15 @@
 namespace trotlab {
 
 Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const Vec3& q_nominal,
-                       double stride, const IkSettings& ik) {
+                       double stride, const IkSettings& ik, const FootLoad* load) {
   const std::array<double, 3> dx{-0.5 * stride, 0.0, 0.5 * stride};
   auto reachable = [&](double dz) {
     for (double x : dx) {
-      if (!solveLegIk(kin, p_BF_nominal + Vec3(x, 0.0, dz), q_nominal, q_nominal, ik).success) {
-        return false;
+      const IkResult r = solveLegIk(kin, p_BF_nominal + Vec3(x, 0.0, dz), q_nominal, q_nominal, ik);
+      if (!r.success) return false;
+      if (load) {
+        const Vec3 tau = kin.calcFootJacobian(r.q).transpose() * Vec3(0.0, 0.0, load->f_z);
+        if ((tau.cwiseAbs().array() > load->tau_max.array()).any()) return false;
       }
     }
     return true;

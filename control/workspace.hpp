@@ -8,11 +8,20 @@
 
 namespace trotlab {
 
+/// A vertical load a stance foot must carry: the ground pushes it up by f_z, and the joint
+/// torques J^T (0, 0, f_z) must stay within tau_max (per joint, absolute).
+struct FootLoad {
+  double f_z = 0.0;              ///< [N]
+  Vec3 tau_max = Vec3::Zero();   ///< [N m]
+};
+
 /// How far a leg's foot can move up (x) and down (y) from p_BF_nominal (trunk frame) and stay
-/// reachable within the joint limits at every fore-aft offset -stride/2, 0, +stride/2 (zero
-/// if the nominal travel itself is out of reach). Bisection to 0.1 mm, at most 1 m.
+/// reachable within the joint limits at every fore-aft offset -stride/2, 0, +stride/2, and,
+/// with `load`, carry it there within the torques (a flexed knee needs more torque for
+/// the same force). Zero if the nominal travel itself fails. Bisection to 0.1 mm, at most
+/// 1 m (the load is checked on the same grid; the feasible set is taken as an interval).
 Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const Vec3& q_nominal,
-                       double stride, const IkSettings& ik = {});
+                       double stride, const IkSettings& ik = {}, const FootLoad* load = nullptr);
 
 /// The CoM heights [lo, hi] that keep every foot reachable: foot contact heights z_feet and
 /// per leg the CoM height above the foot allowed (x = least, y = most).

@@ -528,6 +528,47 @@ TEST(Workspace, VerticalReachAgreesWithTheClosedFormReach) {
 
 // Height bounds by hand: CoM 0.4-0.7 m above each foot; feet at 0, 0, 0.2, 0 m give
 // [0.6, 0.7]; a foot at 0.35 m crosses them and the middle is taken.
+// With a load, the up reach ends where a foot pushing f_z needs more than the torque
+// limits at some stride offset. Torques by virtual work, tau_i = f_z dz/dq_i with the
+// derivative by central differences of the foot position (not the Jacobian), at the IK
+// solution. HyQReal (effort limits from the URDF): half its weight, 95 % of the limits.
+TEST(Workspace, LoadedReachEndsAtTheTorqueLimits) {
+  const auto model = robot("hyqreal");
+  const double stride = 0.2;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegKinematics& kin = model->legKinematics(leg);
+    const Vec3 p0 = model->getNominalFootPositions()[leg];
+    const Vec3 q0 = model->getNominalJointAngles().segment<3>(3 * leg);
+    FootLoad load;
+    load.f_z = 0.5 * model->getTotalMass() * kGravity;
+    load.tau_max = 0.95 * model->getJointEffortLimits().segment<3>(3 * leg);
+    const Vec2 free = calcVerticalReach(kin, p0, q0, stride);
+    const Vec2 loaded = calcVerticalReach(kin, p0, q0, stride, {}, &load);
+    // The torques bind before the joint limits going up; going down they do not.
+    EXPECT_LT(loaded.x(), free.x() - 0.05) << leg;
+    EXPECT_GT(loaded.x(), 0.05) << leg;
+    EXPECT_NEAR(loaded.y(), free.y(), 1e-9) << leg;
+    auto carries = [&](double dz) {
+      for (double dx : {-0.5 * stride, 0.0, 0.5 * stride}) {
+        const IkResult ik = solveLegIk(kin, p0 + Vec3(dx, 0, dz), q0, q0);
+        if (!ik.success) return false;
+        for (int i = 0; i < 3; ++i) {
+          Vec3 dq = Vec3::Zero();
+          dq[i] = 1e-6;
+          const double dzdq = (kin.calcFootPosition(ik.q + dq).z() -
+                               kin.calcFootPosition(ik.q - dq).z()) / 2e-6;
+          if (std::abs(load.f_z * dzdq) > load.tau_max[i]) return false;
+        }
+      }
+      return true;
+    };
+    EXPECT_TRUE(carries(loaded.x() - 1e-3)) << leg;
+    EXPECT_FALSE(carries(loaded.x() + 1e-3)) << leg;
+    std::printf("[ info ] hyqreal leg %d: up reach %.3f m, %.3f m carrying %.0f N\n", leg,
+                free.x(), loaded.x(), load.f_z);
+  }
+}
+
 TEST(Workspace, HeightBoundsByHand) {
   const std::array<Vec2, kNumLegs> b{Vec2(0.4, 0.7), Vec2(0.4, 0.7), Vec2(0.4, 0.7),
                                      Vec2(0.4, 0.7)};
