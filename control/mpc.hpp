@@ -43,7 +43,7 @@ struct MpcSettings {
   double weight_velocity = 1.0;     ///< L on r_dot [s^2/m^2]
   double weight_input = 1e-9;       ///< K [1/N^2]
   int warm_start = 1;               ///< 1: warm-start each solve from the last one
-  double friction = 0.6;            ///< mu [-]
+  double friction = 0.55;           ///< mu of the friction pyramid [-] (as the mapper's)
   double f_min = 10.0;              ///< u_min on F_z [N]
   double f_max = 2000.0;            ///< u_max on F_z [N]
   double height_offset = -1.0;      ///< Delta z [m] CoM above the foothold plane; < 0: nominal

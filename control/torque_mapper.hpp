@@ -10,7 +10,8 @@
 namespace trotlab {
 
 struct TorqueMapperSettings {
-  double friction = 0.6;       ///< mu used by the controller [-] (below the plant's)
+  double friction = 0.55;      ///< mu of the pyramid (5.2) [-]: its corners, at mu sqrt(2) =
+                               ///< 0.78, stay inside the plant's cone (mu 0.8)
   double f_min = 10.0;         ///< F_min [N], lower bound of a stance foot's normal force
   double f_max = 2000.0;       ///< F_max [N]
   double weight_force = 1.0;   ///< L on the force rows [1/N^2]
