@@ -226,6 +226,28 @@ MpcProblem MpcController::buildProblem(const MpcInput& in) const {
       z_ref[j] = clampToBounds(z_ref[j], lo, hi);
     }
   }
+  // The plane steps when a foothold on a new height comes into force: a centred moving
+  // average over reference_smoothing (the present before sample 0, the last sample after
+  // the horizon) turns each step into a ramp across it, so the vertical velocity and roll
+  // and pitch rate references stay bounded (|step| / window) instead of |step| / dt.
+  const int half = static_cast<int>(std::lround(0.5 * s_.reference_smoothing / pb.dt));
+  if (half > 0) {
+    const std::vector<double> z_raw = z_ref;
+    const std::vector<Vec3> rpy_raw = rpy_ref;
+    for (int j = 0; j <= N; ++j) {
+      double z = 0.0, roll = 0.0, pitch = 0.0;
+      for (int k = j - half; k <= j + half; ++k) {
+        const int kk = std::clamp(k, 0, N);
+        z += z_raw[kk];
+        roll += rpy_raw[kk].x();
+        pitch += rpy_raw[kk].y();
+      }
+      const double w = 1.0 / (2 * half + 1);
+      z_ref[j] = w * z;
+      rpy_ref[j].x() = w * roll;
+      rpy_ref[j].y() = w * pitch;
+    }
+  }
   pb.x_ref.resize(N);
   const Vec3 g(0, 0, -kGravity);
   for (int j = 1; j <= N; ++j) {

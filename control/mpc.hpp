@@ -50,6 +50,8 @@ struct MpcSettings {
   int max_qp_iterations = 2000;     ///< active-set changes / IPM iterations (<= 200) per solve
   double attitude_gain = 1.0;       ///< [-] share of the footholds plane's roll and pitch in
                                     ///< the attitude reference (1 = the plane, 0 = level)
+  double reference_smoothing = 0.25;  ///< [s] height, roll and pitch references averaged
+                                      ///< over this window (0 = the plane's steps)
   template <class V>
   void visit(V& v) {
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
@@ -74,6 +76,10 @@ struct MpcSettings {
     v.field("attitude_gain", attitude_gain, "-", Range::closed(0, 1),
             "share of the footholds plane's roll and pitch in the attitude reference "
             "(1 = follow the plane as in (5.5)-(5.8), 0 = keep the trunk level)");
+    v.field("reference_smoothing", reference_smoothing, "s", Range::closed(0, 10),
+            "the footholds plane steps when a foot lands on a new height; height, roll and "
+            "pitch references are averaged over this window centred on each sample (a ramp "
+            "across the step instead of a vertical-velocity spike); 0 = steps");
     v.field("max_qp_iterations", max_qp_iterations, "-", Range::closed(1, 10000),
             "QP iterations per solve (beyond: failed solve, fallback)");
   }

@@ -220,6 +220,58 @@ TEST(Mpc, AttitudeGainScalesThePlaneAttitude) {
   }
 }
 
+// Walking onto a 10 cm platform: every predicted foothold is on it, the feet now on the
+// ground. The plane through the footholds steps up by 5 cm at each diagonal's touchdown
+// (the least-squares plane passes through the footholds' centroid). With
+// reference_smoothing the height reference is the centred moving average of the steps
+// (checked against the unsmoothed references where the window stays inside the horizon),
+// and its vertical velocity reference stays below step / window instead of step / dt.
+TEST(Mpc, ReferenceSmoothingTurnsFootholdStepsIntoRamps) {
+  const Model& model = *hyqreal();
+  auto build = [&](double window) {
+    MpcSettings s;
+    s.reference_smoothing = window;
+    MpcController mpc = makeMpc(model, MpcFormulation::Condensed, s);
+    mpc.setFootholdFunction([](int, const Vec3& p) { return Vec3(p.x(), p.y(), 0.1); });
+    MpcInput in;
+    in.walking = true;
+    in.gait_time = 0.0;
+    in.has_next_foothold = false;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      in.stance[leg] = true;
+      in.p_contact[leg] = model.getNominalFootPositions()[leg];
+      in.p_contact[leg].z() = 0.0;
+    }
+    in.p_WC = Vec3(0.0, 0.0, 0.45);
+    in.p_WB = in.p_WC;
+    in.v_cmd_H = Vec3(0.4, 0.0, 0.0);
+    return mpc.buildProblem(in);
+  };
+  const MpcProblem raw = build(0.0), smooth = build(0.25);
+  const int N = static_cast<int>(raw.x_ref.size());
+  const double dt = raw.dt;
+  const int half = static_cast<int>(std::lround(0.5 * 0.25 / dt));
+  ASSERT_GE(half, 2);
+  double max_step = 0.0, max_vz_raw = 0.0, max_vz = 0.0;
+  for (int j = 1; j < N; ++j) {
+    max_step = std::max(max_step, std::abs(raw.x_ref[j][5] - raw.x_ref[j - 1][5]));
+    max_vz_raw = std::max(max_vz_raw, std::abs(raw.x_ref[j][11]));
+    max_vz = std::max(max_vz, std::abs(smooth.x_ref[j][11]));
+  }
+  EXPECT_NEAR(max_step, 0.05, 1e-9);  // one diagonal lands: 2 x 10 cm / 4
+  EXPECT_NEAR(max_vz_raw, 0.05 / dt, 1e-6);
+  EXPECT_LE(max_vz, 0.05 / ((2 * half + 1) * dt) + 1e-9);
+  // x_ref[j - 1] is sample j; the window of sample j is j - half .. j + half (held at N).
+  for (int j = half + 1; j <= N; ++j) {
+    double mean = 0.0;
+    for (int k = j - half; k <= j + half; ++k) mean += raw.x_ref[std::min(k, N) - 1][5];
+    mean /= 2 * half + 1;
+    EXPECT_NEAR(smooth.x_ref[j - 1][5], mean, 1e-12) << j;
+  }
+  // Both reach the platform's height at the horizon's end.
+  EXPECT_NEAR(smooth.x_ref[N - 1][5], raw.x_ref[N - 1][5], 1e-12);
+}
+
 // With zero weights on everything but the height, the MPC holds a standing robot: at rest
 // at the reference height over four feet placed symmetrically about the CoM, the optimum
 // is the minimum-norm support: equal forces on the four feet (1e-8 relative), together m g
