@@ -54,19 +54,35 @@ LocomotionController::FootholdAdjuster makeFootholdAdjuster(
                       int leg, const Vec3& p_nominal_W, double yaw, const Vec3* p_liftoff_W,
                       const Vec3& v_W) {
     Vec3 nominal(p_nominal_W.x(), p_nominal_W.y(), map->findHeight(p_nominal_W.x(), p_nominal_W.y()));
-    const Vec3 p_hip = calcNominalHipPosition(*model, leg, nominal, yaw);
     const FootholdEvaluator& evaluator = legs->evaluators[leg];
-    const FootholdMap fm = extractFootholdMap(*map, p_hip, yaw, nominal.head<2>(),
-                                              evaluator.settings().cells,
-                                              evaluator.settings().resolution);
-    FootholdQuery query;
-    if (p_liftoff_W) {
-      const Vec3 l = fm.fromWorld(*p_liftoff_W);
-      query.liftoff = Vec2(l.x(), l.y());
-      query.liftoff_height = l.z();
-    }
     FootholdEvaluation& ev = legs->scratch[leg];
-    evaluator.evaluate(fm, query, ev);
+    // The map in the hip frame of a hip standing over the nominal foothold as if the ground
+    // were at height z_ground there (calcNominalHipPosition).
+    auto evaluateAt = [&](double z_ground) {
+      const Vec3 p_hip =
+          calcNominalHipPosition(*model, leg, Vec3(nominal.x(), nominal.y(), z_ground), yaw);
+      FootholdMap fm = extractFootholdMap(*map, p_hip, yaw, nominal.head<2>(),
+                                          evaluator.settings().cells,
+                                          evaluator.settings().resolution);
+      FootholdQuery query;
+      if (p_liftoff_W) {
+        const Vec3 l = fm.fromWorld(*p_liftoff_W);
+        query.liftoff = Vec2(l.x(), l.y());
+        query.liftoff_height = l.z();
+      }
+      evaluator.evaluate(fm, query, ev);
+      return fm;
+    };
+    FootholdMap fm = evaluateAt(nominal.z());
+    if (!ev.found) {
+      // The nominal foothold may be in a hole (a gap between beams): the hip placed over its
+      // bottom then sees the ground around it out of reach. If the terrain around (the
+      // median of the map) is higher, look again with the hip over that.
+      std::vector<double> h = fm.heights;
+      std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+      const double z_around = fm.p_W_hip.z() + h[h.size() / 2];
+      if (z_around > nominal.z() + 0.02) fm = evaluateAt(z_around);
+    }
     if (!ev.found) {
       // No cell passes every criterion: the nearest one that is smooth and reachable (its
       // swing may touch an edge, and the controller's swing rises over the terrain anyway)

@@ -665,11 +665,12 @@ obstacles:
   const Vec3 liftoff(-0.14, nominal.y(), 0.0);
   auto adjust = makeFootholdAdjuster(model, terrain, cs, fs, SwingReachSettings{0});
   const Vec3 c = adjust(leg, nominal, 0.0, &liftoff, Vec3(0.4, 0, 0));
-  // The same map evaluated directly: nothing feasible, and c is the first cell in the search
-  // order that only collisions discard.
+  // The same map evaluated directly, the hip over the ground around the gap (where the
+  // adjuster looks once nothing is feasible with the hip over the gap's bottom): nothing
+  // feasible, and c is the first cell in the search order that only collisions discard.
   fs.step_height = cs.gait.step_height;
   const FootholdEvaluator ev(*model, leg, fs);
-  const Vec3 ground(nominal.x(), nominal.y(), terrain->findHeight(nominal.x(), nominal.y()));
+  const Vec3 ground(nominal.x(), nominal.y(), 0.0);
   const FootholdMap fm = extractFootholdMap(*terrain, calcNominalHipPosition(*model, leg, ground, 0.0),
                                             0.0, nominal.head<2>());
   FootholdQuery q;
@@ -688,6 +689,47 @@ obstacles:
   ASSERT_GE(want, 0);
   const Vec3 expected = fm.toWorld(fm.cellPoint(want / kN, want % kN));
   EXPECT_NEAR((c - expected).norm(), 0.0, 1e-12);
+  EXPECT_GT(std::abs(c.x()), 0.05 + ev.getFootRadius()) << "in the gap";
+  EXPECT_NEAR(c.z(), 0.0, 1e-12);
+}
+
+// A nominal foothold in a 10 cm gap 50 cm deep: with the hip placed over the gap's bottom the ground
+// around is out of reach and nothing is feasible; the adjuster then looks with the hip over
+// the terrain around (the map's median, the ground) and lands beside the gap, on the cell
+// that evaluation finds optimal.
+TEST(Footholds, AdjusterLooksAgainWithTheHipOverTheGroundAroundAGap) {
+  const auto model = robot("hyq");
+  const auto terrain = std::shared_ptr<const Terrain>(buildScenario(YAML::Load(R"(
+resolution: 0.02
+extent: [-1.0, -1.0, 1.0, 1.0]
+obstacles:
+  - {type: gap, x: 0.0, y: 0.0, yaw: 0.0, length: 0.10, width: 2.0, depth: 0.5}
+)"), "test"));
+  ControllerSettings cs;
+  const int leg = RF;
+  const Vec3 nominal(0.0, model->getNominalFootPositions()[leg].y(), 0.0);
+  const Vec3 liftoff(-0.2, nominal.y(), 0.0);
+  auto adjust = makeFootholdAdjuster(model, terrain, cs, {}, SwingReachSettings{0});
+  const Vec3 c = adjust(leg, nominal, 0.0, &liftoff, Vec3(0.4, 0, 0));
+  FootholdEvaluationSettings fs;
+  fs.step_height = cs.gait.step_height;
+  const FootholdEvaluator ev(*model, leg, fs);
+  auto evaluateAt = [&](double z_ground, FootholdMap& fm) {
+    fm = extractFootholdMap(*terrain,
+                            calcNominalHipPosition(*model, leg, Vec3(0.0, nominal.y(), z_ground), 0.0),
+                            0.0, nominal.head<2>());
+    FootholdQuery q;
+    const Vec3 l = fm.fromWorld(liftoff);
+    q.liftoff = Vec2(l.x(), l.y());
+    q.liftoff_height = l.z();
+    return ev.evaluate(fm, q);
+  };
+  FootholdMap over_gap, over_ground;
+  const FootholdEvaluation eg = evaluateAt(-0.5, over_gap);
+  EXPECT_FALSE(eg.found);
+  const FootholdEvaluation e = evaluateAt(0.0, over_ground);
+  ASSERT_TRUE(e.found);
+  EXPECT_NEAR((c - e.p_W_optimal).norm(), 0.0, 1e-12);
   EXPECT_GT(std::abs(c.x()), 0.05 + ev.getFootRadius()) << "in the gap";
   EXPECT_NEAR(c.z(), 0.0, 1e-12);
 }

@@ -132,7 +132,15 @@ TEST(Mpc, FormulationsAgreeWithActiveConstraints) {
   for (std::size_t j = 0; j < a.forces.size(); ++j)
     for (int leg = 0; leg < kNumLegs; ++leg)
       diff = std::max(diff, (a.forces[j][leg] - b.forces[j][leg]).cwiseAbs().maxCoeff());
-  EXPECT_LE(diff, 1e-6 * s.f_max);
+  // The predicted trajectory is what the cost sees: it agrees tightly (measured 2e-9). The
+  // forces are looser (measured 4e-3 N of 900): internal forces between the feet, which
+  // leave the trunk's motion unchanged, cost only K = 1e-9 / N^2, so the IPM's 1e-10
+  // tolerance leaves them less determined.
+  double dx = 0.0;
+  for (std::size_t j = 0; j < a.x_pred.size(); ++j)
+    dx = std::max(dx, (a.x_pred[j] - b.x_pred[j]).cwiseAbs().maxCoeff());
+  EXPECT_LE(dx, 1e-7);
+  EXPECT_LE(diff, 2e-5 * s.f_max);
 }
 
 // Contact sequence and reference against hand-computed values for Tables 5.1/5.2
