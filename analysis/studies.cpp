@@ -220,12 +220,13 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
   executeAll(runs, base, s);
   ensureOutputDirectory(dir);
   CsvWriter csv(dir / "terrain_summary.csv",
-                {"robot", "configuration", "trial", "status", "end_time[s]", "distance[m]",
-                 "mean_vx[m/s]", "rms_pitch[rad]", "max_pitch[rad]", "height_std[m]",
-                 "max_prediction_error[m]", "reason"});
-  std::string text = tableRow("%-8s %-4s %5s %-8s %8s %8s %8s %9s %9s %9s\n", "robot", "cfg",
-                              "trial", "status", "dist[m]", "vx", "rmsPitch", "maxPitch",
-                              "heightStd", "maxPred");
+                {"robot", "configuration", "trial", "status", "crossed[-]", "end_time[s]",
+                 "distance[m]", "mean_vx[m/s]", "rms_pitch[rad]", "max_pitch[rad]",
+                 "height_std[m]", "max_prediction_error[m]", "reason"});
+  std::string text = tableRow("%-8s %-4s %5s %-8s %7s %8s %8s %9s %9s %9s %9s\n", "robot",
+                              "cfg", "trial", "status", "crossed", "dist[m]", "vx", "rmsPitch",
+                              "maxPitch", "heightStd", "maxPred");
+  int crossed_count = 0;
   for (Run& run : runs) {
     const RolloutResult& r = run.result;
     const RolloutMetrics m = calcRolloutMetrics(r, run.model->getNominalTrunkHeight(),
@@ -246,16 +247,25 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
     const double dist = r.samples.empty() ? 0.0
                                           : r.samples.back().x.p_WB.x() - run.rollout.start.x();
     const int trial = std::stoi(run.label.substr(run.label.rfind('_') + 1));
-    csv.rowCells({run.robot, run.config, std::to_string(trial), r.status,
+    const bool crossed = r.status == "ok" && (s.finish_x <= 0.0 || (!r.samples.empty() &&
+                                                                   r.samples.back().x.p_WB.x() >=
+                                                                       s.finish_x));
+    crossed_count += crossed;
+    csv.rowCells({run.robot, run.config, std::to_string(trial), r.status, crossed ? "1" : "0",
                   formatNumber(r.end_time, 6), formatNumber(dist, 6), formatNumber(m.mean_vx, 6),
                   formatNumber(m.rms_pitch, 6), formatNumber(m.max_pitch, 6),
                   formatNumber(height_std, 6), formatNumber(max_pred, 6), r.reason});
-    text += tableRow("%-8s %-4s %5d %-8s %8.3f %8.3f %9.4f %9.4f %9.4f %9.4f\n",
-                     run.robot.c_str(), run.config.c_str(), trial, r.status.c_str(), dist,
-                     m.mean_vx, m.rms_pitch, m.max_pitch, height_std, max_pred);
+    text += tableRow("%-8s %-4s %5d %-8s %7d %8.3f %8.3f %9.4f %9.4f %9.4f %9.4f\n",
+                     run.robot.c_str(), run.config.c_str(), trial, r.status.c_str(),
+                     crossed ? 1 : 0, dist, m.mean_vx, m.rms_pitch, m.max_pitch, height_std,
+                     max_pred);
     writeRolloutOutputs(dir, run.label + "_", *run.model, r, run.rollout, run.config);
   }
   csv.commit();
+  text += tableRow("crossed: %d of %zu trials%s\n", crossed_count, runs.size(),
+                   s.finish_x > 0.0 ? (" (trunk at x >= " + formatNumber(s.finish_x, 6) +
+                                       " m without falling)").c_str()
+                                    : " (not fallen; no finish line)");
   const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.label; });
   renderPlot("terrain.gp",
              {{"csvs", in.csvs}, {"names", in.names},

@@ -28,6 +28,8 @@ struct StudySettings {
   int jobs = 2;                  ///< rollouts run in parallel
   double line_gain = 0.0;        ///< [1/s] operator steering onto the start line (terrain)
   double heading_gain = 0.0;     ///< [1/s] operator steering onto heading +x (terrain)
+  double finish_x = 0.0;         ///< [m] terrain: a trial crosses if its trunk reaches this
+                                 ///< x without falling (0: no finish line)
   template <class V>
   void visit(V& v) {
     v.field("vf", vf, "m/s", Range::closed(-3, 3), "forward velocity");
@@ -48,6 +50,9 @@ struct StudySettings {
             "along +x (terrain study default 1)");
     v.field("heading_gain", heading_gain, "1/s", Range::closed(0, 20),
             "operator steering: yaw rate command -heading_gain * yaw (terrain study default 1)");
+    v.field("finish_x", finish_x, "m", Range::closed(0, 1e3),
+            "terrain study: a trial has crossed (crossed = 1) if its trunk reaches this x "
+            "without falling; 0: no finish line (crossed = not fallen)");
   }
 };
 
