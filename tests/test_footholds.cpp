@@ -646,17 +646,36 @@ obstacles:
   EXPECT_TRUE(reachable(c1));
 }
 
+// A 10 cm gap across x = 0 of the given depth, flat ground elsewhere.
+std::shared_ptr<const Terrain> gapTerrain(double depth) {
+  return std::shared_ptr<const Terrain>(buildScenario(
+      YAML::Load("resolution: 0.02\nextent: [-1.0, -1.0, 1.0, 1.0]\nobstacles:\n"
+                 "  - {type: gap, x: 0.0, y: 0.0, yaw: 0.0, length: 0.10, width: 2.0, depth: " +
+                 std::to_string(depth) + "}\n"),
+      "test"));
+}
+
+// The evaluation the adjuster runs for `nominal`, with the hip over the nominal foothold as
+// if the ground there were at z_ground, and the lift-off point given.
+FootholdEvaluation evaluateWithHipOver(const FootholdEvaluator& ev, const Model& model,
+                                       const Terrain& terrain, const Vec3& nominal,
+                                       const Vec3& liftoff, double z_ground, FootholdMap& fm) {
+  const Vec3 ground(nominal.x(), nominal.y(), z_ground);
+  fm = extractFootholdMap(terrain, calcNominalHipPosition(model, ev.leg(), ground, 0.0), 0.0,
+                          nominal.head<2>());
+  FootholdQuery q;
+  const Vec3 l = fm.fromWorld(liftoff);
+  q.liftoff = Vec2(l.x(), l.y());
+  q.liftoff_height = l.z();
+  return ev.evaluate(fm, q);
+}
+
 // With no cell feasible, the adjuster takes the nearest cell that is smooth and reachable
 // (only collisions discard it), not the nominal: a 10 cm gap under the nominal foothold and
 // a shin tube so thick (0.5 m) that it meets the ground at every cell.
 TEST(Footholds, AdjusterWithNoFeasibleCellAvoidsTheGap) {
   const auto model = robot("hyq");
-  const auto terrain = std::shared_ptr<const Terrain>(buildScenario(YAML::Load(R"(
-resolution: 0.02
-extent: [-1.0, -1.0, 1.0, 1.0]
-obstacles:
-  - {type: gap, x: 0.0, y: 0.0, yaw: 0.0, length: 0.10, width: 2.0, depth: 0.3}
-)"), "test"));
+  const auto terrain = gapTerrain(0.3);
   ControllerSettings cs;
   FootholdEvaluationSettings fs;
   fs.shin_diameter = 0.5;
@@ -670,14 +689,8 @@ obstacles:
   // feasible, and c is the first cell in the search order that only collisions discard.
   fs.step_height = cs.gait.step_height;
   const FootholdEvaluator ev(*model, leg, fs);
-  const Vec3 ground(nominal.x(), nominal.y(), 0.0);
-  const FootholdMap fm = extractFootholdMap(*terrain, calcNominalHipPosition(*model, leg, ground, 0.0),
-                                            0.0, nominal.head<2>());
-  FootholdQuery q;
-  const Vec3 l = fm.fromWorld(liftoff);
-  q.liftoff = Vec2(l.x(), l.y());
-  q.liftoff_height = l.z();
-  const FootholdEvaluation e = ev.evaluate(fm, q);
+  FootholdMap fm;
+  const FootholdEvaluation e = evaluateWithHipOver(ev, *model, *terrain, nominal, liftoff, 0.0, fm);
   ASSERT_FALSE(e.found);
   int want = -1;
   for (int k : ev.getCellOrder()) {
@@ -693,18 +706,13 @@ obstacles:
   EXPECT_NEAR(c.z(), 0.0, 1e-12);
 }
 
-// A nominal foothold in a 10 cm gap 50 cm deep: with the hip placed over the gap's bottom the ground
-// around is out of reach and nothing is feasible; the adjuster then looks with the hip over
-// the terrain around (the map's median, the ground) and lands beside the gap, on the cell
-// that evaluation finds optimal.
+// A nominal foothold in a 10 cm gap 50 cm deep: with the hip placed over the gap's bottom
+// the ground around is out of reach and nothing is feasible; the adjuster then looks with
+// the hip over the terrain around (the map's median, the ground) and lands beside the gap,
+// on the cell that evaluation finds optimal.
 TEST(Footholds, AdjusterLooksAgainWithTheHipOverTheGroundAroundAGap) {
   const auto model = robot("hyq");
-  const auto terrain = std::shared_ptr<const Terrain>(buildScenario(YAML::Load(R"(
-resolution: 0.02
-extent: [-1.0, -1.0, 1.0, 1.0]
-obstacles:
-  - {type: gap, x: 0.0, y: 0.0, yaw: 0.0, length: 0.10, width: 2.0, depth: 0.5}
-)"), "test"));
+  const auto terrain = gapTerrain(0.5);
   ControllerSettings cs;
   const int leg = RF;
   const Vec3 nominal(0.0, model->getNominalFootPositions()[leg].y(), 0.0);
@@ -714,20 +722,9 @@ obstacles:
   FootholdEvaluationSettings fs;
   fs.step_height = cs.gait.step_height;
   const FootholdEvaluator ev(*model, leg, fs);
-  auto evaluateAt = [&](double z_ground, FootholdMap& fm) {
-    fm = extractFootholdMap(*terrain,
-                            calcNominalHipPosition(*model, leg, Vec3(0.0, nominal.y(), z_ground), 0.0),
-                            0.0, nominal.head<2>());
-    FootholdQuery q;
-    const Vec3 l = fm.fromWorld(liftoff);
-    q.liftoff = Vec2(l.x(), l.y());
-    q.liftoff_height = l.z();
-    return ev.evaluate(fm, q);
-  };
-  FootholdMap over_gap, over_ground;
-  const FootholdEvaluation eg = evaluateAt(-0.5, over_gap);
-  EXPECT_FALSE(eg.found);
-  const FootholdEvaluation e = evaluateAt(0.0, over_ground);
+  FootholdMap fm;
+  EXPECT_FALSE(evaluateWithHipOver(ev, *model, *terrain, nominal, liftoff, -0.5, fm).found);
+  const FootholdEvaluation e = evaluateWithHipOver(ev, *model, *terrain, nominal, liftoff, 0.0, fm);
   ASSERT_TRUE(e.found);
   EXPECT_NEAR((c - e.p_W_optimal).norm(), 0.0, 1e-12);
   EXPECT_GT(std::abs(c.x()), 0.05 + ev.getFootRadius()) << "in the gap";
