@@ -16,9 +16,10 @@ study:
   fs: 1.4
   df: 0.6
   hs: 0.15
-  duration: 16.0
+  duration: 18.0
   # Crossed = the trunk reaches x = 5.8 m without falling: the hind feet (up to 0.44 m +
-  # half a stride behind it) are past the last beam (its far edge at 5.26 m).
+  # half a stride behind it) are past the last beam (its far edge at 5.26 m). 18 s leave
+  # time for a trial that tracks 0.4 m/s a few per cent slow (16 s: 8 of 128 fell short).
   finish_x: 5.8
   # An operator keeps the robot on its start line along +x (sideways command -1/s * offset,
   # yaw rate -1/s * yaw, bounded): without it the trunk drifts sideways by up to 0.6 m and
@@ -28,13 +29,13 @@ study:
 # The MPC keeps the trunk level here (mpc.attitude_gain 0): on beams the plane through the
 # four footholds tilts with every beam a foot stands on (it is no slope). Crossings
 # (trunk to finish_x without falling), 8 trials per robot and configuration, seeds 1 and 7:
-# level 58 of 64, following the plane ((5.5)-(5.8), attitude_gain 1, with the references
-# smoothed over mpc.reference_smoothing) 55 of 64 (HyQReal C5 11 against 8 of 16).
+# level 61 of 64, following the plane ((5.5)-(5.8), attitude_gain 1, with the references
+# smoothed over mpc.reference_smoothing) 58 of 64 (HyQReal C5 14 against 11 of 16).
 mpc:
   attitude_gain: 0.0
 # Uncertainty margin of the foothold evaluation (4.2.2): 2 cells (4 cm) covers the measured
 # foothold prediction errors (apex error of a few mm on these courses) and leaves more
-# feasible footholds on the 15-20 cm beam tops; seeds 1 and 7, without the finish line:
-# margin 2 63 of 64 not fallen, margin 3 (the evaluation's default) 46 of 64.
+# feasible footholds on the 15-20 cm beam tops; seeds 1 and 7, not fallen within 14.5 s
+# (no finish line): margin 2 63 of 64, margin 3 (the evaluation's default) 46 of 64.
 footholds:
   margin: 2
