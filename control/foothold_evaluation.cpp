@@ -374,8 +374,8 @@ FootholdEvaluation FootholdEvaluator::evaluate(const FootholdMap& map,
   return out;
 }
 
-// Flattened: the per-cell checks inline calcReach and the grid queries (about 15 % faster on
-// the slowest maps of bench/bench_footholds.cpp's family, timed one map at a time).
+// Flattened: the per-cell checks inline calcReach and the grid queries (BM_FootholdEvaluation
+// p99 100-101 us against 105-108 us without, measured one after the other).
 [[gnu::flatten]] void FootholdEvaluator::evaluate(const FootholdMap& map,
                                                   const FootholdQuery& query,
                                                   FootholdEvaluation& out) const {

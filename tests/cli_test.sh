@@ -257,12 +257,17 @@ BEAMS=$MODELS/../examples/scenario_beams.yaml
 if expect_exit 0 "$TROTLAB" study terrain --robot hyqreal --controllers C1 --trials 1 \
   --duration 1 --scenario "$BEAMS" --out "$T/terr"; then
   check "study terrain writes terrain_summary.csv" test -s "$T/terr/terrain_summary.csv"
+  check "terrain_summary.csv has the crossed column" grep -q "crossed\[-\]" "$T/terr/terrain_summary.csv"
 fi
 printf 'footholds:\n  margin: 8\n' >"$T/terr_bad_margin.yaml"
 printf 'footholds:\n  margn: 2\n' >"$T/terr_bad_key.yaml"
 printf 'study:\n  line_gain: -1\n' >"$T/terr_bad_gain.yaml"
 printf 'swing_reach:\n  reach_samples: -1\n' >"$T/terr_bad_reach.yaml"
-for cfg in terr_bad_margin terr_bad_key terr_bad_gain terr_bad_reach; do
+printf 'study:\n  finish_x: -2\n' >"$T/terr_bad_finish.yaml"
+printf 'trunk:\n  workspace_load: 5\n' >"$T/terr_bad_load.yaml"
+printf 'mpc:\n  reference_smoothing: -0.1\n' >"$T/terr_bad_smooth.yaml"
+for cfg in terr_bad_margin terr_bad_key terr_bad_gain terr_bad_reach terr_bad_finish \
+  terr_bad_load terr_bad_smooth; do
   expect_rejected "$N" "$TROTLAB" study terrain --robot hyqreal --controllers C1 --trials 1 \
     --duration 1 --scenario "$BEAMS" --config "$T/$cfg.yaml" --out "$N"
 done
