@@ -10,6 +10,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/json_writer.hpp"
 #include "core/progress.hpp"
 #include "terrain/scenario.hpp"
@@ -119,8 +120,7 @@ int findLegIndex(const std::string& name) {
 }
 
 std::vector<double> readTouchdownErrors(const std::filesystem::path& path, int leg) {
-  std::ifstream f(path);
-  if (!f) throw InputError("--touchdowns: cannot read file '" + path.string() + "'");
+  std::istringstream f(readInputFile(path, "--touchdowns", kMaxTableBytes));
   std::string line;
   if (!std::getline(f, line)) throw InputError("--touchdowns: '" + path.string() + "' is empty");
   auto split = [](const std::string& s) {

@@ -1,11 +1,16 @@
 #include "analysis/plot.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <fstream>
 #include <cstdlib>
 #include <system_error>
 
@@ -20,19 +25,43 @@ fs::path plotsDirectory() {
   return TROTLAB_PLOTS_DIR;
 }
 
+namespace {
+// Variables naming files of this run (one path, or several separated by spaces) are
+// pointed at where those files can be read now (their staged temporary files).
+std::string readablePaths(const std::string& value) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= value.size()) {
+    const std::size_t space = value.find(' ', start);
+    const std::string token =
+        value.substr(start, space == std::string::npos ? std::string::npos : space - start);
+    out += (start ? " " : "") + (token.empty() ? token : findReadablePath(token).string());
+    if (space == std::string::npos) break;
+    start = space + 1;
+  }
+  return out;
+}
+}  // namespace
+
 bool renderPlot(const std::string& script,
                 const std::vector<std::pair<std::string, std::string>>& variables,
                 const fs::path& png) {
   const fs::path script_path = plotsDirectory() / script;
-  fs::path tmp = png;
-  tmp += ".tmp." + std::to_string(::getpid());
+  AtomicFile file(png);  // an output that cannot be a file fails before gnuplot runs
+  // gnuplot writes a temporary PNG in the system's temporary folder (removed on any exit
+  // or signal); its bytes then go through the atomic writer like every output.
+  static std::atomic<int> counter{0};
+  const fs::path tmp = fs::temp_directory_path() /
+                       ("trotlab-plot-" + std::to_string(::getpid()) + "-" +
+                        std::to_string(counter++) + ".png");
+  TempFileGuard guard(tmp);
   std::string expr;
   auto quote = [](const std::string& s) {
     std::string q = "'";
     for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
     return q + "'";
   };
-  for (const auto& [k, v] : variables) expr += k + "=" + quote(v) + "; ";
+  for (const auto& [k, v] : variables) expr += k + "=" + quote(readablePaths(v)) + "; ";
   expr += "out=" + quote(tmp.string());
   std::vector<std::string> args{"gnuplot", "-e", expr, script_path.string()};
   std::vector<char*> argv;
@@ -50,15 +79,17 @@ bool renderPlot(const std::string& script,
     return false;
   }
   int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(tmp, ec)) {
-    fs::remove(tmp, ec);
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::is_regular_file(tmp, ec)) {
     std::fprintf(stderr, "trotlab: note: gnuplot failed on %s; no plot %s\n",
                  script_path.c_str(), png.c_str());
     return false;
   }
-  fs::rename(tmp, png, ec);
-  return !ec;
+  std::ifstream in(tmp, std::ios::binary);
+  file.stream() << in.rdbuf();
+  file.commit();
+  return true;
 }
 
 }  // namespace trotlab

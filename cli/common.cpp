@@ -1,21 +1,14 @@
 #include "cli/common.hpp"
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/parse.hpp"
 #include "models/model.hpp"
 
 namespace trotlab::cli {
 
 YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::string>& allowed) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw InputError("--config: cannot read file '" + path.string() + "'");
-  }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw InputError("--config: '" + path.string() + "' is not valid YAML: " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(path, "--config");
   if (root.IsNull()) return root;
   if (!root.IsMap()) throw InputError("--config: '" + path.string() + "' must be a YAML map");
   for (const auto& kv : root) {

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "cli/common.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -17,7 +18,11 @@ int main(int argc, char** argv) {
   trotlab::cli::addStudyCommand(app);
   trotlab::cli::addFootholdsCommand(app);
   try {
+    // A command leaves all of its output files or none: they are renamed into place here,
+    // after it succeeded (a failure or a signal removes the temporary files).
+    trotlab::OutputStaging staging;
     app.parse(argc, argv);
+    staging.commitAll();
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 #ifndef TROTLAB_MODELS_DIR
 #error "TROTLAB_MODELS_DIR must be defined by the build"
@@ -188,12 +189,7 @@ void readSidecar(const fs::path& urdf_path, RobotDescription& desc) {
   yaml.replace_extension(".yaml");
   if (!fs::exists(yaml)) return;
   const std::string where = yaml.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml.string());
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(yaml, "robot sidecar");
   const YAML::Node poses = root["nominal_joint_angles"];
   if (!poses || !poses.IsMap()) throw InputError(where + ": needs a map 'nominal_joint_angles'");
   for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -225,12 +221,10 @@ void readSidecar(const fs::path& urdf_path, RobotDescription& desc) {
 
 RobotDescription loadRobotDescription(const fs::path& urdf_path) {
   const std::string where = urdf_path.string();
-  std::ifstream in(urdf_path);
-  if (!in) throw InputError("cannot read URDF file '" + where + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = readInputFile(urdf_path, "URDF", kMaxUrdfBytes);
+  checkXmlNesting(text, where);  // the XML parser recurses per level
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   if (!model) throw InputError(where + ": not a valid URDF (the URDF parser rejected it)");
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw InputError(where + ": URDF has no root link");

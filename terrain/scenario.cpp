@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/parse.hpp"
 
 namespace trotlab {
@@ -303,17 +304,7 @@ std::shared_ptr<HeightMap> buildScenario(const YAML::Node& root, const std::stri
 
 std::shared_ptr<HeightMap> loadScenario(const std::filesystem::path& path) {
   const std::string where = "scenario '" + path.string() + "'";
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(where + ": file not found (or not a regular file)");
-  }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& ex) {
-    throw InputError(where + ": not valid YAML: " + ex.what());
-  }
-  return buildScenario(root, where);
+  return buildScenario(loadYamlFile(path, "scenario"), where);
 }
 
 // ---- CSV ------------------------------------------------------------------------------------
@@ -324,12 +315,7 @@ std::shared_ptr<HeightMap> loadHeightmapCsv(const std::filesystem::path& path,
   if (!(std::isfinite(resolution) && resolution > 0.0)) {
     throw InputError(where + ": resolution = " + fmt(resolution) + " m must be finite and > 0");
   }
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(where + ": file not found (or not a regular file)");
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError(where + ": cannot be read");
+  std::istringstream in(readInputFile(path, "heightmap CSV", kMaxTableBytes));
   std::vector<double> z;
   int cols = -1, rows = 0, blank_line = 0, line_no = 0;
   std::string line;

@@ -272,5 +272,53 @@ for cfg in terr_bad_margin terr_bad_key terr_bad_gain terr_bad_reach terr_bad_fi
     --duration 1 --scenario "$BEAMS" --config "$T/$cfg.yaml" --out "$N"
 done
 
+# ------------------------------------------------------------------------------------------
+# Outputs onto what is not a regular file: a FIFO and a device are written into (never
+# replaced), a symlink is followed (its target replaced, the link kept), a directory where a
+# file must go is exit 2 with nothing written, a full device is exit 2.
+O=$T/targets
+rm -rf "$O"
+mkdir -p "$O"
+mkfifo "$O/pipe"
+cat "$O/pipe" >"$O/from_pipe.json" &
+reader=$!
+expect_exit 0 "$TROTLAB" dynamics --robot hyq --out "$O/pipe"
+wait "$reader"
+check "dynamics --out FIFO: the JSON came through the pipe" contains "$O/from_pipe.json" '"M"'
+check "dynamics --out FIFO: still a FIFO" test -p "$O/pipe"
+echo old >"$O/target.json"
+ln -s target.json "$O/link.json"
+expect_exit 0 "$TROTLAB" dynamics --robot hyq --out "$O/link.json"
+check "dynamics --out symlink: link kept" test -L "$O/link.json"
+check "dynamics --out symlink: target replaced" contains "$O/target.json" '"M"'
+if mknod "$O/null" c 1 3 2>/dev/null; then
+  expect_exit 0 "$TROTLAB" dynamics --robot hyq --out "$O/null"
+  check "dynamics --out device node: still a character device" test -c "$O/null"
+fi
+expect_exit 0 "$TROTLAB" dynamics --robot hyq --out /dev/null
+check "dynamics --out /dev/null: still a character device" test -c /dev/null
+mkdir -p "$O/dir.json"
+expect_exit 2 "$TROTLAB" dynamics --robot hyq --out "$O/dir.json"
+check "dynamics --out directory: names the directory" contains "$LAST_ERR" "is a directory"
+if [ -e /dev/full ]; then
+  expect_exit 2 "$TROTLAB" dynamics --robot hyq --out /dev/full
+  check "dynamics --out /dev/full: says no space" contains "$LAST_ERR" "No space left"
+fi
+# A directory in the place of one of rollout's files: exit 2 before anything is written.
+rm -rf "$O/ro"
+mkdir -p "$O/ro/rollout.png"
+expect_exit 2 "$TROTLAB" rollout --robot hyq --duration 0.2 --out "$O/ro"
+check "rollout with rollout.png a directory writes nothing" \
+  test "$(ls "$O/ro")" = "rollout.png"
+check "no temporary file left in $O" test -z "$(find "$O" -name '*.tmp.*')"
+
+# Inputs that are not regular files are refused at once (no unbounded read, no blocking).
+mkfifo "$O/robot_pipe"
+expect_exit 2 timeout 20 "$TROTLAB" dynamics --robot /dev/zero
+check "--robot /dev/zero: not a regular file" contains "$LAST_ERR" "not a regular file"
+expect_exit 2 timeout 20 "$TROTLAB" dynamics --robot "$O/robot_pipe"
+expect_exit 2 timeout 20 "$TROTLAB" rollout --config "$O/robot_pipe" --out "$O/none"
+check "no temporary file left in $O" test -z "$(find "$O" -name '*.tmp.*')"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -388,7 +388,7 @@ TEST(Scenario, BadTopLevel) {
 
 TEST(Scenario, FileErrors) {
   const fs::path d = scratchDir("scenario_files");
-  expectInputError([&] { loadScenario(d / "nope.yaml"); }, {"nope.yaml", "not found"});
+  expectInputError([&] { loadScenario(d / "nope.yaml"); }, {"nope.yaml", "No such file"});
   writeText(d / "bad.yaml", "extent: [0, 0, 1, 1\nobstacles: {\n");
   expectInputError([&] { loadScenario(d / "bad.yaml"); }, {"bad.yaml", "not valid YAML"});
   writeText(d / "idx.yaml", "extent: [0, 0, 1, 1]\nobstacles:\n  - {type: bar, x: 0}\n");
@@ -503,7 +503,7 @@ TEST(HeightmapCsv, BadInputs) {
     expectInputError([&] { loadHeightmapCsv(p, 0.02); }, f);
   }
   expectInputError([&] { loadHeightmapCsv(d / "missing.csv", 0.02); },
-                   {"missing.csv", "not found"});
+                   {"missing.csv", "No such file"});
   writeText(d / "ok.csv", "1,2\n3,4\n");
   expectInputError([&] { loadHeightmapCsv(d / "ok.csv", 0.0); }, {"resolution"});
   fs::remove_all(d);
