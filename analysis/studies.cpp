@@ -194,6 +194,8 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
                             const std::filesystem::path& scenario, int trials, unsigned seed,
                             const StudySettings& s, const StudyBase& base,
                             const std::filesystem::path& dir) {
+  require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
+  require(!robots.empty(), "robot: at least one robot is needed");
   const std::shared_ptr<const Terrain> terrain = loadScenario(scenario);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -277,6 +279,7 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
 std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
                          const StudySettings& s, const StudyBase& base,
                          const std::filesystem::path& dir) {
+  require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
   const auto model = Model::load(robot);
   std::vector<Run> runs;
   for (const auto& c : configs) {

@@ -40,8 +40,8 @@ char reasonLetter(std::uint8_t r) {
 void readFootholdConfig(const CLI::App& app, FootholdArgs& a) {
   if (a.config.empty()) return;
   const YAML::Node cfg = loadConfig(a.config, {"robot", "leg", "footholds"});
-  if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
-  if (cfg["leg"] && !given(app, "--leg")) a.leg = cfg["leg"].as<std::string>();
+  if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
+  if (cfg["leg"] && !given(app, "--leg")) a.leg = configScalar(cfg, "leg", "--config " + a.config);
   readSettings(cfg["footholds"], a.config + ": footholds", a.settings);
 }
 

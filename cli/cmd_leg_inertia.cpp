@@ -24,8 +24,8 @@ void runLegInertiaCommand(const CLI::App& app, LegInertiaArgs a) {
   LegInertiaSettings s;
   if (!a.config.empty()) {
     const YAML::Node cfg = loadConfig(a.config, {"robot", "gait", "leg_inertia"});
-    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
-    if (cfg["gait"] && !given(app, "--gait")) a.sequence = cfg["gait"].as<std::string>();
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
+    if (cfg["gait"] && !given(app, "--gait")) a.sequence = configScalar(cfg, "gait", "--config " + a.config);
     readSettings(cfg["leg_inertia"], a.config + ": leg_inertia", s);
   }
   // Flags given on the command line override the config file.

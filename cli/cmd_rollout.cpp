@@ -41,12 +41,12 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
         loadConfig(a.config, {"robot", "controller", "gait", "rollout", "gait_timing", "trunk",
                               "mapper", "legs", "ik", "plant", "pushes", "mpc", "switches",
                               "mpc_formulation", "scenario"});
-    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
     if (cfg["controller"] && !given(app, "--controller"))
-      a.controller = cfg["controller"].as<std::string>();
-    if (cfg["gait"] && !given(app, "--gait")) a.sequence = cfg["gait"].as<std::string>();
+      a.controller = configScalar(cfg, "controller", "--config " + a.config);
+    if (cfg["gait"] && !given(app, "--gait")) a.sequence = configScalar(cfg, "gait", "--config " + a.config);
     if (cfg["scenario"] && !given(app, "--scenario"))
-      a.scenario = cfg["scenario"].as<std::string>();
+      a.scenario = configScalar(cfg, "scenario", "--config " + a.config);
     const std::string w = a.config + ": ";
     readSettings(cfg["rollout"], w + "rollout", rs);
     readSettings(cfg["gait_timing"], w + "gait_timing", cs.gait);
@@ -57,14 +57,12 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
     readSettings(cfg["plant"], w + "plant", ps);
     readSettings(cfg["mpc"], w + "mpc", cs.mpc);
     if (cfg["mpc_formulation"] && !given(app, "--mpc-formulation"))
-      a.formulation = cfg["mpc_formulation"].as<std::string>();
+      a.formulation = configScalar(cfg, "mpc_formulation", "--config " + a.config);
     if (cfg["switches"] && !given(app, "--switch")) {
-      if (!cfg["switches"].IsSequence()) throw InputError(w + "switches must be a list");
-      for (const auto& p : cfg["switches"]) a.switches.push_back(p.as<std::string>());
+      a.switches = configList(cfg, "switches", "--config " + a.config, "[C2@3.0, C3@6.0]");
     }
     if (cfg["pushes"]) {
-      if (!cfg["pushes"].IsSequence()) throw InputError(w + "pushes must be a list of strings");
-      for (const auto& p : cfg["pushes"]) pushes.push_back(p.as<std::string>());
+      pushes = configList(cfg, "pushes", "--config " + a.config, "[700@2.0+0.1]");
     }
   }
   // Flags given on the command line override the config file.

@@ -31,17 +31,16 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
                                                  "trials", "seed", "footholds",
                                                  "swing_reach"});
     const std::string w = a.config + ": ";
-    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
     if (cfg["controllers"] && !given(app, "--controllers")) {
-      a.controllers.clear();
-      for (const auto& c : cfg["controllers"]) a.controllers.push_back(c.as<std::string>());
+      a.controllers = configList(cfg, "controllers", "--config " + a.config, "[C1, C5]");
     }
-    if (cfg["gait"]) base.sequence = cfg["gait"].as<std::string>();
-    if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = cfg["scenario"].as<std::string>();
-    if (cfg["trials"] && !given(app, "--trials")) a.trials = cfg["trials"].as<int>();
-    if (cfg["seed"] && !given(app, "--seed")) a.seed = cfg["seed"].as<int>();
+    if (cfg["gait"]) base.sequence = configScalar(cfg, "gait", "--config " + a.config);
+    if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = configScalar(cfg, "scenario", "--config " + a.config);
+    if (cfg["trials"] && !given(app, "--trials")) a.trials = configInteger(cfg, "trials", "--config " + a.config, 1, 1000);
+    if (cfg["seed"] && !given(app, "--seed")) a.seed = configInteger(cfg, "seed", "--config " + a.config, 0, 1000000000);
     if (cfg["mpc_formulation"] && !given(app, "--mpc-formulation"))
-      a.formulation = cfg["mpc_formulation"].as<std::string>();
+      a.formulation = configScalar(cfg, "mpc_formulation", "--config " + a.config);
     readSettings(cfg["study"], w + "study", s);
     readSettings(cfg["trunk"], w + "trunk", base.controller.trunk);
     readSettings(cfg["mapper"], w + "mapper", base.controller.mapper);
@@ -94,19 +93,20 @@ void runMarginCommand(const CLI::App& app, MarginArgs a) {
   if (!a.config.empty()) {
     const YAML::Node cfg = loadConfig(
         a.config, {"robot", "leg", "scenario", "path", "touchdowns", "study", "footholds"});
-    if (cfg["robot"] && !given(app, "--robot")) a.robot = cfg["robot"].as<std::string>();
-    if (cfg["leg"] && !given(app, "--leg")) a.leg = cfg["leg"].as<std::string>();
-    if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = cfg["scenario"].as<std::string>();
+    if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
+    if (cfg["leg"] && !given(app, "--leg")) a.leg = configScalar(cfg, "leg", "--config " + a.config);
+    if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = configScalar(cfg, "scenario", "--config " + a.config);
     if (cfg["path"] && !given(app, "--path")) {
       a.path.clear();
       if (cfg["path"].IsSequence()) {
-        for (const auto& x : cfg["path"]) a.path += (a.path.empty() ? "" : ",") + x.as<std::string>();
+        for (const auto& x : configList(cfg, "path", "--config " + a.config, "[0, 0, 4, 0]"))
+          a.path += (a.path.empty() ? "" : ",") + x;
       } else {
-        a.path = cfg["path"].as<std::string>();
+        a.path = configScalar(cfg, "path", "--config " + a.config);
       }
     }
     if (cfg["touchdowns"] && !given(app, "--touchdowns"))
-      a.touchdowns = cfg["touchdowns"].as<std::string>();
+      a.touchdowns = configScalar(cfg, "touchdowns", "--config " + a.config);
     readSettings(cfg["study"], a.config + ": study", s);
     readSettings(cfg["footholds"], a.config + ": footholds", in.footholds);
   }
@@ -175,8 +175,9 @@ void addStudyCommand(CLI::App& app) {
   terr->add_option("--robot", t->robot, "hyq, hyqreal, all or a URDF path")->capture_default_str();
   terr->add_option("--controllers", t->controllers, "configurations")->capture_default_str();
   terr->add_option("--scenario", t->scenario, "scenario YAML")->capture_default_str();
-  addInteger(*terr, "--trials", t->trials, "-", "trials per robot and configuration, >= 1");
-  addInteger(*terr, "--seed", t->seed, "-", "seed of the start offsets");
+  addInteger(*terr, "--trials", t->trials, "-", "trials per robot and configuration, >= 1", 1,
+             1000);
+  addInteger(*terr, "--seed", t->seed, "-", "seed of the start offsets", 0, 1000000000);
   addCommonFlags(*terr, *t);
   terr->callback([t, terr] {
     StudyArgs a = *t;

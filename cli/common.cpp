@@ -12,7 +12,10 @@ YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::
   if (root.IsNull()) return root;
   if (!root.IsMap()) throw InputError("--config: '" + path.string() + "' must be a YAML map");
   for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      throw InputError("--config: '" + path.string() + "': a key that is not a single name");
+    }
+    const std::string k = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string a;
       for (const auto& s : allowed) a += (a.empty() ? "" : ", ") + s;
@@ -48,19 +51,44 @@ CLI::Option* addNumber(CLI::App& app, const std::string& name, double& value,
 }
 
 CLI::Option* addInteger(CLI::App& app, const std::string& name, int& value,
-                        const std::string& unit, const std::string& doc) {
+                        const std::string& unit, const std::string& doc, int lo, int hi) {
   auto* opt = app.add_option_function<std::string>(
-      name,
-      [&value, name](const std::string& s) {
-        const double d = parseDouble(name, s);
-        if (d != std::floor(d) || std::abs(d) > 1e9) {
-          throw InputError(name + ": '" + s + "' is not an integer");
-        }
-        value = static_cast<int>(d);
-      },
+      name, [&value, name, lo, hi](const std::string& s) { value = parseInteger(name, s, lo, hi); },
       helpText(unit, doc, std::to_string(value)));
   opt->type_name("INT");
   return opt;
+}
+
+std::string configScalar(const YAML::Node& cfg, const std::string& key, const std::string& where) {
+  const YAML::Node n = cfg[key];
+  if (!n.IsScalar()) {
+    throw InputError(where + ": " + key + " must be a single value" +
+                     (n.IsSequence() ? ", not a list" : n.IsMap() ? ", not a map" : ""));
+  }
+  return n.Scalar();
+}
+
+std::vector<std::string> configList(const YAML::Node& cfg, const std::string& key,
+                                    const std::string& where, const std::string& example) {
+  const YAML::Node n = cfg[key];
+  if (!n.IsSequence()) {
+    throw InputError(where + ": " + key + " must be a list, e.g. " + key + ": " + example);
+  }
+  if (n.size() == 0) throw InputError(where + ": " + key + " is empty (e.g. " + example + ")");
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      throw InputError(where + ": " + key + " item " + std::to_string(i + 1) +
+                       " must be a single value (e.g. " + example + ")");
+    }
+    items.push_back(n[i].Scalar());
+  }
+  return items;
+}
+
+int configInteger(const YAML::Node& cfg, const std::string& key, const std::string& where, int lo,
+                  int hi) {
+  return parseInteger(where + ": " + key, configScalar(cfg, key, where), lo, hi);
 }
 
 }  // namespace trotlab::cli

@@ -26,7 +26,16 @@ inline bool given(const CLI::App& app, const std::string& name) {
 CLI::Option* addNumber(CLI::App& app, const std::string& name, double& value,
                        const std::string& unit, const std::string& doc);
 CLI::Option* addInteger(CLI::App& app, const std::string& name, int& value,
-                        const std::string& unit, const std::string& doc);
+                        const std::string& unit, const std::string& doc, int lo = -1000000000,
+                        int hi = 1000000000);
+
+/// Typed top-level values of a config (`where` names the file): a single value, a non-empty
+/// list of single values, a whole number in [lo, hi]; InputError naming the key otherwise.
+std::string configScalar(const YAML::Node& cfg, const std::string& key, const std::string& where);
+std::vector<std::string> configList(const YAML::Node& cfg, const std::string& key,
+                                    const std::string& where, const std::string& example);
+int configInteger(const YAML::Node& cfg, const std::string& key, const std::string& where, int lo,
+                  int hi);
 
 void addDynamicsCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);

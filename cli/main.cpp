@@ -6,6 +6,33 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
+namespace {
+/// "trotlab frobnicate": CLI11 would only say that a subcommand is required. Walks the
+/// leading words down the subcommand tree and names the first unknown one.
+void checkSubcommandNames(CLI::App& app, int argc, char** argv) {
+  CLI::App* level = &app;
+  std::string path = "trotlab";
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') return;
+    const auto subs = level->get_subcommands([](CLI::App*) { return true; });
+    if (subs.empty()) return;
+    CLI::App* next = nullptr;
+    std::string names;
+    for (CLI::App* s : subs) {
+      if (s->get_name() == word) next = s;
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (!next) {
+      throw trotlab::InputError("'" + path + " " + word + "': unknown command (" + path +
+                                " takes one of: " + names + ")");
+    }
+    level = next;
+    path += " " + word;
+  }
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"trotlab: a lab for convex-MPC trot control of quadrupeds (HyQ, HyQReal, any "
                "URDF quadruped). Outputs are CSV with units in the headers, plus PNG plots."};
@@ -21,6 +48,7 @@ int main(int argc, char** argv) {
     // A command leaves all of its output files or none: they are renamed into place here,
     // after it succeeded (a failure or a signal removes the temporary files).
     trotlab::OutputStaging staging;
+    checkSubcommandNames(app, argc, argv);
     app.parse(argc, argv);
     staging.commitAll();
   } catch (const CLI::CallForHelp& e) {

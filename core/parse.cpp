@@ -30,15 +30,30 @@ double parseDouble(const std::string& what, const std::string& text) {
   return value;
 }
 
+int parseInteger(const std::string& what, const std::string& text, int lo, int hi) {
+  const double d = parseDouble(what, text);
+  if (d != std::floor(d)) throw InputError(what + ": '" + text + "' is not an integer");
+  if (d < lo || d > hi) {
+    throw InputError(what + " = " + trim(text) + " is outside the allowed range [" +
+                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(d);
+}
+
 std::vector<double> parseDoubleList(const std::string& what, const std::string& text,
-                                    std::size_t expected) {
+                                    std::size_t expected, double max_abs) {
   std::vector<double> values;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
     const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos
                                                                             : comma - start);
-    values.push_back(parseDouble(what + " item " + std::to_string(values.size() + 1), item));
+    const std::string name = what + " item " + std::to_string(values.size() + 1);
+    values.push_back(parseDouble(name, item));
+    if (max_abs > 0.0 && std::abs(values.back()) > max_abs) {
+      throw InputError(name + " = " + trim(item) + " is outside the allowed range [-" +
+                       fmt(max_abs) + ", " + fmt(max_abs) + "]");
+    }
     if (comma == std::string::npos) break;
     start = comma + 1;
   }

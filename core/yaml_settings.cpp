@@ -1,6 +1,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/json_writer.hpp"
 #include "core/parse.hpp"
@@ -62,21 +63,25 @@ void YamlSettingsReader::field(const char* key, double& v, const char*, const Ra
   if (n) v = scalarAsDouble(n, impl_->where + "." + key);
 }
 
-void YamlSettingsReader::field(const char* key, int& v, const char*, const Range&, const char*) {
+void YamlSettingsReader::field(const char* key, int& v, const char*, const Range& r,
+                               const char*) {
   impl_->read.insert(key);
   if (!impl_->node || impl_->node.IsNull()) return;
   const YAML::Node n = impl_->node[key];
   if (!n) return;
   const std::string name = impl_->where + "." + key;
-  const double d = scalarAsDouble(n, name);
-  if (d != std::floor(d)) throw InputError(name + ": '" + n.Scalar() + "' is not an integer");
-  v = static_cast<int>(d);
+  if (!n.IsScalar()) throw InputError(name + ": expected a number");
+  // The range is checked after reading; here only what fits an int.
+  const int lo = r.lo < -2e9 ? std::numeric_limits<int>::min() : static_cast<int>(std::ceil(r.lo));
+  const int hi = r.hi > 2e9 ? std::numeric_limits<int>::max() : static_cast<int>(std::floor(r.hi));
+  v = parseInteger(name, n.Scalar(), lo, hi);
 }
 
 void YamlSettingsReader::finish() {
   if (!impl_->node || impl_->node.IsNull()) return;
   for (const auto& kv : impl_->node) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) throw InputError(impl_->where + ": a key that is not a single name");
+    const std::string k = kv.first.Scalar();
     if (!impl_->read.count(k)) {
       std::string allowed;
       for (const auto& a : impl_->read) allowed += (allowed.empty() ? "" : ", ") + a;

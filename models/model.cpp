@@ -278,14 +278,16 @@ std::vector<BodyKinematics> calcBodyKinematics(const Model& model, const Data& d
   const Model::Impl& mi = model.impl();
   const SimTK::State& s = data.impl->state;
   std::vector<BodyKinematics> out;
-  std::vector<SimTK::MobilizedBody> mobods{mi.bodies.trunk};
+  // Pointers, not copies: MobilizedBody handles are reference-counted without atomics and
+  // belong to the Model that every worker thread shares.
+  std::vector<const SimTK::MobilizedBody*> mobods{&mi.bodies.trunk};
   std::vector<std::string> names{model.description().trunk_link};
   for (int j = 0; j < kNumJoints; ++j) {
-    mobods.push_back(mi.bodies.links[j]);
+    mobods.push_back(&mi.bodies.links[j]);
     names.push_back(model.description().legs[j / 3].links[j % 3]);
   }
   for (std::size_t i = 0; i < mobods.size(); ++i) {
-    const SimTK::MobilizedBody& b = mobods[i];
+    const SimTK::MobilizedBody& b = *mobods[i];
     const SimTK::MassProperties& mp = b.getBodyMassProperties(s);
     BodyKinematics k;
     k.name = names[i];
