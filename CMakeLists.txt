@@ -20,6 +20,13 @@ if(CMAKE_BUILD_TYPE MATCHES "Release|RelWithDebInfo")
   add_compile_definitions(EIGEN_NO_DEBUG)
 endif()
 
+# make tsan: -DTROTLAB_SANITIZE=thread (or address, undefined) instruments every target.
+set(TROTLAB_SANITIZE "" CACHE STRING "Sanitizer for all targets: thread, address or undefined")
+if(TROTLAB_SANITIZE)
+  add_compile_options(-fsanitize=${TROTLAB_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${TROTLAB_SANITIZE})
+endif()
+
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED CONFIG)

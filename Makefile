@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 OUT ?= out
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench tsan clean
 
 all: build
 
@@ -22,6 +22,15 @@ test: build
 demo: build
 	@mkdir -p $(OUT)
 	$(BUILD_DIR)/trotlab leg-inertia --config examples/leg_inertia.yaml --out $(OUT)
+
+# ThreadSanitizer build of the tool and the suite (build-tsan/): runs the tests that run
+# rollouts on several threads, and a parallel study, with TSAN failing on any data race.
+TSAN_DIR ?= build-tsan
+tsan: deps
+	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTROTLAB_SANITIZE=thread > /dev/null
+	@cmake --build $(TSAN_DIR) -j $(JOBS) --target trotlab trotlab_tests
+	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/tests/trotlab_tests --gtest_filter='Parallel*'
+	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/trotlab study compensation --robot all --duration 0.3 --segment 0.3 --jobs 2 --out $(TSAN_DIR)/tsan_study
 
 bench: build
 	$(BUILD_DIR)/bench/trotlab_bench

@@ -113,6 +113,10 @@ FootholdMap footholdMapAt(const Model& model, int leg, const Terrain& terrain,
   return extractFootholdMap(terrain, hip, yaw, p_W_nominal, s.cells, s.resolution);
 }
 
+namespace {
+constexpr double kMaxPathMaps = 1e5;  // maps cut along one scenario path
+}  // namespace
+
 int findLegIndex(const std::string& name) {
   for (int leg = 0; leg < kNumLegs; ++leg)
     if (name == kLegNames[leg]) return leg;
@@ -176,6 +180,8 @@ std::string runMarginStudy(const MarginStudyInput& in, const MarginStudySettings
   checkSettings(st, "study.");
   FootholdEvaluationSettings fs = in.footholds;
   checkSettings(fs, "footholds.");
+  require(fs.cells % 2 == 1, "footholds.cells = " + std::to_string(fs.cells) +
+                                 " must be odd (the nominal foothold is the centre cell)");
   const int max_allowed = (fs.cells - 1) / 2;
   require(st.max_margin <= max_allowed,
           "--max-margin = " + std::to_string(st.max_margin) +
@@ -184,6 +190,13 @@ std::string runMarginStudy(const MarginStudyInput& in, const MarginStudySettings
   const auto model = Model::load(in.robot);
   require(st.maps > 0 || !in.paths.empty(),
           "margin study: no heightmaps (--maps 0 and no --scenario path)");
+  for (const ScenarioPath& path : in.paths) {
+    const double maps = std::floor((path.to - path.from).norm() / st.path_step + 1e-9) + 1.0;
+    require(maps <= kMaxPathMaps,
+            "--path of " + fmt((path.to - path.from).norm()) + " m at study.path_step = " +
+                fmt(st.path_step) + " m gives " + fmt(maps) + " maps, more than the " +
+                fmt(kMaxPathMaps) + " allowed (a longer path_step or a shorter path)");
+  }
 
   // Errors first: bad files fail before any work or output.
   std::vector<double> errors;
@@ -307,8 +320,9 @@ std::string runMarginStudy(const MarginStudyInput& in, const MarginStudySettings
     err->rowCells({std::string(kLegNames[in.leg]), std::to_string(errors.size()),
                    num(st.quantile), num(e_q), num(*std::max_element(errors.begin(), errors.end())),
                    num(st.map_drift), num(st.tracking), num(required), std::to_string(m_req),
-                   fits ? num(rows[m_req].mean) : "nan", fits ? num(rows[m_req].share) : "nan",
-                   fits ? num(rows[m_req].none) : "nan"});
+                   // Empty: the required margin exceeds --max-margin (no result there).
+                   fits ? num(rows[m_req].mean) : "", fits ? num(rows[m_req].share) : "",
+                   fits ? num(rows[m_req].none) : ""});
   }
   csv.commit();
   maps.commit();

@@ -55,6 +55,11 @@ bool renderPlot(const std::string& script,
                        ("trotlab-plot-" + std::to_string(::getpid()) + "-" +
                         std::to_string(counter++) + ".png");
   TempFileGuard guard(tmp);
+  // gnuplot's warnings (e.g. an empty range on a flat map) are noise for a valid run: kept
+  // aside and shown only if the plot fails.
+  fs::path log = tmp;
+  log += ".log";
+  TempFileGuard log_guard(log);
   std::string expr;
   auto quote = [](const std::string& s) {
     std::string q = "'";
@@ -71,6 +76,7 @@ bool renderPlot(const std::string& script,
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   std::error_code ec;
@@ -82,8 +88,11 @@ bool renderPlot(const std::string& script,
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::is_regular_file(tmp, ec)) {
-    std::fprintf(stderr, "trotlab: note: gnuplot failed on %s; no plot %s\n",
-                 script_path.c_str(), png.c_str());
+    std::string first_line;
+    std::ifstream messages(log);
+    std::getline(messages, first_line);
+    std::fprintf(stderr, "trotlab: note: gnuplot failed on %s (%s); no plot %s\n",
+                 script_path.c_str(), first_line.c_str(), png.c_str());
     return false;
   }
   std::ifstream in(tmp, std::ios::binary);

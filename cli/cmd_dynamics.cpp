@@ -12,6 +12,13 @@ namespace trotlab::cli {
 
 namespace {
 
+// Bounds of the state given on the command line, far beyond any robot's motion, so that
+// every result is finite.
+constexpr double kMaxPosition = 1e4;      // [m]
+constexpr double kMaxAngle = 100.0;       // [rad] joint angles
+constexpr double kMaxSpeed = 1e3;         // [rad/s], [m/s]
+constexpr double kMaxAcceleration = 1e5;  // [rad/s^2]
+
 struct DynamicsArgs {
   std::string robot;
   std::string base_pos = "0,0,0";
@@ -22,9 +29,9 @@ struct DynamicsArgs {
 void runDynamics(const DynamicsArgs& a) {
   const auto model = Model::load(a.robot);
   RobotState x;
-  const auto p = parseDoubleList("--base-pos", a.base_pos, 3);
+  const auto p = parseDoubleList("--base-pos", a.base_pos, 3, kMaxPosition);
   x.p_WB = Vec3(p[0], p[1], p[2]);
-  const auto qt = parseDoubleList("--base-quat", a.base_quat, 4);
+  const auto qt = parseDoubleList("--base-quat", a.base_quat, 4, 2.0);
   x.quat_WB = Quat(qt[0], qt[1], qt[2], qt[3]);
   const double n = x.quat_WB.norm();
   if (std::abs(n - 1.0) > 1e-3) {
@@ -33,10 +40,10 @@ void runDynamics(const DynamicsArgs& a) {
   }
   x.quat_WB.normalize();
   x.q = a.q.empty() ? model->getNominalJointAngles()
-                    : Vec12(Eigen::Map<const Vec12>(parseDoubleList("--q", a.q, 12).data()));
-  if (!a.u.empty()) x.u = Eigen::Map<const Vec18>(parseDoubleList("--u", a.u, 18).data());
+                    : Vec12(Eigen::Map<const Vec12>(parseDoubleList("--q", a.q, 12, kMaxAngle).data()));
+  if (!a.u.empty()) x.u = Eigen::Map<const Vec18>(parseDoubleList("--u", a.u, 18, kMaxSpeed).data());
   Vec12 qdd = Vec12::Zero();
-  if (!a.qdd.empty()) qdd = Eigen::Map<const Vec12>(parseDoubleList("--qdd", a.qdd, 12).data());
+  if (!a.qdd.empty()) qdd = Eigen::Map<const Vec12>(parseDoubleList("--qdd", a.qdd, 12, kMaxAcceleration).data());
 
   Data data(*model);
   setState(*model, data, x);

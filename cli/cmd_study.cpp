@@ -123,7 +123,7 @@ void runMarginCommand(const CLI::App& app, MarginArgs a) {
   in.touchdowns = a.touchdowns;
   require(a.scenario.empty() == a.path.empty(), "--scenario and --path go together");
   if (!a.scenario.empty()) {
-    const auto v = parseDoubleList("--path", a.path, 4);
+    const auto v = parseDoubleList("--path", a.path, 4, 1e4);
     ScenarioPath p;
     p.terrain = loadScenario(a.scenario);
     p.from = Vec2(v[0], v[1]);

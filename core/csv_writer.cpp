@@ -6,6 +6,13 @@
 
 namespace trotlab {
 
+std::string quoteCsvField(const std::string& cell) {
+  if (cell.find_first_of(",\"\r\n") == std::string::npos) return cell;
+  std::string q = "\"";
+  for (char c : cell) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> header)
     : file_(path), header_(std::move(header)) {
   rowCells(header_);
@@ -24,7 +31,7 @@ void CsvWriter::rowCells(const std::vector<std::string>& cells) {
                            std::to_string(header_.size()));
   }
   auto& out = file_.stream();
-  for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+  for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << quoteCsvField(cells[i]);
   out << '\n';
 }
 

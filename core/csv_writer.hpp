@@ -8,13 +8,18 @@
 
 namespace trotlab {
 
+/// RFC 4180: a field holding a comma, quote or line break is quoted, quotes doubled.
+std::string quoteCsvField(const std::string& cell);
+
+/// Every CSV output goes through this writer. "No result" is an empty field (documented
+/// with the column), never NaN.
 class CsvWriter {
  public:
   /// Opens `path` (temporary until commit()) and writes the header.
   CsvWriter(const std::filesystem::path& path, std::vector<std::string> header);
   /// Appends one row of numbers (9 significant digits); the size must match the header.
   void row(const std::vector<double>& values);
-  /// Appends one row of pre-formatted cells.
+  /// Appends one row of pre-formatted cells (quoted as RFC 4180 needs).
   void rowCells(const std::vector<std::string>& cells);
   void commit() { file_.commit(); }
   std::size_t columns() const { return header_.size(); }

@@ -5,13 +5,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/parse.hpp"
 
 #ifndef TROTLAB_MODELS_DIR
 #error "TROTLAB_MODELS_DIR must be defined by the build"
@@ -81,18 +85,89 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   return X;
 }
 
+// Physical bounds of a robot description, far beyond any legged robot.
+constexpr double kMaxRobotMass = 1e5;        // [kg]
+constexpr double kMaxLinkInertia = 1e6;      // [kg m^2]
+constexpr double kMinLinkMassShare = 1e-6;   // [-] of the total mass, per moving leg link
+
+/// Collects the URDF parser's error messages (it has no other way of saying why).
+struct ParserMessages : console_bridge::OutputHandler {
+  std::string first;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first.empty()) first = text;
+  }
+};
+
+/// Numeric attributes must be numbers: the parser would read "abc" as 0 (a mass of 0 kg)
+/// or reject the file without saying where.
+void checkUrdfNumbers(const std::string& text, const std::string& where) {
+  static const std::set<std::string> numeric_tags{"mass",     "origin", "inertia", "limit",
+                                                   "axis",     "sphere", "box",     "cylinder",
+                                                   "dynamics", "safety_controller"};
+  const std::size_t n = text.size();
+  int line = 1;
+  std::size_t counted = 0;  // text[0, counted) has been scanned for line breaks
+  for (std::size_t i = text.find('<'); i != std::string::npos && i < n; i = text.find('<', i + 1)) {
+    std::size_t j = i + 1;
+    while (j < n && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
+    std::size_t k = j;
+    while (k < n && (std::isalnum(static_cast<unsigned char>(text[k])) || text[k] == '_')) ++k;
+    const std::string tag = text.substr(j, k - j);
+    if (!numeric_tags.count(tag)) continue;
+    line += static_cast<int>(std::count(text.begin() + counted, text.begin() + i, '\n'));
+    counted = i;
+    // Attributes name="value" up to the closing '>'.
+    while (k < n && text[k] != '>') {
+      while (k < n && (std::isspace(static_cast<unsigned char>(text[k])) || text[k] == '/')) ++k;
+      std::size_t name_end = k;
+      while (name_end < n && (std::isalnum(static_cast<unsigned char>(text[name_end])) ||
+                              text[name_end] == '_'))
+        ++name_end;
+      if (name_end == k) break;
+      const std::string name = text.substr(k, name_end - k);
+      std::size_t q = name_end;
+      while (q < n && std::isspace(static_cast<unsigned char>(text[q]))) ++q;
+      if (q >= n || text[q] != '=') break;
+      ++q;
+      while (q < n && std::isspace(static_cast<unsigned char>(text[q]))) ++q;
+      if (q >= n || (text[q] != '"' && text[q] != '\'')) break;
+      const std::size_t close = text.find(text[q], q + 1);
+      if (close == std::string::npos) break;  // the XML parser reports it
+      const std::string value = text.substr(q + 1, close - q - 1);
+      k = close + 1;
+      if (name == "name" || name == "filename") continue;
+      const std::string what = where + ": line " + std::to_string(line) + ": <" + tag + " " + name + ">";
+      std::istringstream words(value);
+      std::string w;
+      int count = 0;
+      while (words >> w) {
+        ++count;
+        try {
+          parseDouble(what, w);
+        } catch (const InputError& err) {
+          throw InputError(std::string(err.what()) + " (URDF numbers must be finite)");
+        }
+      }
+      if (count == 0) throw InputError(what + " is empty (a number is needed)");
+    }
+  }
+}
+
 MassProps massPropsOf(const urdf::Link& link, const std::string& where) {
   MassProps mp;
   if (!link.inertial) return mp;
   const auto& in = *link.inertial;
-  if (!(in.mass >= 0.0) || !std::isfinite(in.mass)) {
+  if (!(in.mass >= 0.0) || !std::isfinite(in.mass) || in.mass > kMaxRobotMass) {
     throw InputError(where + ": link '" + link.name + "' has mass " + fmt(in.mass) +
-                     " (must be >= 0)");
+                     " kg (allowed: [0, " + fmt(kMaxRobotMass) + "])");
   }
   const Eigen::Isometry3d X = toIsometry(in.origin);
   Mat3 I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  if (!I.allFinite()) throw InputError(where + ": link '" + link.name + "' has a non-finite inertia");
+  if (!I.allFinite() || I.cwiseAbs().maxCoeff() > kMaxLinkInertia) {
+    throw InputError(where + ": link '" + link.name + "' has an inertia outside [-" +
+                     fmt(kMaxLinkInertia) + ", " + fmt(kMaxLinkInertia) + "] kg m^2");
+  }
   const Eigen::SelfAdjointEigenSolver<Mat3> es(I);
   const Vec3 ev = es.eigenvalues();
   const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
@@ -223,9 +298,24 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
   const std::string where = urdf_path.string();
   const std::string text = readInputFile(urdf_path, "URDF", kMaxUrdfBytes);
   checkXmlNesting(text, where);  // the XML parser recurses per level
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
-  if (!model) throw InputError(where + ": not a valid URDF (the URDF parser rejected it)");
+  checkUrdfNumbers(text, where);
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    // The parser says why it rejects a file only through console_bridge: catch that.
+    static std::mutex parser_mutex;
+    std::lock_guard<std::mutex> lock(parser_mutex);
+    ParserMessages messages;
+    console_bridge::useOutputHandler(&messages);
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+    model = urdf::parseURDF(text);
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+    console_bridge::restorePreviousOutputHandler();
+    if (!model) {
+      throw InputError(where + ": not a valid URDF" +
+                       (messages.first.empty() ? std::string(" (the URDF parser rejected it)")
+                                               : ": " + messages.first));
+    }
+  }
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw InputError(where + ": URDF has no root link");
 
@@ -243,7 +333,10 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
                      std::to_string(trunk.moving_children.size()) +
                      " moving child joints (need exactly 4 hip joints)");
   }
-  if (!(desc.trunk.mass > 0.0)) throw InputError(where + ": the trunk has no mass");
+  if (!(desc.trunk.mass > 0.0)) {
+    throw InputError(where + ": the trunk '" + root->name +
+                     "' has no mass (give it an <inertial> with <mass value> > 0 kg)");
+  }
 
   std::array<bool, kNumLegs> seen{};
   for (std::size_t c = 0; c < trunk.moving_children.size(); ++c) {
@@ -297,6 +390,23 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
     }
     seen[id] = true;
     desc.legs[id] = leg;
+  }
+  // Every moving body needs mass: a massless leg link makes the mass matrix singular.
+  const double total = desc.totalMass();
+  if (!(total <= kMaxRobotMass)) {
+    throw InputError(where + ": total mass " + fmt(total) + " kg is more than the " +
+                     fmt(kMaxRobotMass) + " kg allowed");
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (int j = 0; j < 3; ++j) {
+      const MassProps& b = desc.legs[leg].bodies[j];
+      if (!(b.mass > kMinLinkMassShare * total)) {
+        throw InputError(where + ": leg link '" + desc.legs[leg].links[j] + "' (with its fixed " +
+                         "children) has mass " + fmt(b.mass) + " kg; each moving link needs more " +
+                         "than " + fmt(kMinLinkMassShare) + " of the robot's mass (massless " +
+                         "legs make the mass matrix singular)");
+      }
+    }
   }
   for (int leg = 0; leg < kNumLegs; ++leg) {
     for (int j = 0; j < 3; ++j) {

@@ -9,6 +9,14 @@
 
 namespace trotlab {
 
+namespace {
+// Beyond these the state is a numerical blow-up ("diverged"), not a fall: no trot comes
+// near them.
+constexpr double kDivergedSpeed = 50.0;   // [m/s] trunk speed
+constexpr double kDivergedTravel = 10.0;  // [m] vertical distance from the start height
+constexpr double kDivergedLoad = 100.0;   // [-] one foot's contact force / robot weight
+}  // namespace
+
 Push parsePush(const std::string& text) {
   const std::string what = "--push '" + text + "'";
   const auto at = text.find('@');
@@ -37,9 +45,10 @@ Push parsePush(const std::string& text) {
     if (!(p.direction.norm() > 0.0)) throw InputError(what + ": direction is zero");
     p.direction.normalize();
   }
-  if (!(p.magnitude >= 0.0)) throw InputError(what + ": force must be >= 0 N");
-  if (!(p.duration > 0.0)) throw InputError(what + ": duration must be > 0 s");
-  if (!(p.start >= 0.0)) throw InputError(what + ": start must be >= 0 s");
+  // The same bounds as a study's pushes (study.push_force, push_first, push_duration).
+  checkRange(what + " force", p.magnitude, "N", Range::closed(0.0, 1e5));
+  checkRange(what + " start", p.start, "s", Range::closed(0.0, 3600.0));
+  checkRange(what + " duration", p.duration, "s", Range::openLow(0.0, 10.0));
   return p;
 }
 
@@ -113,6 +122,22 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       res.status = "diverged";
       res.reason = "non-finite state at t = " + fmt(t) + " s";
       break;
+    }
+    // A numerical blow-up is not a fall: bounds far beyond any trot.
+    {
+      const double speed = smp.x.u.segment<3>(3).norm();
+      const double travel = std::abs(smp.x.p_WB.z() - x0.p_WB.z());
+      double max_force = 0.0;
+      for (const auto& c : smp.contact) max_force = std::max(max_force, c.force_W.norm());
+      const double weight = model.getTotalMass() * kGravity;
+      if (speed > kDivergedSpeed || travel > kDivergedTravel || max_force > kDivergedLoad * weight) {
+        res.status = "diverged";
+        res.reason = "numerical blow-up at t = " + fmt(t) + " s: trunk speed " + fmt(speed) +
+                     " m/s, height change " + fmt(travel) + " m, contact force " + fmt(max_force) +
+                     " N (bounds " + fmt(kDivergedSpeed) + " m/s, " + fmt(kDivergedTravel) +
+                     " m, " + fmt(kDivergedLoad) + " x weight)";
+        break;
+      }
     }
     // Height above the ground under the feet (obstacles under the trunk do not count).
     double ground = 0.0;

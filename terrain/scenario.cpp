@@ -157,9 +157,19 @@ std::string keyText(const YAML::Node& key) {
   return key.IsScalar() ? key.Scalar() : std::string("<non-scalar key>");
 }
 
-double toNumber(const YAML::Node& n, const std::string& name) {
+// Bounds of a scenario's numbers [m], far beyond any course, so that heights stay finite
+// however obstacles add up.
+constexpr double kMaxCoordinate = 1e4;  // positions, extents, lengths
+constexpr double kMaxHeight = 100.0;    // ground, heights, depths, steps
+
+double toNumber(const YAML::Node& n, const std::string& name, double bound = kMaxCoordinate) {
   if (!n.IsScalar()) throw InputError(name + ": expected a number");
-  return parseDouble(name, n.Scalar());
+  const double v = parseDouble(name, n.Scalar());
+  if (std::abs(v) > bound) {
+    throw InputError(name + " = " + fmt(v) + " is outside the allowed range [-" + fmt(bound) +
+                     ", " + fmt(bound) + "] (m, rad or count)");
+  }
+  return v;
 }
 
 const std::vector<std::string> kTopKeys{"resolution", "extent", "ground", "obstacles"};
@@ -198,7 +208,8 @@ void applyObstacle(HeightMap& map, const YAML::Node& o, std::size_t index, doubl
       throw InputError(ctx + ": missing key '" + key + "' (" + type + " needs: type, " +
                        join(spec->keys) + "; y and yaw default to 0)");
     }
-    return toNumber(n, ctx + "." + key);
+    const bool vertical = key == "height" || key == "depth";
+    return toNumber(n, ctx + "." + key, vertical ? kMaxHeight : kMaxCoordinate);
   };
   auto positive = [&](const std::string& key) {
     const double v = get(key, true);
@@ -262,7 +273,7 @@ std::shared_ptr<HeightMap> buildScenario(const YAML::Node& root, const std::stri
   if (!(res >= 0.001 && res <= 1.0)) {
     throw InputError(where + ": resolution = " + fmt(res) + " m is outside [0.001, 1]");
   }
-  if (root["ground"]) ground = toNumber(root["ground"], where + ": ground");
+  if (root["ground"]) ground = toNumber(root["ground"], where + ": ground", kMaxHeight);
 
   const YAML::Node ext = root["extent"];
   if (!ext) throw InputError(where + ": missing key 'extent' ([x_min, y_min, x_max, y_max] in m)");

@@ -1,0 +1,49 @@
+// Studies on several threads: many short parallel studies (one shared Model per robot, a
+// Data and a Plant per rollout) give the serial study's outputs byte for byte. `make tsan`
+// runs these under ThreadSanitizer, which fails on any data race (e.g. the shared Model's
+// Simbody handles, whose reference counts are not atomic, copied on worker threads).
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "analysis/studies.hpp"
+
+namespace trotlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ParallelStudies, ManyShortParallelStudiesEqualTheSerialOne) {
+  const fs::path dir = fs::temp_directory_path() / ("trotlab_parallel_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  StudySettings s;
+  s.duration = 0.3;
+  s.segment = 0.3;
+  s.transition = 0.1;
+  StudyBase base;
+  s.jobs = 1;
+  runCompensationStudy({"hyq"}, s, base, dir / "serial");
+  const std::string serial = readFile(dir / "serial" / "compensation_summary.csv");
+  ASSERT_FALSE(serial.empty());
+  s.jobs = 2;
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = dir / ("parallel" + std::to_string(k));
+    runCompensationStudy({"hyq"}, s, base, out);
+    EXPECT_EQ(readFile(out / "compensation_summary.csv"), serial) << "parallel study " << k;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace trotlab
