@@ -30,7 +30,7 @@ tsan: deps
 	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTROTLAB_SANITIZE=thread > /dev/null
 	@cmake --build $(TSAN_DIR) -j $(JOBS) --target trotlab trotlab_tests
 	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/tests/trotlab_tests --gtest_filter='Parallel*'
-	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/trotlab study compensation --robot all --duration 0.3 --segment 0.3 --jobs 2 --out $(TSAN_DIR)/tsan_study
+	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/trotlab study compensation --robot all --duration 1 --segment 1 --jobs 2 --out $(TSAN_DIR)/tsan_study
 
 bench: build
 	$(BUILD_DIR)/bench/trotlab_bench

@@ -83,7 +83,7 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   if (given(app, "--mpc-weight-input")) cs.mpc.weight_input = a.mpc.weight_input;
   if (given(app, "--mpc-dt")) cs.mpc.sample_time = a.mpc.sample_time;
   checkRange("--mpc-dt", cs.mpc.sample_time, "s", Range::closed(0.0, 100.0));
-  checkRange("--mpc-samples", cs.mpc.samples, "", Range::closed(1, 1000));
+  checkRange("--mpc-samples", cs.mpc.samples, "", Range::closed(1, kMaxMpcSamples));
   checkRange("--mpc-rate", cs.mpc.rate, "Hz", Range::openLow(0.0, 1e4));
   checkRange("--mpc-weight-input", cs.mpc.weight_input, "1/N^2", Range::openLow(0.0, 1e3));
   cs.mpc_formulation = findMpcFormulation(a.formulation);
@@ -157,7 +157,10 @@ void addRolloutCommand(CLI::App& app) {
                   "switch configuration at a time, CONFIG@TIME [s], e.g. C2@3.0; repeatable "
                   "(the thesis' C1 -> C2 -> ... protocol)");
   addNumber(*sub, "--mpc-rate", a->mpc.rate, "Hz", "MPC solves per second (divides --rate)");
-  addInteger(*sub, "--mpc-samples", a->mpc.samples, "-", "MPC horizon samples N, >= 1");
+  addInteger(*sub, "--mpc-samples", a->mpc.samples, "-",
+             "MPC horizon samples N, 1.." + std::to_string(kMaxMpcSamples) +
+                 " (solve cost grows as N^3 condensed, N sparse)",
+             1, kMaxMpcSamples);
   addInteger(*sub, "--mpc-cycles", a->mpc.horizon_cycles, "-", "MPC horizon in gait cycles");
   addNumber(*sub, "--mpc-dt", a->mpc.sample_time, "s",
             "MPC sampling time dt_s; > 0 overrides --mpc-samples (N = horizon / dt_s)");

@@ -138,8 +138,11 @@ MpcController::MpcController(double mass, const Mat3& I_B, double nominal_com_he
                        std::to_string(s_.horizon_cycles) + " gait cycles) is shorter than one "
                        "sample (mpc.sample_time = " + fmt(s_.sample_time) + " s)");
     }
-    s_.samples = static_cast<int>(std::lround(horizon / s_.sample_time));
-    checkRange("mpc samples (horizon / sample_time)", s_.samples, "", Range::closed(1, 1000));
+    const double n = std::round(horizon / s_.sample_time);
+    checkRange("mpc samples (horizon " + fmt(horizon) + " s / mpc.sample_time " +
+                   fmt(s_.sample_time) + " s)",
+               n, "", Range::closed(1, kMaxMpcSamples));
+    s_.samples = static_cast<int>(n);
   }
 }
 

@@ -31,6 +31,10 @@ enum class MpcFormulation { Condensed, Sparse };
 MpcFormulation findMpcFormulation(const std::string& name);  ///< "condensed" | "sparse"
 std::string toString(MpcFormulation f);
 
+/// Longest horizon served: the condensed solve's cost grows as N^3 and the sparse one's as
+/// N, and both must finish a rollout in a time a user can wait for.
+inline constexpr int kMaxMpcSamples = 160;
+
 struct MpcSettings {
   int horizon_cycles = 2;   ///< gait cycles in the horizon (5.3): 2 = 8 footholds
   int samples = 20;         ///< N, constant sampling dt_s = horizon / N
@@ -55,7 +59,8 @@ struct MpcSettings {
   template <class V>
   void visit(V& v) {
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
-    v.field("samples", samples, "-", Range::closed(1, 1000), "horizon samples N");
+    v.field("samples", samples, "-", Range::closed(1, kMaxMpcSamples),
+            "horizon samples N (solve cost grows as N^3 condensed, N sparse)");
     v.field("sample_time", sample_time, "s", Range::closed(0, 100),
             "sampling time dt_s (0: horizon / N)");
     v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4), "MPC rate (divides the task rate)");

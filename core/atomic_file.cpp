@@ -9,7 +9,10 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <system_error>
@@ -95,39 +98,20 @@ void writeAll(int fd, const std::string& data, const fs::path& what) {
   }
 }
 
-fs::path tempPathFor(const fs::path& final_path) {
-  fs::path t = final_path;
-  t += ".tmp." + std::to_string(::getpid());
-  return t;
-}
-
-/// Writes `data` into a new temporary file beside `final_path` and fsyncs it. The returned
-/// guard removes the file unless released.
-std::unique_ptr<TempFileGuard> writeTempFile(const fs::path& final_path, const std::string& data) {
-  const fs::path temp = tempPathFor(final_path);
-  ::unlink(temp.c_str());  // our own pid's leftover (a failed earlier attempt), if any
-  auto guard = std::make_unique<TempFileGuard>(temp);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    throw OutputError("cannot create '" + temp.string() + "' for '" + final_path.string() +
-                      "': " + errnoText(errno));
+/// Creates a new temporary file beside `final_path`: `<name>.tmp.<pid>`, or
+/// `<name>.tmp.<pid>.<k>` while that name is taken (the same output staged twice). Sets
+/// `temp` and returns the descriptor.
+int createTempFile(const fs::path& final_path, fs::path& temp) {
+  for (int k = 0;; ++k) {
+    temp = final_path;
+    temp += ".tmp." + std::to_string(::getpid()) + (k ? "." + std::to_string(k) : "");
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return fd;
+    if (errno != EEXIST || k > 1000) {
+      throw OutputError("cannot create '" + temp.string() + "' for '" + final_path.string() +
+                        "': " + errnoText(errno));
+    }
   }
-  try {
-    writeAll(fd, data, final_path);
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  if (::fsync(fd) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw OutputError("cannot write '" + final_path.string() + "' (fsync): " + errnoText(e));
-  }
-  if (::close(fd) != 0) {
-    throw OutputError("cannot write '" + final_path.string() + "' (close): " +
-                      errnoText(errno));
-  }
-  return guard;
 }
 
 void renameOnto(TempFileGuard& temp, const fs::path& final_path) {
@@ -163,12 +147,69 @@ void writeInPlace(const fs::path& path, const std::string& data) {
 struct Staged {
   fs::path given_path;  // as the caller named it
   fs::path final_path;
-  std::unique_ptr<TempFileGuard> temp;  // File targets
+  std::unique_ptr<TempFileGuard> temp;  // File targets: written, fsync'd, closed
   std::string data;                     // Stream targets, written at commitAll()
   bool in_place = false;
 };
 std::mutex g_staging_mutex;
 std::vector<Staged>* g_staged = nullptr;  // non-null while an OutputStaging is alive
+std::vector<fs::path>* g_owned_dirs = nullptr;  // output folders of the command (--out DIR)
+
+constexpr const char* kManifestName = ".trotlab-outputs";
+
+/// In an output folder the command owns, files that an earlier run wrote (listed in the
+/// folder's manifest) and this one did not are removed, so that the folder holds exactly
+/// one run's outputs; then the manifest lists this run's files. Files trotlab did not name
+/// are never touched.
+void replaceEarlierRun(const fs::path& dir, const std::vector<Staged>& staged) {
+  std::error_code ec;
+  const fs::path canon = fs::weakly_canonical(dir, ec);
+  std::vector<std::string> names;
+  for (const auto& s : staged) {
+    if (s.in_place) continue;
+    if (fs::weakly_canonical(s.final_path.parent_path(), ec) == canon) {
+      names.push_back(s.final_path.filename().string());
+    }
+  }
+  const fs::path manifest = dir / kManifestName;
+  std::vector<std::string> removed;
+  struct stat st {};
+  if (::lstat(manifest.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size < (1 << 24)) {
+    std::ifstream in(manifest);
+    std::string name;
+    while (std::getline(in, name)) {
+      if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." ||
+          std::find(names.begin(), names.end(), name) != names.end()) {
+        continue;
+      }
+      const fs::path old = dir / name;
+      if (::lstat(old.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::unlink(old.c_str()) == 0) {
+        removed.push_back(name);
+      }
+    }
+  }
+  if (!removed.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < removed.size() && i < 5; ++i) list += (i ? ", " : "") + removed[i];
+    if (removed.size() > 5) list += ", ...";
+    std::fprintf(stderr, "trotlab: note: removed %zu file(s) of an earlier run from %s (%s)\n",
+                 removed.size(), dir.c_str(), list.c_str());
+  }
+  std::string text;
+  for (const auto& n : names) text += n + "\n";
+  // Written directly (the staging is being committed): temporary file, then rename.
+  fs::path temp;
+  const int fd = createTempFile(manifest, temp);
+  TempFileGuard guard(temp);
+  try {
+    writeAll(fd, text, manifest);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  if (::close(fd) != 0) throw OutputError("cannot write '" + manifest.string() + "' (close)");
+  renameOnto(guard, manifest);
+}
 
 }  // namespace
 
@@ -210,43 +251,108 @@ OutputTarget findOutputTarget(const fs::path& path) {
   }
 }
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
+/// Streams into the temporary file through writeAll (so the test hook and every error
+/// apply); the first error is kept and reported by AtomicFile::commit().
+struct AtomicFile::FileBuffer : std::streambuf {
+  FileBuffer(int fd, fs::path what) : fd_(fd), what_(std::move(what)) {
+    setp(buf_, buf_ + sizeof buf_);
+  }
+  ~FileBuffer() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int overflow(int c) override {
+    if (!drain()) return traits_type::eof();
+    if (c != traits_type::eof()) {
+      *pptr() = static_cast<char>(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+  /// Flushes, fsyncs and closes; OutputError on the first failure of the whole file.
+  void finish() {
+    drain();
+    if (!error_.empty()) throw OutputError(error_);
+    if (::fsync(fd_) != 0) {
+      throw OutputError("cannot write '" + what_.string() + "' (fsync): " + errnoText(errno));
+    }
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) {
+      throw OutputError("cannot write '" + what_.string() + "' (close): " + errnoText(errno));
+    }
+  }
+
+ private:
+  bool drain() {
+    const std::size_t n = static_cast<std::size_t>(pptr() - pbase());
+    setp(buf_, buf_ + sizeof buf_);
+    if (!error_.empty()) return false;
+    if (n == 0) return true;
+    try {
+      writeAll(fd_, std::string(buf_, n), what_);
+    } catch (const OutputError& e) {
+      error_ = e.what();
+      return false;
+    }
+    return true;
+  }
+  int fd_;
+  fs::path what_;
+  std::string error_;
+  char buf_[1 << 16];
+};
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)), out_(nullptr) {
   resolved_ = findOutputTarget(target_);
-  if (resolved_.kind == OutputTarget::Kind::File) removeStaleTempFiles(resolved_.path);
+  if (resolved_.kind == OutputTarget::Kind::Stream) {
+    out_.rdbuf(&memory_buf_);
+    return;
+  }
+  removeStaleTempFiles(resolved_.path);
+  fs::path temp;
+  const int fd = createTempFile(resolved_.path, temp);
+  temp_ = std::make_unique<TempFileGuard>(temp);
+  file_buf_ = std::make_unique<FileBuffer>(fd, resolved_.path);
+  out_.rdbuf(file_buf_.get());
+}
+
+AtomicFile::~AtomicFile() {
+  out_.rdbuf(nullptr);
+  file_buf_.reset();  // closes the descriptor; temp_ then removes the file
 }
 
 void AtomicFile::commit() {
   if (committed_) throw std::logic_error("AtomicFile::commit twice on '" + target_.string() + "'");
   committed_ = true;
-  std::string data = std::move(buffer_).str();
-  buffer_.str({});
   const bool in_place = resolved_.kind == OutputTarget::Kind::Stream;
-  {
-    std::lock_guard<std::mutex> lock(g_staging_mutex);
-    if (g_staged) {
-      // A second commit of the same target within one command replaces the first.
-      for (auto it = g_staged->begin(); it != g_staged->end(); ++it) {
-        if (it->final_path == resolved_.path) {
-          g_staged->erase(it);
-          break;
-        }
-      }
-      Staged s;
-      s.given_path = target_;
-      s.final_path = resolved_.path;
-      s.in_place = in_place;
-      if (in_place) s.data = std::move(data);
-      else s.temp = writeTempFile(resolved_.path, data);
-      g_staged->push_back(std::move(s));
-      return;
-    }
-  }
+  std::string data;
   if (in_place) {
-    writeInPlace(resolved_.path, data);
+    data = memory_buf_.str();
   } else {
-    auto temp = writeTempFile(resolved_.path, data);
-    renameOnto(*temp, resolved_.path);
+    out_.flush();
+    file_buf_->finish();
   }
+  std::lock_guard<std::mutex> lock(g_staging_mutex);
+  if (g_staged) {
+    // A second commit of the same target within one command replaces the first.
+    for (auto it = g_staged->begin(); it != g_staged->end(); ++it) {
+      if (it->final_path == resolved_.path) {
+        g_staged->erase(it);
+        break;
+      }
+    }
+    Staged s;
+    s.given_path = target_;
+    s.final_path = resolved_.path;
+    s.in_place = in_place;
+    if (in_place) s.data = std::move(data);
+    else s.temp = std::move(temp_);
+    g_staged->push_back(std::move(s));
+    return;
+  }
+  if (in_place) writeInPlace(resolved_.path, data);
+  else renameOnto(*temp_, resolved_.path);
 }
 
 void writeFileAtomically(const fs::path& path, const std::string& text) {
@@ -259,22 +365,32 @@ OutputStaging::OutputStaging() {
   std::lock_guard<std::mutex> lock(g_staging_mutex);
   if (g_staged) throw std::logic_error("OutputStaging: a scope is already active");
   g_staged = new std::vector<Staged>;
+  g_owned_dirs = new std::vector<fs::path>;
 }
 
 OutputStaging::~OutputStaging() {
   std::lock_guard<std::mutex> lock(g_staging_mutex);
   delete g_staged;  // the guards remove the temporary files that were never renamed
   g_staged = nullptr;
+  delete g_owned_dirs;
+  g_owned_dirs = nullptr;
 }
 
 void OutputStaging::commitAll() {
-  std::lock_guard<std::mutex> lock(g_staging_mutex);
-  if (!g_staged) return;
-  for (auto& s : *g_staged) {
-    if (s.in_place) writeInPlace(s.final_path, s.data);
-    else renameOnto(*s.temp, s.final_path);
+  std::vector<Staged> staged;
+  std::vector<fs::path> dirs;
+  {
+    std::lock_guard<std::mutex> lock(g_staging_mutex);
+    if (!g_staged) return;
+    for (auto& s : *g_staged) {
+      if (s.in_place) writeInPlace(s.final_path, s.data);
+      else renameOnto(*s.temp, s.final_path);
+    }
+    staged.swap(*g_staged);
+    dirs = *g_owned_dirs;
+    g_owned_dirs->clear();
   }
-  g_staged->clear();
+  for (const auto& d : dirs) replaceEarlierRun(d, staged);
 }
 
 fs::path findReadablePath(const fs::path& path) {
@@ -307,8 +423,14 @@ void removeStaleTempFiles(const fs::path& target) {
     const char* first = name.data() + prefix.size();
     const char* last = name.data() + name.size();
     long pid = 0;
-    const auto [ptr, ec] = std::from_chars(first, last, pid);
-    if (ec != std::errc() || ptr != last || pid <= 0) continue;
+    auto [ptr, ec] = std::from_chars(first, last, pid);
+    if (ec != std::errc() || pid <= 0) continue;
+    if (ptr != last) {  // <pid>.<k>
+      long k = 0;
+      if (*ptr != '.') continue;
+      const auto [ptr2, ec2] = std::from_chars(ptr + 1, last, k);
+      if (ec2 != std::errc() || ptr2 != last) continue;
+    }
     if (pid == ::getpid()) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
     const fs::path p = dir / name;
@@ -320,6 +442,12 @@ void removeStaleTempFiles(const fs::path& target) {
 
 void ensureOutputDirectory(const fs::path& dir) {
   std::error_code ec;
+  {
+    std::lock_guard<std::mutex> lock(g_staging_mutex);
+    if (g_owned_dirs && std::find(g_owned_dirs->begin(), g_owned_dirs->end(), dir) == g_owned_dirs->end()) {
+      g_owned_dirs->push_back(dir);
+    }
+  }
   if (fs::is_directory(dir, ec)) return;
   if (fs::exists(fs::symlink_status(dir, ec)) || fs::exists(dir, ec)) {
     throw InputError("--out: '" + dir.string() + "' exists and is not a directory");

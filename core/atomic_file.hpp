@@ -1,8 +1,9 @@
 #pragma once
-// Output files. Each output is built in memory and committed in one step:
-// - a new or regular file is written to a temporary name beside it, fsync'd and renamed
+// Output files, committed in one step:
+// - a new or regular file is streamed into a temporary name beside it, fsync'd and renamed
 //   onto it (a symlink is followed: its final target is replaced, the link kept);
-// - an existing character device or FIFO is written into, in place (never renamed over);
+// - an existing character device or FIFO is buffered and written into, in place, on commit
+//   (never renamed over);
 // - a directory, socket or block device where a file must go is an InputError, raised when
 //   the AtomicFile is made, before anything is written.
 // Temporary files are removed on failure, on SIGINT/SIGTERM/SIGHUP, and (when left by a
@@ -12,6 +13,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -39,16 +41,34 @@ struct OutputTarget {
 /// socket or block device, a symlink loop, or a parent that is not an existing directory.
 OutputTarget findOutputTarget(const std::filesystem::path& path);
 
+/// A temporary file's path registered for removal on SIGINT/SIGTERM/SIGHUP (the handler
+/// unlinks every registered path, then the signal takes its default action).
+class TempFileGuard {
+ public:
+  explicit TempFileGuard(const std::filesystem::path& path);
+  ~TempFileGuard();  ///< Unregisters; removes the file unless release() was called.
+  TempFileGuard(const TempFileGuard&) = delete;
+  TempFileGuard& operator=(const TempFileGuard&) = delete;
+  void release();  ///< The file was renamed away: forget it.
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  void* slot_;
+  bool released_ = false;
+};
+
 class AtomicFile {
  public:
-  /// Resolves the target (InputError if it cannot take a file). Nothing is written yet.
+  /// Resolves the target (InputError if it cannot take a file) and, for a file target,
+  /// creates the temporary file (registered for removal on signals).
   explicit AtomicFile(std::filesystem::path target);
-  ~AtomicFile() = default;
+  ~AtomicFile();  ///< Removes the temporary file unless commit() succeeded.
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  /// The file's contents, buffered until commit().
-  std::ostream& stream() { return buffer_; }
+  /// The file's contents (a write error is reported by commit()).
+  std::ostream& stream() { return out_; }
   /// Writes the contents (temporary file, fsync, rename; or in place into a stream target).
   /// OutputError on any write failure, with nothing left behind. Inside an OutputStaging
   /// scope a file target is renamed only by commitAll().
@@ -56,9 +76,13 @@ class AtomicFile {
   const std::filesystem::path& target() const { return target_; }
 
  private:
+  struct FileBuffer;
   std::filesystem::path target_;
   OutputTarget resolved_;
-  std::ostringstream buffer_;
+  std::unique_ptr<TempFileGuard> temp_;  ///< file targets
+  std::unique_ptr<FileBuffer> file_buf_;  ///< file targets: streams into the temporary file
+  std::stringbuf memory_buf_;             ///< stream targets: written on commit
+  std::ostream out_;
   bool committed_ = false;
 };
 
@@ -81,23 +105,6 @@ class OutputStaging {
 /// Where the contents committed for `path` can be read now: its staged temporary file
 /// inside an OutputStaging scope, else `path` itself (a plot reads the CSVs of its run).
 std::filesystem::path findReadablePath(const std::filesystem::path& path);
-
-/// A temporary file's path registered for removal on SIGINT/SIGTERM/SIGHUP (the handler
-/// unlinks every registered path, then the signal takes its default action).
-class TempFileGuard {
- public:
-  explicit TempFileGuard(const std::filesystem::path& path);
-  ~TempFileGuard();  ///< Unregisters; removes the file unless release() was called.
-  TempFileGuard(const TempFileGuard&) = delete;
-  TempFileGuard& operator=(const TempFileGuard&) = delete;
-  void release();  ///< The file was renamed away: forget it.
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-  void* slot_;
-  bool released_ = false;
-};
 
 /// Removes `<target>.tmp.<pid>` files beside `target` whose process no longer runs.
 void removeStaleTempFiles(const std::filesystem::path& target);

@@ -6,7 +6,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cerrno>
+#include <sstream>
 #include <set>
 #include <system_error>
 
@@ -132,7 +134,12 @@ void checkYamlFlowNesting(const std::string& text, const std::string& what, int 
   }
 }
 /// yaml-cpp keeps the first of two equal keys silently; a config must not say a thing twice.
-void checkUniqueKeys(const YAML::Node& node, const std::string& name) {
+void checkUniqueKeys(const YAML::Node& node, const std::string& name, int depth = 0) {
+  // Also bounds block nesting, and aliases that refer to themselves (&a [*a]).
+  if (depth > kMaxNesting) {
+    throw InputError(name + ": YAML nests deeper than " + std::to_string(kMaxNesting) +
+                     " levels (or an alias refers to itself)");
+  }
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
@@ -142,10 +149,10 @@ void checkUniqueKeys(const YAML::Node& node, const std::string& name) {
         throw InputError(name + ": key '" + key + "' appears twice in one map (line " +
                          std::to_string(mark.line + 1) + ")");
       }
-      checkUniqueKeys(kv.second, name);
+      checkUniqueKeys(kv.second, name, depth + 1);
     }
   } else if (node.IsSequence()) {
-    for (const auto& item : node) checkUniqueKeys(item, name);
+    for (const auto& item : node) checkUniqueKeys(item, name, depth + 1);
   }
 }
 }  // namespace
@@ -154,19 +161,59 @@ YAML::Node loadYamlFile(const fs::path& path, const std::string& what) {
   const std::string text = readInputFile(path, what, kMaxConfigBytes);
   const std::string name = what + ": '" + path.string() + "'";
   checkYamlFlowNesting(text, name, kMaxNesting);
-  std::vector<YAML::Node> docs;
+  // Documents are counted from their markers: yaml-cpp's LoadAll never returns on some
+  // malformed input (a stray ',' at the top), so only Load (the first document) is used.
+  int markers = 0;
+  bool content = false, content_after_end = false, ended = false;
+  int line_no = 0, second_at = 0;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const bool start = line.rfind("---", 0) == 0 && (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])));
+    const bool end = line.rfind("...", 0) == 0 && (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])));
+    const std::size_t first = line.find_first_not_of(" \t");
+    const bool blank = first == std::string::npos || line[first] == '#';
+    if (start) {
+      if (content || ++markers > 1) {
+        if (!second_at) second_at = line_no;
+      }
+      continue;
+    }
+    if (end) {
+      ended = true;
+      continue;
+    }
+    if (!blank) {
+      content = true;
+      if (ended && !second_at) content_after_end = true, second_at = line_no;
+    }
+  }
+  if (second_at || content_after_end) {
+    throw InputError(name + " holds a second YAML document (line " + std::to_string(second_at) +
+                     "; one document is allowed)");
+  }
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(name + " is not valid YAML: " + e.what());
   }
-  if (docs.size() > 1) {
-    throw InputError(name + " holds " + std::to_string(docs.size()) +
-                     " YAML documents (one is allowed)");
+  if (!doc || doc.IsNull()) {
+    // yaml-cpp takes some junk (a stray ',') for an empty document.
+    std::istringstream again(text);
+    while (std::getline(again, line)) {
+      const std::size_t first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos || line[first] == '#') continue;
+      const std::string t = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
+      if (t == "---" || t == "..." || t == "~" || t == "null" || t == "Null" || t == "NULL") continue;
+      throw InputError(name + " is not valid YAML: '" + t + "' is no value");
+    }
+    return YAML::Node();
   }
-  if (docs.empty()) return YAML::Node();
-  checkUniqueKeys(docs.front(), name);
-  return docs.front();
+  checkUniqueKeys(doc, name);
+  return doc;
 }
 
 }  // namespace trotlab

@@ -88,7 +88,7 @@ TEST_F(InputFiles, DeepXmlIsRejectedBeforeTheParserRecurses) {
 TEST_F(InputFiles, YamlMustBeOneDocumentWithUniqueKeysAndBoundedNesting) {
   EXPECT_EQ(loadYamlFile(write("ok.yaml", "a: 1\nb: {c: [1, 2]}\n"), "--config")["a"].as<int>(), 1);
   EXPECT_NE(errorOf([&] { loadYamlFile(write("two.yaml", "a: 1\n---\nb: 2\n"), "--config"); })
-                .find("2 YAML documents"),
+                .find("second YAML document"),
             std::string::npos);
   const std::string dup =
       errorOf([&] { loadYamlFile(write("dup.yaml", "mpc:\n  rate: 1\n  rate: 2\n"), "--config"); });
@@ -99,6 +99,12 @@ TEST_F(InputFiles, YamlMustBeOneDocumentWithUniqueKeysAndBoundedNesting) {
               loadYamlFile(write("deep.yaml", "a: " + std::string(100000, '[')), "--config");
             }).find("nest deeper"),
             std::string::npos);
+  EXPECT_NE(errorOf([&] { loadYamlFile(write("end.yaml", "a: 1\n...\nb: 2\n"), "--config"); }), "");
+  EXPECT_EQ(errorOf([&] { loadYamlFile(write("start.yaml", "# c\n---\na: 1\n...\n"), "--config"); }), "");
+  // yaml-cpp's LoadAll never returns on a stray ',' (memory grows without bound); Load
+  // takes it for an empty document.
+  EXPECT_NE(errorOf([&] { loadYamlFile(write("comma.yaml", ",\n"), "--config"); }), "");
+  EXPECT_NE(errorOf([&] { loadYamlFile(write("alias.yaml", "a: &x [*x]\n"), "--config"); }), "");
   EXPECT_NE(errorOf([&] { loadYamlFile(write("bad.yaml", "a: [1, 2\n"), "--config"); })
                 .find("not valid YAML"),
             std::string::npos);
