@@ -132,7 +132,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       const double weight = model.getTotalMass() * kGravity;
       if (speed > kDivergedSpeed || travel > kDivergedTravel || max_force > kDivergedLoad * weight) {
         res.status = "diverged";
-        res.reason = "numerical blow-up at t = " + fmt(t) + " s: trunk speed " + fmt(speed) +
+        res.reason = "state beyond any trot (a numerical blow-up) at t = " + fmt(t) + " s: trunk speed " + fmt(speed) +
                      " m/s, height change " + fmt(travel) + " m, contact force " + fmt(max_force) +
                      " N (bounds " + fmt(kDivergedSpeed) + " m/s, " + fmt(kDivergedTravel) +
                      " m, " + fmt(kDivergedLoad) + " x weight)";

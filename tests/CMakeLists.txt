@@ -12,4 +12,4 @@ gtest_discover_tests(trotlab_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:trotlab>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_test_tmp ${PROJECT_SOURCE_DIR}/models)
-set_tests_properties(cli_test PROPERTIES TIMEOUT 120)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 400)

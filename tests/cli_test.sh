@@ -320,5 +320,135 @@ expect_exit 2 timeout 20 "$TROTLAB" dynamics --robot "$O/robot_pipe"
 expect_exit 2 timeout 20 "$TROTLAB" rollout --config "$O/robot_pipe" --out "$O/none"
 check "no temporary file left in $O" test -z "$(find "$O" -name '*.tmp.*')"
 
+# ------------------------------------------------------------------------------------------
+# Hostile inputs: each caught where it enters, one error line, exit 2, nothing written.
+H=$T/hostile
+rm -rf "$H"
+mkdir -p "$H"
+N=$H/none
+printf 'controllers: []\n' >"$H/ctl_empty.yaml"
+printf 'controllers: C1\n' >"$H/ctl_scalar.yaml"
+printf 'robot: [hyq, hyqreal]\n' >"$H/robot_list.yaml"
+printf 'controller: [C1]\n' >"$H/controller_list.yaml"
+printf 'pushes: [{force: 700}]\n' >"$H/pushes_map.yaml"
+printf 'trials: 1.5\n' >"$H/trials_frac.yaml"
+printf 'seed: abc\n' >"$H/seed_text.yaml"
+printf 'mpc:\n  rate: 25\n  rate: 50\n' >"$H/dup_key.yaml"
+printf 'rollout:\n  duration: 1\n---\nrollout:\n  duration: 2\n' >"$H/two_docs.yaml"
+printf ',\n' >"$H/stray_comma.yaml"
+printf 'rollout:\n  duration: [1, 2]\n' >"$H/list_for_scalar.yaml"
+printf 'rollout: 3\n' >"$H/scalar_for_map.yaml"
+for cfg in ctl_empty ctl_scalar; do
+  expect_rejected "$N" "$TROTLAB" study push --config "$H/$cfg.yaml" --duration 0.5 --out "$N"
+  check "study push $cfg: names controllers" contains "$LAST_ERR" "controllers"
+done
+for cfg in robot_list controller_list pushes_map dup_key two_docs stray_comma list_for_scalar \
+  scalar_for_map; do
+  expect_rejected "$N" timeout 60 "$TROTLAB" rollout --config "$H/$cfg.yaml" --duration 0.2 --out "$N"
+done
+for cfg in trials_frac seed_text; do
+  expect_rejected "$N" "$TROTLAB" study terrain --config "$H/$cfg.yaml" --duration 0.2 --out "$N"
+done
+expect_exit 2 "$TROTLAB" frobnicate
+check "unknown command named" contains "$LAST_ERR" "unknown command"
+expect_exit 2 "$TROTLAB" study frobnicate
+expect_rejected "$N" "$TROTLAB" rollout --mpc-samples 2147483647 --out "$N"
+check "huge integer: outside the range, not 'not an integer'" contains "$LAST_ERR" "outside"
+expect_rejected "$N" timeout 60 "$TROTLAB" rollout --controller C5 --mpc-samples 1000 --duration 2 --out "$N"
+expect_exit 2 "$TROTLAB" dynamics --robot hyq --qdd 1e308,1e308,1e308,1,1,1,1,1,1,1,1,1
+expect_exit 2 "$TROTLAB" dynamics --robot hyq --u 1e200,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0
+expect_rejected "$N" "$TROTLAB" rollout --push 1e50@1+0.1 --duration 1 --out "$N"
+expect_rejected "$N" "$TROTLAB" study margin --scenario "$BEAMS" --path 0,0,1e9,0 --out "$N"
+printf 'study:\n  path_step: 1e-9\n' >"$H/path_step.yaml"
+expect_rejected "$N" timeout 60 "$TROTLAB" study margin --config "$H/path_step.yaml" \
+  --scenario "$BEAMS" --path 0,0,4,0 --out "$N"
+printf 'footholds:\n  cells: 14\n' >"$H/even_cells.yaml"
+expect_rejected "$N" "$TROTLAB" study margin --config "$H/even_cells.yaml" --out "$N"
+check "even cells blamed on footholds.cells" contains "$LAST_ERR" "footholds.cells = 14"
+printf 'extent: [0, -1, 4, 1]\nobstacles:\n  - {type: step, x: 1, height: 1e308}\n' >"$H/huge_step.yaml"
+expect_rejected "$N" "$TROTLAB" rollout --scenario "$H/huge_step.yaml" --duration 0.2 --out "$N"
+# URDFs: huge and non-numeric masses, NaN origin, missing limit, duplicate joint, massless
+# leg links, 100 000 nested elements.
+HYQ=$MODELS/hyq.urdf
+sed '0,/<mass value="[^"]*"/s//<mass value="1e30"/' "$HYQ" >"$H/heavy.urdf"
+sed '0,/<mass value="[^"]*"/s//<mass value="abc"/' "$HYQ" >"$H/mass_text.urdf"
+sed '0,/<origin xyz="[^"]*"/s//<origin xyz="nan 0 0"/' "$HYQ" >"$H/nan_origin.urdf"
+sed '0,/<limit [^>]*\/>/s///' "$HYQ" >"$H/no_limit.urdf"
+sed 's/name="lf_kfe_joint"/name="lf_hfe_joint"/' "$HYQ" >"$H/dup_joint.urdf"
+awk '/<link name="lf_lowerleg"/{f=1} f&&/<mass value=/{sub(/value="[^"]*"/,"value=\"0\"");f=0} {print}' \
+  "$HYQ" >"$H/massless.urdf"
+python3 -c "print('<robot name=\"d\">' + '<a>' * 100000 + '</robot>')" >"$H/deep.urdf"
+for u in heavy mass_text nan_origin no_limit dup_joint massless deep; do
+  expect_exit 2 timeout 60 "$TROTLAB" dynamics --robot "$H/$u.urdf"
+done
+check "100 000 nested URDF elements: refused before parsing" contains "$LAST_ERR" "nest deeper"
+expect_exit 2 "$TROTLAB" dynamics --robot "$H/mass_text.urdf"
+check "non-numeric mass: says not a number" contains "$LAST_ERR" "'abc' is not a number"
+expect_exit 2 "$TROTLAB" dynamics --robot "$H/no_limit.urdf"
+check "missing limit: the parser's reason" contains "$LAST_ERR" "does not specify limits"
+expect_exit 2 "$TROTLAB" dynamics --robot "$H/massless.urdf"
+check "massless leg link named" contains "$LAST_ERR" "lf_lowerleg"
+# A blow-up is "diverged", not "fell".
+expect_exit 0 "$TROTLAB" rollout --robot hyq --push 100000@1+0.1 --duration 1.5 --out "$H/dv"
+check "a 100 kN push: status diverged" contains "$H/dv/summary.yaml" "status: diverged"
+# A valid run prints nothing on stderr (no gnuplot warnings for a flat map).
+python3 -c "print('\n'.join(','.join(['0']*15) for _ in range(15)))" >"$H/flat.csv"
+expect_exit 0 "$TROTLAB" footholds --heightmap "$H/flat.csv" --out "$H/fh"
+check "footholds on a flat map: stderr empty" test ! -s "$LAST_ERR"
+# margin_errors.csv: no NaN when the required margin exceeds the map.
+printf 'leg,error_apex[m]\nLF,0.5\n' >"$H/big_errors.csv"
+expect_exit 0 "$TROTLAB" study margin --maps 5 --touchdowns "$H/big_errors.csv" --out "$H/mg"
+check "margin_errors.csv has no nan" test -z "$(grep -i nan "$H/mg/margin_errors.csv")"
+
+# ------------------------------------------------------------------------------------------
+# Interruption: SIGINT and SIGKILL at several points of a study and of heightmaps
+# generate leave no temporary file after a rerun (SIGINT: none at all), never a summary
+# without its per-run files, and the rerun equals an uninterrupted run.
+I=$T/interrupt
+rm -rf "$I"
+mkdir -p "$I"
+STUDY=(study compensation --robot hyq --duration 1 --segment 0.5 --jobs 1)
+"$TROTLAB" "${STUDY[@]}" --out "$I/ref" >/dev/null 2>&1
+check "reference study ran" test -s "$I/ref/compensation_summary.csv"
+"$TROTLAB" heightmaps generate --n 3000 --out "$I/hm_ref" >/dev/null 2>&1
+check "reference heightmaps ran" test -s "$I/hm_ref/heightmaps.csv"
+same_csvs() {  # same_csvs A B: every CSV of A equals B's
+  local f ok=0
+  for f in "$1"/*.csv; do cmp -s "$f" "$2/$(basename "$f")" || ok=1; done
+  [ "$(ls "$1"/*.csv | wc -l)" -eq "$(ls "$2"/*.csv | wc -l)" ] || ok=1
+  return $ok
+}
+for sig in INT KILL; do
+  for delay in 0.3 1.2 2.3; do
+    D=$I/study_${sig}_$delay
+    "$TROTLAB" "${STUDY[@]}" --out "$D" >/dev/null 2>&1 &
+    pid=$!
+    sleep "$delay"
+    kill -s "$sig" "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    if [ "$sig" = INT ]; then
+      check "study SIGINT at $delay s: no temporary file" test -z "$(find "$D" -name '*.tmp.*' 2>/dev/null)"
+    fi
+    if [ -e "$D/compensation_summary.csv" ]; then
+      check "study $sig at $delay s: a summary comes with all its files" same_csvs "$I/ref" "$D"
+    fi
+    "$TROTLAB" "${STUDY[@]}" --out "$D" >/dev/null 2>&1
+    check "study rerun after $sig at $delay s: no temporary file" test -z "$(find "$D" -name '*.tmp.*')"
+    check "study rerun after $sig at $delay s equals the uninterrupted run" same_csvs "$I/ref" "$D"
+    D=$I/hm_${sig}_$delay
+    "$TROTLAB" heightmaps generate --n 3000 --out "$D" >/dev/null 2>&1 &
+    pid=$!
+    sleep "$delay"
+    kill -s "$sig" "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    if [ "$sig" = INT ]; then
+      check "heightmaps SIGINT at $delay s: no temporary file" test -z "$(find "$D" -name '*.tmp.*' 2>/dev/null)"
+    fi
+    "$TROTLAB" heightmaps generate --n 3000 --out "$D" >/dev/null 2>&1
+    check "heightmaps rerun after $sig at $delay s: no temporary file" test -z "$(find "$D" -name '*.tmp.*')"
+    check "heightmaps rerun after $sig at $delay s equals the uninterrupted run" same_csvs "$I/hm_ref" "$D"
+  done
+done
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

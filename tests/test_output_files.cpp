@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.hpp"
+#include "core/csv_writer.hpp"
 
 namespace trotlab {
 namespace {
@@ -286,6 +287,22 @@ TEST_F(OutputFiles, SigintAndSigtermRemoveRegisteredTemporaryFiles) {
     EXPECT_EQ(WTERMSIG(status), sig);
     EXPECT_FALSE(fs::exists(tmp)) << "signal " << sig;
   }
+}
+
+TEST(CsvFields, QuotedAsRfc4180Needs) {
+  EXPECT_EQ(quoteCsvField("plain"), "plain");
+  EXPECT_EQ(quoteCsvField("fell at t = 1, below 0.3 m"), "\"fell at t = 1, below 0.3 m\"");
+  EXPECT_EQ(quoteCsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(quoteCsvField("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(quoteCsvField(""), "");
+}
+
+TEST_F(OutputFiles, CsvRowWithACommaKeepsItsColumnCount) {
+  const fs::path p = dir_ / "t.csv";
+  CsvWriter csv(p, {"status", "reason", "x[m]"});
+  csv.rowCells({"fell", "trunk low, tilted", "1"});
+  csv.commit();
+  EXPECT_EQ(read(p), "status,reason,x[m]\nfell,\"trunk low, tilted\",1\n");
 }
 
 }  // namespace
