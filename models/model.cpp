@@ -274,6 +274,13 @@ double calcKineticEnergy(const Model& model, const Data& data) {
   return model.impl().matter.calcKineticEnergy(data.impl->state);
 }
 
+int findBodyHandleCount(const Model& model) {
+  const RobotBodies& b = model.impl().bodies;
+  int n = b.trunk.getImplHandleCount();
+  for (const auto& link : b.links) n += link.getImplHandleCount();
+  return n;
+}
+
 std::vector<BodyKinematics> calcBodyKinematics(const Model& model, const Data& data) {
   const Model::Impl& mi = model.impl();
   const SimTK::State& s = data.impl->state;

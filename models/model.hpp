@@ -56,6 +56,11 @@ class Model {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Sum of the reference counts of the Model's Simbody body handles. They are not atomic,
+/// so nothing that worker threads run may copy them: the sum then never changes (tested
+/// under concurrent use).
+int findBodyHandleCount(const Model& model);
+
 /// Floating-base state. Speeds in Simbody's Free-mobilizer order: u = [w_WB_W; v_WBo_W; qd]
 /// (angular velocity of the trunk, then linear velocity of the trunk origin, both in World
 /// axes), then the 12 joint speeds in trotlab order.

@@ -207,7 +207,19 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     smp.push_W = f;
     plant.setExternalForce(f);
     res.samples.push_back(smp);
-    plant.advance(dt);
+    try {
+      plant.advance(dt);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Simbody refuses a state it cannot integrate (e.g. a NaN in a body's inertia after
+      // a blow-up): the run diverged; its first line says why.
+      std::string why = e.what();
+      why = why.substr(0, why.find('\n'));
+      res.status = "diverged";
+      res.reason = "the plant failed at t = " + fmt(t) + " s: " + why;
+      break;
+    }
     progress.update(k + 1);
   }
   progress.finish();

@@ -7,10 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
 #include "analysis/studies.hpp"
+#include "control/locomotion_controller.hpp"
+#include "models/model.hpp"
+#include "sim/rollout.hpp"
 
 namespace trotlab {
 namespace {
@@ -43,6 +47,31 @@ TEST(ParallelStudies, ManyShortParallelStudiesEqualTheSerialOne) {
     EXPECT_EQ(readFile(out / "compensation_summary.csv"), serial) << "parallel study " << k;
   }
   fs::remove_all(dir);
+}
+
+// Simbody's handle counts are updated out of line, inside the (uninstrumented) library, so
+// ThreadSanitizer cannot see a race on them; instead two threads hammer what worker
+// threads run on the shared Model, and the counts must neither drift nor change.
+TEST(ParallelStudies, WorkerThreadsNeverCopyTheSharedModelsSimbodyHandles) {
+  const auto model = Model::load("hyq");
+  const int before = findBodyHandleCount(*model);
+  auto work = [&] {
+    Data data(*model);
+    RobotState x = standingState(*model);
+    for (int i = 0; i < 20000; ++i) {
+      x.q[i % 12] += 1e-6;
+      setState(*model, data, x);
+      (void)calcBodyKinematics(*model, data);
+    }
+    for (int i = 0; i < 20; ++i) {
+      LocomotionController c(model, findConfiguration(i % 2 ? "C5" : "C1"), ControllerSettings{},
+                             findGaitSequence("trot"));
+    }
+  };
+  std::thread a(work), b(work);
+  a.join();
+  b.join();
+  EXPECT_EQ(findBodyHandleCount(*model), before);
 }
 
 }  // namespace
