@@ -154,6 +154,7 @@ struct Staged {
 std::mutex g_staging_mutex;
 std::vector<Staged>* g_staged = nullptr;  // non-null while an OutputStaging is alive
 std::vector<fs::path>* g_owned_dirs = nullptr;  // output folders of the command (--out DIR)
+std::vector<fs::path>* g_created_dirs = nullptr;  // ... of those, the ones it created
 
 constexpr const char* kManifestName = ".trotlab-outputs";
 
@@ -366,6 +367,7 @@ OutputStaging::OutputStaging() {
   if (g_staged) throw std::logic_error("OutputStaging: a scope is already active");
   g_staged = new std::vector<Staged>;
   g_owned_dirs = new std::vector<fs::path>;
+  g_created_dirs = new std::vector<fs::path>;
 }
 
 OutputStaging::~OutputStaging() {
@@ -374,6 +376,10 @@ OutputStaging::~OutputStaging() {
   g_staged = nullptr;
   delete g_owned_dirs;
   g_owned_dirs = nullptr;
+  // A failed command leaves no empty folder it made (rmdir fails on a non-empty one).
+  for (auto it = g_created_dirs->rbegin(); it != g_created_dirs->rend(); ++it) ::rmdir(it->c_str());
+  delete g_created_dirs;
+  g_created_dirs = nullptr;
 }
 
 void OutputStaging::commitAll() {
@@ -389,6 +395,7 @@ void OutputStaging::commitAll() {
     staged.swap(*g_staged);
     dirs = *g_owned_dirs;
     g_owned_dirs->clear();
+    g_created_dirs->clear();
   }
   for (const auto& d : dirs) replaceEarlierRun(d, staged);
 }
@@ -452,8 +459,16 @@ void ensureOutputDirectory(const fs::path& dir) {
   if (fs::exists(fs::symlink_status(dir, ec)) || fs::exists(dir, ec)) {
     throw InputError("--out: '" + dir.string() + "' exists and is not a directory");
   }
+  // Created one level at a time, so that a failed command can remove what it made.
+  std::vector<fs::path> made;
+  for (fs::path p = dir; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
+    made.push_back(p);
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(dir, ec);
   if (ec) throw InputError("--out: cannot create directory '" + dir.string() + "': " + ec.message());
+  std::lock_guard<std::mutex> lock(g_staging_mutex);
+  if (g_created_dirs) g_created_dirs->insert(g_created_dirs->end(), made.rbegin(), made.rend());
 }
 
 namespace testing {

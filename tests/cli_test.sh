@@ -388,6 +388,14 @@ expect_exit 2 "$TROTLAB" dynamics --robot "$H/no_limit.urdf"
 check "missing limit: the parser's reason" contains "$LAST_ERR" "does not specify limits"
 expect_exit 2 "$TROTLAB" dynamics --robot "$H/massless.urdf"
 check "massless leg link named" contains "$LAST_ERR" "lf_lowerleg"
+# A full filesystem: exit 2, nothing left (not even the folder the run made).
+mkdir -p "$H/small"
+if mount -t tmpfs -o size=64k tmpfs "$H/small" 2>/dev/null; then
+  expect_exit 2 "$TROTLAB" rollout --robot hyq --duration 1 --out "$H/small/ro"
+  check "full tmpfs: says no space" contains "$LAST_ERR" "No space left"
+  check "full tmpfs: nothing left" test -z "$(ls -A "$H/small")"
+  umount "$H/small"
+fi
 # A blow-up is "diverged", not "fell".
 expect_exit 0 "$TROTLAB" rollout --robot hyq --push 100000@1+0.1 --duration 1.5 --out "$H/dv"
 check "a 100 kN push: status diverged" contains "$H/dv/summary.yaml" "status: diverged"
