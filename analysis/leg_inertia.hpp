@@ -22,9 +22,9 @@ struct LegInertiaSettings {
   void visit(V& v) {
     v.field("vf", forward_velocity, "m/s", Range::closed(-3.0, 3.0), "forward velocity V_f,x");
     v.field("vy", lateral_velocity, "m/s", Range::closed(-2.0, 2.0), "lateral velocity V_f,y");
-    v.field("fs", gait.step_frequency, "Hz", Range::openLow(0.0, 10.0), "step frequency f_s");
-    v.field("df", gait.duty_factor, "-", Range::open(0.0, 1.0), "duty factor D_f");
-    v.field("hs", gait.step_height, "m", Range::closed(0.0, 0.5), "step height h_s");
+    v.field("fs", gait.step_frequency, "Hz", kStepFrequencyRange, "step frequency f_s");
+    v.field("df", gait.duty_factor, "-", kDutyFactorRange, "duty factor D_f");
+    v.field("hs", gait.step_height, "m", kStepHeightRange, "step height h_s");
     v.field("rate", rate, "Hz", Range::closed(10.0, 10000.0), "sampling (task) rate");
     v.field("cycles", cycles, "-", Range::closed(1, 100), "gait cycles");
   }

@@ -115,6 +115,7 @@ FootholdMap footholdMapAt(const Model& model, int leg, const Terrain& terrain,
 
 namespace {
 constexpr double kMaxPathMaps = 1e5;  // maps cut along one scenario path
+constexpr double kMaxTouchdownError = 10.0;  // [m] a foothold prediction error beyond any leg
 }  // namespace
 
 int findLegIndex(const std::string& name) {
@@ -158,12 +159,17 @@ std::vector<double> readTouchdownErrors(const std::filesystem::path& path, int l
                        " has " + std::to_string(cells.size()) + " cells, the header " +
                        std::to_string(header.size()));
     }
+    const std::string at = "--touchdowns: '" + path.string() + "' line " + std::to_string(row);
+    bool known = false;
+    for (const auto& name : kLegNames) known = known || cells[c_leg] == name;
+    if (!known) throw InputError(at + ": leg '" + cells[c_leg] + "' is not a leg (LF, RF, LH, RH)");
     if (leg >= 0 && cells[c_leg] != kLegNames[leg]) continue;
     char* end = nullptr;
     const double e = std::strtod(cells[c_err].c_str(), &end);
-    if (end == cells[c_err].c_str() || *end != '\0' || !std::isfinite(e) || e < 0.0) {
-      throw InputError("--touchdowns: '" + path.string() + "' line " + std::to_string(row) +
-                       ": error_apex '" + cells[c_err] + "' is not a finite number >= 0");
+    if (end == cells[c_err].c_str() || *end != '\0' || !std::isfinite(e) || e < 0.0 ||
+        e > kMaxTouchdownError) {
+      throw InputError(at + ": error_apex '" + cells[c_err] + "' is outside the allowed range [0, " +
+                       fmt(kMaxTouchdownError) + "] m");
     }
     errors.push_back(e);
   }

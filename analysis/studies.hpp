@@ -33,9 +33,9 @@ struct StudySettings {
   template <class V>
   void visit(V& v) {
     v.field("vf", vf, "m/s", Range::closed(-3, 3), "forward velocity");
-    v.field("fs", fs, "Hz", Range::openLow(0, 10), "step frequency");
-    v.field("df", df, "-", Range::open(0, 1), "duty factor");
-    v.field("hs", hs, "m", Range::closed(0, 0.5), "step height");
+    v.field("fs", fs, "Hz", kStepFrequencyRange, "step frequency");
+    v.field("df", df, "-", kDutyFactorRange, "duty factor");
+    v.field("hs", hs, "m", kStepHeightRange, "step height");
     v.field("duration", duration, "s", Range::openLow(0, 3600), "walking time per run");
     v.field("segment", segment, "s", Range::openLow(0, 3600), "protocol time per config");
     v.field("transition", transition, "s", Range::closed(0, 60), "excluded after a switch");

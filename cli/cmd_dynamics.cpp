@@ -104,7 +104,10 @@ void addDynamicsCommand(CLI::App& app) {
                   "World axes, then 12 joint speeds [rad/s] (default: zero)");
   sub->add_option("--qdd", args->qdd, "12 joint accelerations [rad/s^2]; adds w_l to the output");
   sub->add_option("--out", args->out, "write the JSON to this file instead of stdout");
-  sub->callback([args] { runDynamics(*args); });
+  sub->callback([args, sub] {
+    require(!(given(*sub, "--out") && args->out.empty()), "--out: empty path (give a file)");
+    runDynamics(*args);
+  });
 }
 
 }  // namespace trotlab::cli

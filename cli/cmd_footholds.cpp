@@ -47,6 +47,7 @@ void readFootholdConfig(const CLI::App& app, FootholdArgs& a) {
 
 void runFootholds(const CLI::App& app, FootholdArgs a) {
   readFootholdConfig(app, a);
+  require(!(given(app, "--out") && a.out.empty()), "--out: empty path (give a folder)");
   FootholdEvaluationSettings& s = a.settings;
   if (given(app, "--margin") || a.config.empty()) s.margin = a.margin;
   if (given(app, "--step-height") || a.config.empty()) s.step_height = a.step_height;
@@ -64,7 +65,7 @@ void runFootholds(const CLI::App& app, FootholdArgs a) {
   Vec2 at = Vec2::Zero();
   bool have_at = !a.at.empty();
   if (have_at) {
-    const auto v = parseDoubleList("--at", a.at, 2);
+    const auto v = parseDoubleList("--at", a.at, 2, 1e4);
     at = Vec2(v[0], v[1]);
   }
   if (!a.scenario.empty()) {
@@ -82,6 +83,7 @@ void runFootholds(const CLI::App& app, FootholdArgs a) {
       require(a.yaw == 0.0, "--yaw needs --at with --heightmap");
     }
   }
+  if (given(app, "--ground")) checkRange("--ground", a.ground, "m", Range::closed(-100.0, 100.0));
   const double ground = given(app, "--ground") ? a.ground : terrain->findHeight(at.x(), at.y());
   const FootholdMap map = footholdMapAt(*model, leg, *terrain, at, a.yaw, ground, s);
   const FootholdEvaluation e = ev.evaluate(map);
@@ -152,9 +154,9 @@ struct GenerateArgs {
 };
 
 void runGenerate(const GenerateArgs& a) {
-  checkRange("--n", a.n, "-", Range::closed(1, 10000000));
+  checkRange("--n", a.n, "-", kExamplesRange);
   checkRange("--noise", a.noise, "m", Range::closed(0.0, 1.0));
-  checkRange("--seed", a.seed, "-", Range::closed(0, 2147483647));
+  checkRange("--seed", a.seed, "-", kSeedRange);
   const int leg = findLegIndex(a.leg);
   FootholdEvaluationSettings s;
   s.margin = a.margin;
@@ -219,7 +221,8 @@ void addFootholdsCommand(CLI::App& app) {
             "ground height under the nominal geometry (default: terrain height at --at)");
   sub->add_option("--robot", a->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
   sub->add_option("--leg", a->leg, "LF, RF, LH or RH")->capture_default_str();
-  addInteger(*sub, "--margin", a->margin, "cells", "uncertainty margin, <= 7");
+  addInteger(*sub, "--margin", a->margin, "cells", "uncertainty margin, <= 7",
+             findSettingRange(FootholdEvaluationSettings{}, "margin"));
   addNumber(*sub, "--step-height", a->step_height, "m", "swing apex above the chord h_s");
   sub->add_flag("--early-outs", a->early_outs,
                 "skip collision checks on cells already discarded (same feasible mask)");
@@ -244,10 +247,11 @@ void addFootholdsCommand(CLI::App& app) {
       "row-major; height relative to the hip of the leg standing at its nominal geometry on "
       "ground 0, the nominal foothold at the centre cell, x forward), then f_i_j[-] the 225 "
       "feasible-mask bits in the same order.");
-  addInteger(*gen, "--n", g->n, "-", "examples");
+  addInteger(*gen, "--n", g->n, "-", "examples (about 3.6 kB each)", kExamplesRange);
   addNumber(*gen, "--noise", g->noise, "m", "std of the Gaussian noise on the written heights");
-  addInteger(*gen, "--seed", g->seed, "-", "RNG seed");
-  addInteger(*gen, "--margin", g->margin, "cells", "uncertainty margin of the labels");
+  addInteger(*gen, "--seed", g->seed, "-", "RNG seed", kSeedRange);
+  addInteger(*gen, "--margin", g->margin, "cells", "uncertainty margin of the labels",
+             findSettingRange(FootholdEvaluationSettings{}, "margin"));
   gen->add_option("--robot", g->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
   gen->add_option("--leg", g->leg, "LF, RF, LH or RH")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();

@@ -23,8 +23,8 @@ struct GaitArgs {
 std::string cell(double t) { return formatNumber(t, 6); }
 
 void runGait(const GaitArgs& a) {
-  checkRange("--fs", a.gait.step_frequency, "Hz", Range::openLow(0.0, 10.0));
-  checkRange("--df", a.gait.duty_factor, "", Range::open(0.0, 1.0));
+  checkRange("--fs", a.gait.step_frequency, "Hz", kStepFrequencyRange);
+  checkRange("--df", a.gait.duty_factor, "", kDutyFactorRange);
   checkRange("--cycles", a.cycles, "", Range::closed(1, 1000));
   const GaitSchedule gait(findGaitSequence(a.sequence), a.gait.step_frequency,
                           a.gait.duty_factor);
@@ -88,12 +88,15 @@ void addGaitCommand(CLI::App& app) {
               "stance changes k with Delta t[k] (Table 5.2). LF and RH lift off at t = 0.");
   addNumber(*sub, "--fs", args->gait.step_frequency, "Hz", "step frequency f_s, > 0");
   addNumber(*sub, "--df", args->gait.duty_factor, "-", "duty factor D_f, in (0, 1)");
-  addInteger(*sub, "--cycles", args->cycles, "-", "gait cycles to list, >= 1");
+  addInteger(*sub, "--cycles", args->cycles, "-", "gait cycles to list", Range::closed(1, 1000));
   sub->add_option("--gait", args->sequence, "gait sequence G: trot, pace, bound, crawl")
       ->capture_default_str();
   sub->add_option("--out", args->out,
                   "directory for gait_events.csv and stance_changes.csv (optional)");
-  sub->callback([args] { runGait(*args); });
+  sub->callback([args, sub] {
+    require(!(given(*sub, "--out") && args->out.empty()), "--out: empty path (give a folder)");
+    runGait(*args);
+  });
 }
 
 }  // namespace trotlab::cli

@@ -93,7 +93,8 @@ void addLegInertiaCommand(CLI::App& app) {
   addNumber(*sub, "--df", f.gait.duty_factor, "-", "duty factor D_f, in (0, 1)");
   addNumber(*sub, "--hs", f.gait.step_height, "m", "step height h_s");
   addNumber(*sub, "--rate", f.rate, "Hz", "sampling (control task) rate");
-  addInteger(*sub, "--cycles", f.cycles, "-", "gait cycles");
+  addInteger(*sub, "--cycles", f.cycles, "-", "gait cycles",
+             findSettingRange(LegInertiaSettings{}, "cycles"));
   sub->add_option("--config", args->config,
                   "YAML file with keys robot, gait and leg_inertia: {vf, vy, fs, df, hs, rate, "
                   "cycles}; flags override it");

@@ -93,11 +93,12 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
   checkRange("--duration", rs.duration, "s", Range::openLow(0.0, 3600.0));
   checkRange("--rate", rs.control_rate, "Hz", Range::closed(10.0, 10000.0));
   checkRange("--dt", ps.time_step, "s", Range::closed(1e-5, 2e-3));
-  checkRange("--fs", cs.gait.step_frequency, "Hz", Range::openLow(0.0, 10.0));
-  checkRange("--df", cs.gait.duty_factor, "", Range::open(0.0, 1.0));
+  checkRange("--fs", cs.gait.step_frequency, "Hz", kStepFrequencyRange);
+  checkRange("--df", cs.gait.duty_factor, "", kDutyFactorRange);
+  checkRange("--hs", cs.gait.step_height, "m", kStepHeightRange);
   checkSettings(rs, "rollout.");
   for (const auto& p : pushes) rs.pushes.push_back(parsePush(p));
-  const ControlConfiguration config = findConfiguration(a.controller);
+  const ControlConfiguration config = findConfigurationFor("--controller", a.controller);
   std::vector<ConfigurationSwitch> switches;
   for (const auto& sw : a.switches) {
     const auto at = sw.find('@');
@@ -105,7 +106,7 @@ void runRolloutCommand(const CLI::App& app, RolloutArgs a) {
       throw InputError("--switch '" + sw + "': expected CONFIG@TIME, e.g. C2@3.0 [s]");
     }
     switches.push_back({parseDouble("--switch '" + sw + "' time", sw.substr(at + 1)),
-                        findConfiguration(sw.substr(0, at))});
+                        findConfigurationFor("--switch '" + sw + "'", sw.substr(0, at))});
   }
   const GaitSequence seq = findGaitSequence(a.sequence);
   const auto model = Model::load(a.robot);
@@ -160,8 +161,9 @@ void addRolloutCommand(CLI::App& app) {
   addInteger(*sub, "--mpc-samples", a->mpc.samples, "-",
              "MPC horizon samples N, 1.." + std::to_string(kMaxMpcSamples) +
                  " (solve cost grows as N^3 condensed, N sparse)",
-             1, kMaxMpcSamples);
-  addInteger(*sub, "--mpc-cycles", a->mpc.horizon_cycles, "-", "MPC horizon in gait cycles");
+             findSettingRange(MpcSettings{}, "samples"));
+  addInteger(*sub, "--mpc-cycles", a->mpc.horizon_cycles, "-", "MPC horizon in gait cycles",
+             findSettingRange(MpcSettings{}, "horizon_cycles"));
   addNumber(*sub, "--mpc-dt", a->mpc.sample_time, "s",
             "MPC sampling time dt_s; > 0 overrides --mpc-samples (N = horizon / dt_s)");
   addNumber(*sub, "--mpc-weight-input", a->mpc.weight_input, "1/N^2", "MPC input weight K");

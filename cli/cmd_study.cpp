@@ -23,13 +23,15 @@ struct StudyArgs {
   StudySettings flags;
 };
 
-void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyBase& base) {
+/// Reads a study's config: the keys every study takes plus `extra` (a key that the study
+/// would not use is an unknown key, not silently ignored).
+void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyBase& base,
+                     const std::vector<std::string>& extra) {
   if (!a.config.empty()) {
-    const YAML::Node cfg = loadConfig(a.config, {"robot", "controllers", "study", "gait",
-                                                 "trunk", "mapper", "legs", "ik", "mpc",
-                                                 "plant", "mpc_formulation", "scenario",
-                                                 "trials", "seed", "footholds",
-                                                 "swing_reach"});
+    std::vector<std::string> keys{"robot", "study", "gait", "trunk", "mapper", "legs",
+                                  "ik",    "mpc",   "plant", "mpc_formulation"};
+    keys.insert(keys.end(), extra.begin(), extra.end());
+    const YAML::Node cfg = loadConfig(a.config, keys);
     const std::string w = a.config + ": ";
     if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
     if (cfg["controllers"] && !given(app, "--controllers")) {
@@ -38,7 +40,7 @@ void loadStudyConfig(const CLI::App& app, StudyArgs& a, StudySettings& s, StudyB
     if (cfg["gait"]) base.sequence = configScalar(cfg, "gait", "--config " + a.config);
     if (cfg["scenario"] && !given(app, "--scenario")) a.scenario = configScalar(cfg, "scenario", "--config " + a.config);
     if (cfg["trials"] && !given(app, "--trials")) a.trials = configInteger(cfg, "trials", "--config " + a.config, 1, 1000);
-    if (cfg["seed"] && !given(app, "--seed")) a.seed = configInteger(cfg, "seed", "--config " + a.config, 0, 1000000000);
+    if (cfg["seed"] && !given(app, "--seed")) a.seed = configInteger(cfg, "seed", "--config " + a.config, 0, 2147483647);
     if (cfg["mpc_formulation"] && !given(app, "--mpc-formulation"))
       a.formulation = configScalar(cfg, "mpc_formulation", "--config " + a.config);
     readSettings(cfg["study"], w + "study", s);
@@ -68,7 +70,8 @@ void addCommonFlags(CLI::App& sub, StudyArgs& a) {
   addNumber(sub, "--fs", a.flags.fs, "Hz", "step frequency f_s, > 0");
   addNumber(sub, "--df", a.flags.df, "-", "duty factor D_f, in (0, 1)");
   addNumber(sub, "--duration", a.flags.duration, "s", "walking time of each run, > 0");
-  addInteger(sub, "--jobs", a.flags.jobs, "-", "rollouts run in parallel");
+  addInteger(sub, "--jobs", a.flags.jobs, "-", "rollouts run in parallel",
+             findSettingRange(StudySettings{}, "jobs"));
   sub.add_option("--mpc-formulation", a.formulation, "condensed or sparse")
       ->capture_default_str();
   sub.add_option("--config", a.config,
@@ -155,7 +158,7 @@ void addStudyCommand(CLI::App& app) {
     StudyArgs a = *c;
     StudySettings s;
     StudyBase base;
-    loadStudyConfig(*comp, a, s, base);
+    loadStudyConfig(*comp, a, s, base, {});
     const std::vector<std::string> robots = resolveRobots(a.robot);
     std::cout << runCompensationStudy(robots, s, base, a.out);
   });
@@ -175,9 +178,9 @@ void addStudyCommand(CLI::App& app) {
   terr->add_option("--robot", t->robot, "hyq, hyqreal, all or a URDF path")->capture_default_str();
   terr->add_option("--controllers", t->controllers, "configurations")->capture_default_str();
   terr->add_option("--scenario", t->scenario, "scenario YAML")->capture_default_str();
-  addInteger(*terr, "--trials", t->trials, "-", "trials per robot and configuration, >= 1", 1,
-             1000);
-  addInteger(*terr, "--seed", t->seed, "-", "seed of the start offsets", 0, 1000000000);
+  addInteger(*terr, "--trials", t->trials, "-", "trials per robot and configuration",
+             Range::closed(1, 1000));
+  addInteger(*terr, "--seed", t->seed, "-", "seed of the start offsets", kSeedRange);
   addCommonFlags(*terr, *t);
   terr->callback([t, terr] {
     StudyArgs a = *t;
@@ -187,9 +190,10 @@ void addStudyCommand(CLI::App& app) {
     s.line_gain = 1.0;     // an operator keeps the robot on the course
     s.heading_gain = 1.0;
     StudyBase base;
-    loadStudyConfig(*terr, a, s, base);
+    loadStudyConfig(*terr, a, s, base,
+                    {"controllers", "scenario", "trials", "seed", "footholds", "swing_reach"});
     checkRange("--trials", a.trials, "", Range::closed(1, 1000));
-    for (const auto& c : a.controllers) findConfiguration(c);
+    for (const auto& c : a.controllers) findConfigurationFor("--controllers", c);
     const std::vector<std::string> robots = resolveRobots(a.robot);
     loadScenario(a.scenario);  // bad scenarios fail before any work
     std::cout << runTerrainStudy(robots, a.controllers, a.scenario, a.trials,
@@ -212,8 +216,8 @@ void addStudyCommand(CLI::App& app) {
     StudyArgs a = *p;
     StudySettings s;
     StudyBase base;
-    loadStudyConfig(*push, a, s, base);
-    for (const auto& c : a.controllers) findConfiguration(c);
+    loadStudyConfig(*push, a, s, base, {"controllers"});
+    for (const auto& c : a.controllers) findConfigurationFor("--controllers", c);
     Model::load(a.robot);
     std::cout << runPushStudy(a.robot, a.controllers, s, base, a.out);
   });
@@ -229,9 +233,12 @@ void addStudyCommand(CLI::App& app) {
       "margin.csv, margin_maps.csv, margin_errors.csv and margin.png.");
   margin->add_option("--robot", mg->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
   margin->add_option("--leg", mg->leg, "LF, RF, LH or RH")->capture_default_str();
-  addInteger(*margin, "--maps", mg->flags.maps, "-", "generated obstacle maps (0: none)");
-  addInteger(*margin, "--seed", mg->flags.seed, "-", "seed of the generated maps");
-  addInteger(*margin, "--max-margin", mg->flags.max_margin, "cells", "largest margin, <= 7");
+  addInteger(*margin, "--maps", mg->flags.maps, "-", "generated obstacle maps (0: none)",
+             findSettingRange(MarginStudySettings{}, "maps"));
+  addInteger(*margin, "--seed", mg->flags.seed, "-", "seed of the generated maps",
+             findSettingRange(MarginStudySettings{}, "seed"));
+  addInteger(*margin, "--max-margin", mg->flags.max_margin, "cells", "largest margin, <= 7",
+             findSettingRange(MarginStudySettings{}, "max_margin"));
   addNumber(*margin, "--quantile", mg->flags.quantile, "-", "prediction-error quantile");
   addNumber(*margin, "--map-drift", mg->flags.map_drift, "m", "map-drift term");
   addNumber(*margin, "--tracking", mg->flags.tracking, "m", "tracking-error term");

@@ -51,12 +51,22 @@ CLI::Option* addNumber(CLI::App& app, const std::string& name, double& value,
 }
 
 CLI::Option* addInteger(CLI::App& app, const std::string& name, int& value,
-                        const std::string& unit, const std::string& doc, int lo, int hi) {
+                        const std::string& unit, const std::string& doc, const Range& range) {
+  const int lo = static_cast<int>(std::ceil(std::max(range.lo, -2147483648.0)));
+  const int hi = static_cast<int>(std::floor(std::min(range.hi, 2147483647.0)));
   auto* opt = app.add_option_function<std::string>(
       name, [&value, name, lo, hi](const std::string& s) { value = parseInteger(name, s, lo, hi); },
       helpText(unit, doc, std::to_string(value)));
   opt->type_name("INT");
   return opt;
+}
+
+ControlConfiguration findConfigurationFor(const std::string& what, const std::string& name) {
+  try {
+    return findConfiguration(name);
+  } catch (const InputError& e) {
+    throw InputError(what + ": " + e.what());
+  }
 }
 
 std::string configScalar(const YAML::Node& cfg, const std::string& key, const std::string& where) {

@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <string>
 
+#include "control/configuration.hpp"
+#include "core/settings.hpp"
+
 namespace trotlab::cli {
 
 /// Loads a YAML config file; InputError with the file name if unreadable or malformed.
@@ -25,9 +28,17 @@ inline bool given(const CLI::App& app, const std::string& name) {
 /// Adds a double option with unit and default in its help text.
 CLI::Option* addNumber(CLI::App& app, const std::string& name, double& value,
                        const std::string& unit, const std::string& doc);
+/// An integer flag whose values must lie in `range` (checked as it is parsed; the message
+/// names the flag and the range).
 CLI::Option* addInteger(CLI::App& app, const std::string& name, int& value,
-                        const std::string& unit, const std::string& doc, int lo = -1000000000,
-                        int hi = 1000000000);
+                        const std::string& unit, const std::string& doc, const Range& range);
+
+/// Seeds of every random generator; examples of heightmaps generate.
+inline const Range kSeedRange = Range::closed(0, 2147483647);
+inline const Range kExamplesRange = Range::closed(1, 1000000);
+
+/// findConfiguration with the flag or key that named it in the message.
+ControlConfiguration findConfigurationFor(const std::string& what, const std::string& name);
 
 /// Typed top-level values of a config (`where` names the file): a single value, a non-empty
 /// list of single values, a whole number in [lo, hi]; InputError naming the key otherwise.

@@ -1,5 +1,6 @@
 // trotlab: command-line lab for quadruped trot control research.
 #include <cstdio>
+#include <string>
 #include <exception>
 
 #include "cli/common.hpp"
@@ -7,6 +8,17 @@
 #include "core/error.hpp"
 
 namespace {
+/// An error is one line: line breaks and control characters in a message (a library's
+/// multi-line text, a NUL from a file) become spaces.
+std::string oneLine(const char* what) {
+  std::string s = what;
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  }
+  const auto last = s.find_last_not_of(' ');
+  return s.substr(0, last == std::string::npos ? 0 : last + 1);
+}
+
 /// "trotlab frobnicate": CLI11 would only say that a subcommand is required. Walks the
 /// leading words down the subcommand tree and names the first unknown one.
 void checkSubcommandNames(CLI::App& app, int argc, char** argv) {
@@ -56,13 +68,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "trotlab: error: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "trotlab: error: %s (see --help)\n", oneLine(e.what()).c_str());
     return 2;
   } catch (const trotlab::InputError& e) {
-    std::fprintf(stderr, "trotlab: error: %s\n", e.what());
+    std::fprintf(stderr, "trotlab: error: %s\n", oneLine(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "trotlab: internal error: %s\n", e.what());
+    std::fprintf(stderr, "trotlab: internal error: %s\n", oneLine(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -16,7 +16,7 @@ ControlConfiguration findConfiguration(const std::string& name) {
   else if (name == "C5") { c.ic = c.mpc = true; }
   else if (name == "C6") { c.mpc = true; }
   else {
-    throw InputError("--controller: unknown configuration '" + name +
+    throw InputError("unknown configuration '" + name +
                      "' (allowed: C1, C2, C3, C4, C5, C6)");
   }
   return c;

@@ -25,8 +25,8 @@ std::string StanceChange::label() const {
 
 GaitSchedule::GaitSchedule(GaitSequence sequence, double step_frequency, double duty_factor)
     : seq_(std::move(sequence)), fs_(step_frequency), df_(duty_factor) {
-  checkRange("step frequency f_s", fs_, "Hz", Range::openLow(0.0, 10.0));
-  checkRange("duty factor D_f", df_, "", Range::open(0.0, 1.0));
+  checkRange("step frequency f_s", fs_, "Hz", kStepFrequencyRange);
+  checkRange("duty factor D_f", df_, "", kDutyFactorRange);
   for (double& o : seq_.offsets) {
     require(std::isfinite(o), "gait phase offset is not finite");
     o -= std::floor(o);

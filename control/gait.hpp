@@ -12,6 +12,12 @@
 
 namespace trotlab {
 
+/// Ranges of the gait timing, written once: a period of at most 10 s, a swing and a stance
+/// of at least 1 % of it.
+inline const Range kStepFrequencyRange = Range::closed(0.1, 10.0);  ///< [Hz]
+inline const Range kDutyFactorRange = Range::closed(0.01, 0.99);    ///< [-]
+inline const Range kStepHeightRange = Range::closed(0.0, 0.5);      ///< [m]
+
 /// Gait timing parameters.
 struct GaitSettings {
   double step_frequency = 1.4;  ///< f_s [Hz]
@@ -19,9 +25,9 @@ struct GaitSettings {
   double step_height = 0.10;    ///< h_s [m], apex of the swing above the lift-off height
   template <class V>
   void visit(V& v) {
-    v.field("step_frequency", step_frequency, "Hz", Range::openLow(0.0, 10.0), "f_s");
-    v.field("duty_factor", duty_factor, "-", Range::open(0.0, 1.0), "D_f");
-    v.field("step_height", step_height, "m", Range::closed(0.0, 0.5), "h_s");
+    v.field("step_frequency", step_frequency, "Hz", kStepFrequencyRange, "f_s");
+    v.field("duty_factor", duty_factor, "-", kDutyFactorRange, "D_f");
+    v.field("step_height", step_height, "m", kStepHeightRange, "h_s");
   }
 };
 

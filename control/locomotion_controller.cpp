@@ -42,16 +42,17 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
   checkSettings(settings_.ik, "ik.");
   checkSettings(settings_.mpc, "mpc.");
   checkRange("task rate", settings_.task_rate, "Hz", Range::closed(1.0, 1e4));
-  if (settings_.mpc.rate > settings_.task_rate + 1e-9) {
-    throw InputError("mpc.rate = " + fmt(settings_.mpc.rate) + " Hz is above the task rate " +
-                     fmt(settings_.task_rate) + " Hz");
-  }
+  // The MPC rate matters only to configurations that run the MPC (checkConfiguration).
   const double ratio = settings_.task_rate / settings_.mpc.rate;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
-    throw InputError("mpc.rate = " + fmt(settings_.mpc.rate) + " Hz does not divide the task "
-                     "rate " + fmt(settings_.task_rate) + " Hz");
+  if (settings_.mpc.rate > settings_.task_rate + 1e-9) {
+    mpc_rate_error_ = "mpc.rate = " + fmt(settings_.mpc.rate) + " Hz is above the task rate " +
+                      fmt(settings_.task_rate) + " Hz";
+  } else if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+    mpc_rate_error_ = "mpc.rate = " + fmt(settings_.mpc.rate) + " Hz does not divide the task "
+                      "rate " + fmt(settings_.task_rate) + " Hz";
   }
-  ticks_per_solve_ = static_cast<int>(std::lround(ratio));
+  ticks_per_solve_ = std::max(1, static_cast<int>(std::lround(ratio)));
+  checkConfiguration(config_);
   require(settings_.mapper.f_min < settings_.mapper.f_max,
           "mapper.f_min must be below mapper.f_max");
   // Centroidal inertia and CoM height at the nominal standing pose (level trunk).

@@ -185,7 +185,15 @@ class LocomotionController {
   /// Sets the references from the initial state (position, yaw).
   void reset(const RobotState& x0);
   const ControllerOutput& update(const ControllerInput& in);
-  void setConfiguration(const ControlConfiguration& c) { config_ = c; }
+  /// InputError if `c` cannot run with these settings (an MPC configuration needs an MPC
+  /// rate that divides the task rate).
+  void checkConfiguration(const ControlConfiguration& c) const {
+    if (c.mpc && !mpc_rate_error_.empty()) throw InputError(mpc_rate_error_);
+  }
+  void setConfiguration(const ControlConfiguration& c) {
+    checkConfiguration(c);
+    config_ = c;
+  }
   const ControlConfiguration& configuration() const { return config_; }
   const GaitSchedule& gait() const { return gait_; }
   const ControllerSettings& settings() const { return settings_; }
@@ -272,6 +280,7 @@ class LocomotionController {
   // MPC state.
   std::unique_ptr<MpcController> mpc_;
   long tick_ = 0;
+  std::string mpc_rate_error_;  ///< why the MPC cannot run at these rates ("" = it can)
   int ticks_per_solve_ = 10;
   bool have_solution_ = false;
   double t_solution_ = 0.0;

@@ -39,18 +39,26 @@ struct Range {
 /// Checks a value against its range: InputError naming `name`, the value and the range.
 void checkRange(const std::string& name, double value, const std::string& unit, const Range& r);
 
-/// Visitor: checks every field's range.
+/// Visitor: checks every field's range. With the prefix "--" the fields are named as the
+/// flags that set them (max_margin -> --max-margin).
 class RangeChecker {
  public:
   explicit RangeChecker(std::string prefix) : prefix_(std::move(prefix)) {}
   void field(const char* key, double& v, const char* unit, const Range& r, const char*) {
-    checkRange(prefix_ + key, v, unit, r);
+    checkRange(name(key), v, unit, r);
   }
   void field(const char* key, int& v, const char* unit, const Range& r, const char*) {
-    checkRange(prefix_ + key, v, unit, r);
+    checkRange(name(key), v, unit, r);
   }
 
  private:
+  std::string name(const char* key) const {
+    std::string k = key;
+    if (prefix_ == "--") {
+      for (char& c : k) c = (c == '_') ? '-' : c;
+    }
+    return prefix_ + k;
+  }
   std::string prefix_;
 };
 
@@ -80,6 +88,32 @@ class YamlSettingsReader {
   struct Impl;
   Impl* impl_;
 };
+
+/// Visitor: the range of one field, found by key (flags that set a field check its range).
+class RangeFinder {
+ public:
+  explicit RangeFinder(std::string key) : key_(std::move(key)) {}
+  template <class T>
+  void field(const char* key, T&, const char*, const Range& r, const char*) {
+    if (key_ == key) range_ = r, found_ = true;
+  }
+  Range range() const {
+    if (!found_) throw std::logic_error("no settings field '" + key_ + "'");
+    return range_;
+  }
+
+ private:
+  std::string key_;
+  Range range_{0, 0};
+  bool found_ = false;
+};
+
+template <class S>
+Range findSettingRange(S s, const std::string& key) {
+  RangeFinder f(key);
+  s.visit(f);
+  return f.range();
+}
 
 template <class S>
 void checkSettings(S& s, const std::string& prefix) {

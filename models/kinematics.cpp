@@ -1,6 +1,7 @@
 #include "models/kinematics.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 namespace trotlab {
 
@@ -105,6 +106,13 @@ IkResult solveFrom(const LegKinematics& kin, const Vec3& target, const Vec3& see
     problem.SetParameterLowerBound(q, k, kin.lower()[k]);
     problem.SetParameterUpperBound(q, k, kin.upper()[k]);
   }
+  // Ceres reports a failed residual evaluation through glog warnings on stderr; the IK
+  // reports the failure itself (its status), so only glog's errors stay on.
+  static const bool glog_quiet = [] {
+    FLAGS_minloglevel = google::GLOG_ERROR;
+    return true;
+  }();
+  (void)glog_quiet;
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = s.max_iterations;

@@ -89,6 +89,9 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
 constexpr double kMaxRobotMass = 1e5;        // [kg]
 constexpr double kMaxLinkInertia = 1e6;      // [kg m^2]
 constexpr double kMinLinkMassShare = 1e-6;   // [-] of the total mass, per moving leg link
+constexpr double kMaxLength = 100.0;         // [m, rad] origins and collision sizes
+constexpr double kMaxAxis = 1e6;             // [-] joint axes (normalised after)
+constexpr double kMaxUrdfNumber = 1e9;       // limits, efforts, masses (checked again), ...
 
 /// Collects the URDF parser's error messages (it has no other way of saying why).
 struct ParserMessages : console_bridge::OutputHandler {
@@ -137,15 +140,24 @@ void checkUrdfNumbers(const std::string& text, const std::string& where) {
       k = close + 1;
       if (name == "name" || name == "filename") continue;
       const std::string what = where + ": line " + std::to_string(line) + ": <" + tag + " " + name + ">";
+      // Bounds far beyond any legged robot, so that nothing computed from them overflows.
+      const double bound = (tag == "origin" || tag == "sphere" || tag == "box" || tag == "cylinder")
+                               ? kMaxLength
+                               : (tag == "axis" ? kMaxAxis : kMaxUrdfNumber);
       std::istringstream words(value);
       std::string w;
       int count = 0;
       while (words >> w) {
         ++count;
+        double x = 0.0;
         try {
-          parseDouble(what, w);
+          x = parseDouble(what, w);
         } catch (const InputError& err) {
           throw InputError(std::string(err.what()) + " (URDF numbers must be finite)");
+        }
+        if (std::abs(x) > bound) {
+          throw InputError(what + " = " + w + " is outside the allowed range [-" + fmt(bound) +
+                           ", " + fmt(bound) + "]");
         }
       }
       if (count == 0) throw InputError(what + " is empty (a number is needed)");
@@ -265,8 +277,21 @@ void readSidecar(const fs::path& urdf_path, RobotDescription& desc) {
   if (!fs::exists(yaml)) return;
   const std::string where = yaml.string();
   const YAML::Node root = loadYamlFile(yaml, "robot sidecar");
+  if (!root.IsMap()) throw InputError(where + ": expected a map with the key nominal_joint_angles");
+  for (const auto& kv : root) {
+    if (!kv.first.IsScalar() || kv.first.Scalar() != "nominal_joint_angles") {
+      throw InputError(where + ": unknown key '" + (kv.first.IsScalar() ? kv.first.Scalar() : "?") +
+                       "' (allowed: nominal_joint_angles)");
+    }
+  }
   const YAML::Node poses = root["nominal_joint_angles"];
   if (!poses || !poses.IsMap()) throw InputError(where + ": needs a map 'nominal_joint_angles'");
+  for (const auto& kv : poses) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+    if (k != "LF" && k != "RF" && k != "LH" && k != "RH") {
+      throw InputError(where + ": nominal_joint_angles: unknown leg '" + k + "' (LF, RF, LH, RH)");
+    }
+  }
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const YAML::Node n = poses[std::string(kLegNames[leg])];
     if (!n || !n.IsSequence() || n.size() != 3) {

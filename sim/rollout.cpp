@@ -40,7 +40,7 @@ Push parsePush(const std::string& text) {
       throw InputError(what + ": direction must be body:x,y,z or world:x,y,z");
     }
     p.body_frame = frame == "body";
-    const auto d = parseDoubleList(what + " direction", dir.substr(colon + 1), 3);
+    const auto d = parseDoubleList(what + " direction", dir.substr(colon + 1), 3, 1e6);
     p.direction = Vec3(d[0], d[1], d[2]);
     if (!(p.direction.norm() > 0.0)) throw InputError(what + ": direction is zero");
     p.direction.normalize();
@@ -71,14 +71,17 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
   const double t_end = s.settle + s.duration;
   for (const Push& p : s.pushes) {
     if (p.start < 0.0 || p.start + p.duration > t_end + 1e-9) {
-      throw InputError("push at " + fmt(p.start) + " s for " + fmt(p.duration) +
+      throw InputError("push (--push, pushes) at " + fmt(p.start) + " s for " + fmt(p.duration) +
                        " s is outside the rollout [0, " + fmt(t_end) + "] s (settle " +
                        fmt(s.settle) + " s + duration " + fmt(s.duration) + " s)");
     }
   }
   for (const auto& sw : switches) {
+    controller.checkConfiguration(sw.configuration);
     if (sw.t < 0.0 || sw.t > t_end) {
-      throw InputError("configuration switch at " + fmt(sw.t) + " s is outside the rollout");
+      throw InputError("configuration switch (--switch, switches) at " + fmt(sw.t) +
+                       " s is outside the rollout [0, " + fmt(t_end) + "] s (settle " +
+                       fmt(s.settle) + " s + duration " + fmt(s.duration) + " s)");
     }
   }
   const Model& model = plant.model();

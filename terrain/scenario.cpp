@@ -348,9 +348,13 @@ std::shared_ptr<HeightMap> loadHeightmapCsv(const std::filesystem::path& path,
       const std::string item = line.substr(
           start, comma == std::string::npos ? std::string::npos : comma - start);
       ++n;
-      z.push_back(parseDouble(where + ": line " + std::to_string(line_no) + ", column " +
-                                  std::to_string(n),
-                              item));
+      const std::string cell_name =
+          where + ": line " + std::to_string(line_no) + ", column " + std::to_string(n);
+      z.push_back(parseDouble(cell_name, item));
+      if (std::abs(z.back()) > kMaxHeight) {
+        throw InputError(cell_name + " = " + fmt(z.back()) + " m is outside the allowed range [-" +
+                         fmt(kMaxHeight) + ", " + fmt(kMaxHeight) + "] m");
+      }
       if (comma == std::string::npos) break;
       start = comma + 1;
     }

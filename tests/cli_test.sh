@@ -408,6 +408,55 @@ printf 'leg,error_apex[m]\nLF,0.5\n' >"$H/big_errors.csv"
 expect_exit 0 "$TROTLAB" study margin --maps 5 --touchdowns "$H/big_errors.csv" --out "$H/mg"
 check "margin_errors.csv has no nan" test -z "$(grep -i nan "$H/mg/margin_errors.csv")"
 
+# More hostile values found by a sweep: each exit 2 with one line naming the flag or key.
+expect_exit 2 "$TROTLAB" gait --fs 1e-320
+check "--fs 1e-320 named with its range" contains "$LAST_ERR" "--fs = .* outside the allowed range \[0.1, 10\]"
+expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --fs 1e-6 --cycles 1 --out "$N"
+expect_exit 2 "$TROTLAB" gait --df 0.9999999999999999
+expect_exit 2 "$TROTLAB" gait --cycles 2147483648
+check "--cycles names its documented range" contains "$LAST_ERR" "\[1, 1000\]"
+expect_rejected "$N" "$TROTLAB" heightmaps generate --n 99999999999 --out "$N"
+expect_exit 0 "$TROTLAB" heightmaps generate --seed 2147483647 --n 2 --out "$H/hm_seed"
+python3 -c "print('\n'.join(','.join(['0']*15) for _ in range(15)).replace('0','1e308',1))" >"$H/tall.csv"
+expect_exit 2 "$TROTLAB" footholds --heightmap "$H/tall.csv"
+expect_exit 2 "$TROTLAB" footholds --scenario "$BEAMS" --at 1e308,0
+expect_exit 2 "$TROTLAB" footholds --scenario "$BEAMS" --at 1,0 --ground 1e308
+sed '0,/<origin xyz="[^"]*"/s//<origin xyz="1e308 0 0"/' "$HYQ" >"$H/far_origin.urdf"
+sed '0,/radius="[^"]*"/s//radius="1e308"/' "$HYQ" >"$H/huge_foot.urdf"
+sed '0,/<axis xyz="[^"]*"/s//<axis xyz="0 0 1e308"/' "$HYQ" >"$H/huge_axis.urdf"
+for u in far_origin huge_foot huge_axis; do
+  expect_exit 2 "$TROTLAB" dynamics --robot "$H/$u.urdf"
+done
+cp "$HYQ" "$H/sidecar.urdf"
+printf 'nominal_joint_angles:\n  LF: [-0.2, 0.75, -1.5]\n  RF: [-0.2, 0.75, -1.5]\n  LH: [-0.2, -0.75, 1.5]\n  RH: [-0.2, -0.75, 1.5]\nbogus: 1\n' >"$H/sidecar.yaml"
+expect_exit 2 "$TROTLAB" dynamics --robot "$H/sidecar.urdf"
+check "sidecar: unknown key named" contains "$LAST_ERR" "bogus"
+printf 'robot: hyq\0\nleg_inertia: {vf: 1}\n' >"$H/nul.yaml"
+expect_rejected "$N" "$TROTLAB" leg-inertia --config "$H/nul.yaml" --out "$N"
+expect_rejected "$N" "$TROTLAB" rollout --robot hyq --duration 0.2 --push '700@0.2+0.1@world:1e160,0,0' --out "$N"
+printf 'leg,error_apex[m]\nLF,1e308\n' >"$H/td_huge.csv"
+printf 'leg,error_apex[m]\nXX,0.1\n' >"$H/td_leg.csv"
+for td in td_huge td_leg; do
+  expect_rejected "$N" "$TROTLAB" study margin --maps 3 --touchdowns "$H/$td.csv" --out "$N"
+done
+printf 'controllers: [C1, C9]\n' >"$H/comp_ctl.yaml"
+expect_rejected "$N" "$TROTLAB" study compensation --config "$H/comp_ctl.yaml" --out "$N"
+expect_exit 2 "$TROTLAB" gait --out ''
+expect_exit 2 "$TROTLAB" dynamics --robot hyq --out ''
+expect_exit 2 "$TROTLAB" footholds --heightmap "$H/flat.csv" --out ''
+expect_exit 0 "$TROTLAB" rollout --robot hyq --duration 0.2 --rate 333 --out "$H/rate333"
+expect_rejected "$N" "$TROTLAB" rollout --robot hyq --controller C5 --duration 0.2 --rate 333 --out "$N"
+expect_rejected "$N" "$TROTLAB" rollout --robot hyq --duration 0.2 --hs 0.6 --out "$N"
+check "--hs named" contains "$LAST_ERR" "^trotlab: error: --hs"
+expect_rejected "$N" "$TROTLAB" study margin --map-drift -0.1 --out "$N"
+check "--map-drift named as the flag" contains "$LAST_ERR" "--map-drift"
+expect_rejected "$N" "$TROTLAB" rollout --robot hyq --duration 0.2 --switch C9@0.2 --out "$N"
+check "--switch named" contains "$LAST_ERR" "--switch"
+expect_rejected "$N" "$TROTLAB" rollout --robot hyq --duration 0.2 --switch C2@-1 --out "$N"
+check "switch time: allowed range named" contains "$LAST_ERR" "outside the rollout \[0,"
+expect_rejected "$N" "$TROTLAB" study terrain --controllers C9 --out "$N"
+check "--controllers named" contains "$LAST_ERR" "--controllers"
+
 # ------------------------------------------------------------------------------------------
 # Interruption: SIGINT and SIGKILL at several points of a study and of heightmaps
 # generate leave no temporary file after a rerun (SIGINT: none at all), never a summary

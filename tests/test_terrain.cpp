@@ -459,7 +459,7 @@ TEST(HeightmapCsv, RoundTrip) {
   }
   m.at(0, 0) = 0.0;
   m.at(1, 1) = -1e-300;
-  m.at(2, 2) = 123456.789;
+  m.at(2, 2) = 98.76543210987654;  // heights are bounded to [-100, 100] m
   writeHeightmapCsv(m, d / "m.csv");
   const auto r = loadHeightmapCsv(d / "m.csv", 0.04);
   ASSERT_EQ(r->rows(), 4);
