@@ -1,14 +1,22 @@
 #pragma once
-// One settings struct per algorithm (TOWR style). Each struct lists its fields once, with
-// unit, valid range and meaning, in a member template `visit(V&)`; the visitors below use
-// that list to load YAML (rejecting unknown keys), check ranges and print documentation.
+// One settings struct per algorithm (TOWR / OCS2 style). Each struct lists its fields once,
+// with unit, valid range or choices and meaning, in a member template `visit(V&)`; the
+// visitors below use that one list to load YAML (rejecting unknown keys and wrong types),
+// write it back, set a field by its dotted name (`--set mpc.samples=40`), check ranges and
+// print documentation.
 //
 //   struct SwingSettings {
 //     double step_height = 0.10;
+//     std::string shape = "ellipse";
 //     template <class V> void visit(V& v) {
 //       v.field("step_height", step_height, "m", Range::closed(0.0, 0.5), "apex height h_s");
+//       v.choice("shape", shape, {"ellipse", "spline"}, "swing path");
 //     }
 //   };
+//
+// Field kinds: field (double or int, with unit and range), flag (bool), choice (one of a
+// list of names), text (a name or path), list (names), and section (a nested struct with
+// its own visit(), addressed as "section.key").
 #include <functional>
 #include <set>
 #include <sstream>
@@ -36,57 +44,166 @@ struct Range {
   std::string str() const;
 };
 
+using Choices = std::vector<std::string>;
+
 /// Checks a value against its range: InputError naming `name`, the value and the range.
 void checkRange(const std::string& name, double value, const std::string& unit, const Range& r);
+/// InputError naming `name` unless `value` is one of `choices`.
+void checkChoice(const std::string& name, const std::string& value, const Choices& choices);
 
-/// Visitor: checks every field's range. With the prefix "--" the fields are named as the
-/// flags that set them (max_margin -> --max-margin).
+/// Dotted names of nested sections: "mpc.samples".
+class SettingsPath {
+ public:
+  explicit SettingsPath(std::string prefix = "") : prefix_(std::move(prefix)) {}
+  std::string name(const char* key) const { return prefix_ + key; }
+  template <class S, class V>
+  void enter(const char* key, S& s, V& visitor) {
+    const std::string saved = prefix_;
+    prefix_ += std::string(key) + ".";
+    s.visit(visitor);
+    prefix_ = saved;
+  }
+  const std::string& prefix() const { return prefix_; }
+
+ private:
+  std::string prefix_;
+};
+
+/// Visitor: checks every field's range and every choice. With the prefix "--" the fields
+/// are named as the flags that set them (max_margin -> --max-margin).
 class RangeChecker {
  public:
-  explicit RangeChecker(std::string prefix) : prefix_(std::move(prefix)) {}
+  explicit RangeChecker(std::string prefix) : path_(std::move(prefix)) {}
   void field(const char* key, double& v, const char* unit, const Range& r, const char*) {
     checkRange(name(key), v, unit, r);
   }
   void field(const char* key, int& v, const char* unit, const Range& r, const char*) {
     checkRange(name(key), v, unit, r);
   }
+  void flag(const char*, bool&, const char*) {}
+  void choice(const char* key, std::string& v, const Choices& c, const char*) {
+    checkChoice(name(key), v, c);
+  }
+  void text(const char*, std::string&, const char*) {}
+  void list(const char*, std::vector<std::string>&, const char*) {}
+  template <class S>
+  void section(const char* key, S& s) {
+    path_.enter(key, s, *this);
+  }
 
  private:
   std::string name(const char* key) const {
-    std::string k = key;
-    if (prefix_ == "--") {
-      for (char& c : k) c = (c == '_') ? '-' : c;
+    std::string n = path_.name(key);
+    if (path_.prefix().rfind("--", 0) == 0) {
+      for (char& c : n) c = (c == '_') ? '-' : c;
     }
-    return prefix_ + k;
+    return n;
   }
-  std::string prefix_;
+  SettingsPath path_;
 };
 
-/// Visitor: one line per field, "key [unit] = default  (range)  doc".
+/// Visitor: one line per field, "key [unit] = default  range  doc".
 class SettingsDocumenter {
  public:
   void field(const char* key, double& v, const char* unit, const Range& r, const char* doc);
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
+  void flag(const char* key, bool& v, const char* doc);
+  void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void text(const char* key, std::string& v, const char* doc);
+  void list(const char* key, std::vector<std::string>& v, const char* doc);
+  template <class S>
+  void section(const char* key, S& s) {
+    path_.enter(key, s, *this);
+  }
   std::string str() const { return out_.str(); }
 
  private:
+  SettingsPath path_;
   std::ostringstream out_;
 };
 
-/// Visitor: reads fields from a YAML map; unknown keys and non-numbers are InputErrors.
+/// Visitor: reads fields from a YAML map; unknown keys, wrong types (a list where one value
+/// belongs, text for a number) and values out of their range are InputErrors.
 class YamlSettingsReader {
  public:
   /// `node` must be a map (or null: nothing to read); `where` names it in messages.
   YamlSettingsReader(const YAML::Node& node, std::string where);
   ~YamlSettingsReader();
+  YamlSettingsReader(const YamlSettingsReader&) = delete;
+  YamlSettingsReader& operator=(const YamlSettingsReader&) = delete;
   void field(const char* key, double& v, const char* unit, const Range& r, const char* doc);
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
+  void flag(const char* key, bool& v, const char* doc);
+  void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void text(const char* key, std::string& v, const char* doc);
+  void list(const char* key, std::vector<std::string>& v, const char* doc);
+  template <class S>
+  void section(const char* key, S& s) {
+    YamlSettingsReader sub(child(key), childWhere(key));
+    s.visit(sub);
+    sub.finish();
+  }
   /// Throws if the map holds a key that no field read.
   void finish();
 
  private:
+  YAML::Node child(const char* key);  ///< the section's map (marks the key as read)
+  std::string childWhere(const char* key) const;
   struct Impl;
   Impl* impl_;
+};
+
+/// Visitor: the settings as YAML text, every field with its unit, range and meaning as a
+/// comment; numbers with 17 significant digits so that reading it back gives the same bits.
+class YamlSettingsWriter {
+ public:
+  void field(const char* key, double& v, const char* unit, const Range& r, const char* doc);
+  void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
+  void flag(const char* key, bool& v, const char* doc);
+  void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void text(const char* key, std::string& v, const char* doc);
+  void list(const char* key, std::vector<std::string>& v, const char* doc);
+  template <class S>
+  void section(const char* key, S& s) {
+    line(std::string(key) + ":", "");
+    indent_ += 2;
+    s.visit(*this);
+    indent_ -= 2;
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  void line(const std::string& text, const std::string& comment);
+  int indent_ = 0;
+  std::ostringstream out_;
+};
+
+/// Visitor: sets one field by its dotted name from text ("mpc.samples", "40"): parsed as the
+/// field's type, checked against its range or choices. InputError naming the key if the
+/// value is bad; unknown keys are reported by finish() with the keys that do exist.
+class SettingsSetter {
+ public:
+  SettingsSetter(std::string key, std::string value, std::string what)
+      : key_(std::move(key)), value_(std::move(value)), what_(std::move(what)) {}
+  void field(const char* key, double& v, const char* unit, const Range& r, const char* doc);
+  void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
+  void flag(const char* key, bool& v, const char* doc);
+  void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void text(const char* key, std::string& v, const char* doc);
+  void list(const char* key, std::vector<std::string>& v, const char* doc);
+  template <class S>
+  void section(const char* key, S& s) {
+    path_.enter(key, s, *this);
+  }
+  void finish() const;
+
+ private:
+  bool matches(const char* key);
+  std::string name(const char* key) const { return what_ + " " + path_.name(key); }
+  std::string key_, value_, what_;
+  SettingsPath path_;
+  bool done_ = false;
+  std::vector<std::string> keys_;  ///< every key seen, for the message of finish()
 };
 
 /// Visitor: the range of one field, found by key (flags that set a field check its range).
@@ -95,7 +212,15 @@ class RangeFinder {
   explicit RangeFinder(std::string key) : key_(std::move(key)) {}
   template <class T>
   void field(const char* key, T&, const char*, const Range& r, const char*) {
-    if (key_ == key) range_ = r, found_ = true;
+    if (key_ == path_.name(key)) range_ = r, found_ = true;
+  }
+  void flag(const char*, bool&, const char*) {}
+  void choice(const char*, std::string&, const Choices&, const char*) {}
+  void text(const char*, std::string&, const char*) {}
+  void list(const char*, std::vector<std::string>&, const char*) {}
+  template <class S>
+  void section(const char* key, S& s) {
+    path_.enter(key, s, *this);
   }
   Range range() const {
     if (!found_) throw std::logic_error("no settings field '" + key_ + "'");
@@ -104,6 +229,7 @@ class RangeFinder {
 
  private:
   std::string key_;
+  SettingsPath path_;
   Range range_{0, 0};
   bool found_ = false;
 };
@@ -135,6 +261,25 @@ void readSettings(const YAML::Node& node, const std::string& where, S& s) {
   s.visit(r);
   r.finish();
   checkSettings(s, where + ".");
+}
+
+template <class S>
+std::string writeSettingsYaml(S& s) {
+  YamlSettingsWriter w;
+  s.visit(w);
+  return w.str();
+}
+
+/// Applies "KEY=VALUE" (as given to --set) to `s`; `what` names the source ("--set").
+template <class S>
+void setSetting(S& s, const std::string& assignment, const std::string& what) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(what + " '" + assignment + "': expected KEY=VALUE, e.g. mpc.samples=40");
+  }
+  SettingsSetter setter(assignment.substr(0, eq), assignment.substr(eq + 1), what);
+  s.visit(setter);
+  setter.finish();
 }
 
 }  // namespace trotlab

@@ -1,6 +1,8 @@
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/json_writer.hpp"
@@ -13,6 +15,71 @@ std::string Range::str() const {
   return std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
 }
 
+namespace {
+std::string joined(const std::vector<std::string>& items, const char* sep = ", ") {
+  std::string s;
+  for (const auto& i : items) s += (s.empty() ? "" : sep) + i;
+  return s;
+}
+
+/// The integers of a range, clipped to int.
+void intBounds(const Range& r, int& lo, int& hi) {
+  lo = r.lo < -2147483648.0 ? std::numeric_limits<int>::min()
+                            : static_cast<int>(std::ceil(r.lo + (r.lo_open ? 0.5 : 0.0)));
+  hi = r.hi > 2147483647.0 ? std::numeric_limits<int>::max()
+                           : static_cast<int>(std::floor(r.hi - (r.hi_open ? 0.5 : 0.0)));
+}
+
+bool parseBool(const std::string& name, const std::string& text) {
+  if (text == "true" || text == "1" || text == "yes" || text == "on") return true;
+  if (text == "false" || text == "0" || text == "no" || text == "off") return false;
+  throw InputError(name + ": '" + text + "' is not a boolean (true or false)");
+}
+
+/// "a,b" or "[a, b]" -> {"a", "b"}; "" or "[]" -> {}.
+std::vector<std::string> parseNameList(const std::string& text) {
+  std::string t = text;
+  const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+  t = (b == std::string::npos) ? "" : t.substr(b, e - b + 1);
+  if (t.size() >= 2 && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (start <= t.size()) {
+    const std::size_t comma = t.find(',', start);
+    std::string item = t.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto ib = item.find_first_not_of(" \t"), ie = item.find_last_not_of(" \t");
+    item = (ib == std::string::npos) ? "" : item.substr(ib, ie - ib + 1);
+    if (!item.empty()) items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+/// A YAML scalar that reads back as the same string, also inside a flow list: plain when
+/// it is a simple word, else double-quoted with escapes.
+std::string yamlScalar(const std::string& s) {
+  const bool plain =
+      !s.empty() && s.find_first_of(",[]{}#&*!|>'\"%@`:\\ \t\r\n") == std::string::npos &&
+      s.front() != '-' && s.front() != '?' && s != "~" && s != "null" && s != "true" &&
+      s != "false";
+  if (plain) return s;
+  std::string q = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') q += '\\', q += c;
+    else if (c == '\n') q += "\\n";
+    else if (c == '\t') q += "\\t";
+    else if (c == '\r') q += "\\r";
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+      q += buf;
+    } else q += c;
+  }
+  return q + "\"";
+}
+}  // namespace
+
 void checkRange(const std::string& name, double value, const std::string& unit, const Range& r) {
   if (!std::isfinite(value) || !r.contains(value)) {
     throw InputError(name + " = " + fmt(value) + (unit.empty() ? "" : " " + unit) +
@@ -20,20 +87,66 @@ void checkRange(const std::string& name, double value, const std::string& unit, 
   }
 }
 
+void checkChoice(const std::string& name, const std::string& value, const Choices& choices) {
+  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
+    throw InputError(name + ": '" + value + "' is not one of " + joined(choices));
+  }
+}
+
+// ---- documentation --------------------------------------------------------------------------
+
 void SettingsDocumenter::field(const char* key, double& v, const char* unit, const Range& r,
                                const char* doc) {
-  out_ << "  " << key << " [" << unit << "] = " << fmt(v) << "  " << r.str() << "  " << doc
-       << "\n";
+  out_ << "  " << path_.name(key) << " [" << unit << "] = " << fmt(v) << "  " << r.str() << "  "
+       << doc << "\n";
 }
 void SettingsDocumenter::field(const char* key, int& v, const char* unit, const Range& r,
                                const char* doc) {
-  out_ << "  " << key << " [" << unit << "] = " << v << "  " << r.str() << "  " << doc << "\n";
+  out_ << "  " << path_.name(key) << " [" << unit << "] = " << v << "  " << r.str() << "  "
+       << doc << "\n";
 }
+void SettingsDocumenter::flag(const char* key, bool& v, const char* doc) {
+  out_ << "  " << path_.name(key) << " = " << (v ? "true" : "false") << "  true|false  " << doc
+       << "\n";
+}
+void SettingsDocumenter::choice(const char* key, std::string& v, const Choices& c,
+                                const char* doc) {
+  out_ << "  " << path_.name(key) << " = " << v << "  " << joined(c, "|") << "  " << doc << "\n";
+}
+void SettingsDocumenter::text(const char* key, std::string& v, const char* doc) {
+  out_ << "  " << path_.name(key) << " = " << (v.empty() ? "\"\"" : v) << "  " << doc << "\n";
+}
+void SettingsDocumenter::list(const char* key, std::vector<std::string>& v, const char* doc) {
+  out_ << "  " << path_.name(key) << " = [" << joined(v) << "]  " << doc << "\n";
+}
+
+// ---- YAML reading ---------------------------------------------------------------------------
 
 struct YamlSettingsReader::Impl {
   YAML::Node node;
   std::string where;
   std::set<std::string> read;
+  std::string name(const char* key) const {
+    if (where.empty()) return key;
+    return where + (where.back() == ':' ? " " : ".") + key;
+  }
+  /// The node of `key` (and marks it read); false if the key is absent.
+  bool get(const char* key, YAML::Node& out) {
+    read.insert(key);
+    if (!node || !node.IsMap()) return false;
+    const YAML::Node& map = node;  // const: a lookup must not insert the key
+    const YAML::Node n = map[key];
+    if (!n.IsDefined()) return false;
+    out = n;
+    return true;
+  }
+  std::string scalar(const YAML::Node& n, const char* key, const char* what) const {
+    if (!n.IsScalar()) {
+      throw InputError(name(key) + ": expected " + what +
+                       (n.IsSequence() ? ", not a list" : n.IsMap() ? ", not a map" : ""));
+    }
+    return n.Scalar();
+  }
 };
 
 YamlSettingsReader::YamlSettingsReader(const YAML::Node& node, std::string where)
@@ -48,33 +161,72 @@ YamlSettingsReader::YamlSettingsReader(const YAML::Node& node, std::string where
 
 YamlSettingsReader::~YamlSettingsReader() { delete impl_; }
 
-namespace {
-double scalarAsDouble(const YAML::Node& n, const std::string& name) {
-  if (!n.IsScalar()) throw InputError(name + ": expected a number");
-  return parseDouble(name, n.Scalar());
-}
-}  // namespace
+std::string YamlSettingsReader::childWhere(const char* key) const { return impl_->name(key); }
 
-void YamlSettingsReader::field(const char* key, double& v, const char*, const Range&,
-                               const char*) {
-  impl_->read.insert(key);
-  if (!impl_->node || impl_->node.IsNull()) return;
-  const YAML::Node n = impl_->node[key];
-  if (n) v = scalarAsDouble(n, impl_->where + "." + key);
+YAML::Node YamlSettingsReader::child(const char* key) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return YAML::Node();  // absent: an empty section
+  return n;
 }
 
-void YamlSettingsReader::field(const char* key, int& v, const char*, const Range& r,
+void YamlSettingsReader::field(const char* key, double& v, const char* unit, const Range& r,
                                const char*) {
-  impl_->read.insert(key);
-  if (!impl_->node || impl_->node.IsNull()) return;
-  const YAML::Node n = impl_->node[key];
-  if (!n) return;
-  const std::string name = impl_->where + "." + key;
-  if (!n.IsScalar()) throw InputError(name + ": expected a number");
-  // The range is checked after reading; here only what fits an int.
-  const int lo = r.lo < -2e9 ? std::numeric_limits<int>::min() : static_cast<int>(std::ceil(r.lo));
-  const int hi = r.hi > 2e9 ? std::numeric_limits<int>::max() : static_cast<int>(std::floor(r.hi));
-  v = parseInteger(name, n.Scalar(), lo, hi);
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  v = parseDouble(impl_->name(key), impl_->scalar(n, key, "a number"));
+  checkRange(impl_->name(key), v, unit, r);
+}
+
+void YamlSettingsReader::field(const char* key, int& v, const char* unit, const Range& r,
+                               const char*) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  int lo = 0, hi = 0;
+  intBounds(r, lo, hi);
+  (void)unit;
+  v = parseInteger(impl_->name(key), impl_->scalar(n, key, "a whole number"), lo, hi);
+}
+
+void YamlSettingsReader::flag(const char* key, bool& v, const char*) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  v = parseBool(impl_->name(key), impl_->scalar(n, key, "true or false"));
+}
+
+void YamlSettingsReader::choice(const char* key, std::string& v, const Choices& c, const char*) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  const std::string s = impl_->scalar(n, key, ("one of " + joined(c)).c_str());
+  checkChoice(impl_->name(key), s, c);
+  v = s;
+}
+
+void YamlSettingsReader::text(const char* key, std::string& v, const char*) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  v = impl_->scalar(n, key, "a single name or path");
+}
+
+void YamlSettingsReader::list(const char* key, std::vector<std::string>& v, const char*) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  if (n.IsNull()) {
+    v.clear();
+    return;
+  }
+  if (!n.IsSequence()) {
+    throw InputError(impl_->name(key) + ": expected a list, e.g. [a, b]" +
+                     (n.IsMap() ? " (got a map)" : " (got one value)"));
+  }
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      throw InputError(impl_->name(key) + " item " + std::to_string(i + 1) +
+                       ": expected a single value");
+    }
+    items.push_back(n[i].Scalar());
+  }
+  v = items;
 }
 
 void YamlSettingsReader::finish() {
@@ -83,11 +235,101 @@ void YamlSettingsReader::finish() {
     if (!kv.first.IsScalar()) throw InputError(impl_->where + ": a key that is not a single name");
     const std::string k = kv.first.Scalar();
     if (!impl_->read.count(k)) {
-      std::string allowed;
-      for (const auto& a : impl_->read) allowed += (allowed.empty() ? "" : ", ") + a;
-      throw InputError(impl_->where + ": unknown key '" + k + "' (allowed: " + allowed + ")");
+      throw InputError(impl_->name(k.c_str()) + ": unknown key (allowed here: " +
+                       joined(std::vector<std::string>(impl_->read.begin(), impl_->read.end())) +
+                       ")");
     }
   }
+}
+
+// ---- YAML writing ---------------------------------------------------------------------------
+
+void YamlSettingsWriter::line(const std::string& text, const std::string& comment) {
+  out_ << std::string(static_cast<std::size_t>(indent_), ' ') << text;
+  if (!comment.empty()) out_ << "  # " << comment;
+  out_ << '\n';
+}
+void YamlSettingsWriter::field(const char* key, double& v, const char* unit, const Range& r,
+                               const char* doc) {
+  line(std::string(key) + ": " + formatNumber(v, 17),
+       std::string("[") + unit + "] " + r.str() + " " + doc);
+}
+void YamlSettingsWriter::field(const char* key, int& v, const char* unit, const Range& r,
+                               const char* doc) {
+  line(std::string(key) + ": " + std::to_string(v),
+       std::string("[") + unit + "] " + r.str() + " " + doc);
+}
+void YamlSettingsWriter::flag(const char* key, bool& v, const char* doc) {
+  line(std::string(key) + ": " + (v ? "true" : "false"), doc);
+}
+void YamlSettingsWriter::choice(const char* key, std::string& v, const Choices& c,
+                                const char* doc) {
+  line(std::string(key) + ": " + yamlScalar(v), joined(c, "|") + " " + doc);
+}
+void YamlSettingsWriter::text(const char* key, std::string& v, const char* doc) {
+  line(std::string(key) + ": " + (v.empty() ? std::string("\"\"") : yamlScalar(v)), doc);
+}
+void YamlSettingsWriter::list(const char* key, std::vector<std::string>& v, const char* doc) {
+  std::string items;
+  for (const auto& i : v) items += (items.empty() ? "" : ", ") + yamlScalar(i);
+  line(std::string(key) + ": [" + items + "]", doc);
+}
+
+// ---- --set ----------------------------------------------------------------------------------
+
+bool SettingsSetter::matches(const char* key) {
+  const std::string full = path_.name(key);
+  keys_.push_back(full);
+  if (done_ || full != key_) return false;
+  done_ = true;
+  return true;
+}
+
+void SettingsSetter::field(const char* key, double& v, const char* unit, const Range& r,
+                           const char*) {
+  if (!matches(key)) return;
+  const double x = parseDouble(name(key), value_);
+  checkRange(name(key), x, unit, r);
+  v = x;
+}
+void SettingsSetter::field(const char* key, int& v, const char*, const Range& r, const char*) {
+  if (!matches(key)) return;
+  int lo = 0, hi = 0;
+  intBounds(r, lo, hi);
+  v = parseInteger(name(key), value_, lo, hi);
+}
+void SettingsSetter::flag(const char* key, bool& v, const char*) {
+  if (matches(key)) v = parseBool(name(key), value_);
+}
+void SettingsSetter::choice(const char* key, std::string& v, const Choices& c, const char*) {
+  if (!matches(key)) return;
+  checkChoice(name(key), value_, c);
+  v = value_;
+}
+void SettingsSetter::text(const char* key, std::string& v, const char*) {
+  if (matches(key)) v = value_;
+}
+void SettingsSetter::list(const char* key, std::vector<std::string>& v, const char*) {
+  if (matches(key)) v = parseNameList(value_);
+}
+
+void SettingsSetter::finish() const {
+  if (done_) return;
+  // Suggest the keys of the same section (or, for a bad section, the sections).
+  const auto dot = key_.rfind('.');
+  const std::string section = dot == std::string::npos ? "" : key_.substr(0, dot + 1);
+  std::vector<std::string> near;
+  std::set<std::string> sections;
+  for (const auto& k : keys_) {
+    if (!section.empty() && k.rfind(section, 0) == 0) near.push_back(k);
+    const auto d = k.find('.');
+    sections.insert(d == std::string::npos ? k : k.substr(0, d));
+  }
+  const std::string allowed =
+      near.empty() ? "sections and keys: " +
+                         joined(std::vector<std::string>(sections.begin(), sections.end()))
+                   : "keys of " + section.substr(0, section.size() - 1) + ": " + joined(near);
+  throw InputError(what_ + " " + key_ + "=" + value_ + ": unknown key (" + allowed + ")");
 }
 
 }  // namespace trotlab
