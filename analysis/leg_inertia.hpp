@@ -12,20 +12,16 @@
 
 namespace trotlab {
 
+/// The study's own settings; the gait and the velocity command are inputs (the gait and
+/// command sections of the settings tree), the sampling rate is the controller's task rate.
 struct LegInertiaSettings {
-  double forward_velocity = 0.5;  ///< V_f along trunk x [m/s]
-  double lateral_velocity = 0.0;  ///< V_f along trunk y [m/s]
-  GaitSettings gait;
-  double rate = 250.0;  ///< [Hz] sampling = control task rate
-  int cycles = 3;       ///< gait cycles simulated
+  double forward_velocity = 0.5;  ///< V_f along trunk x [m/s] (command.vf)
+  double lateral_velocity = 0.0;  ///< V_f along trunk y [m/s] (command.vy)
+  GaitSettings gait;              ///< (gait)
+  double rate = 250.0;            ///< [Hz] sampling = control task rate (control_rate)
+  int cycles = 3;                 ///< gait cycles simulated
   template <class V>
   void visit(V& v) {
-    v.field("vf", forward_velocity, "m/s", Range::closed(-3.0, 3.0), "forward velocity V_f,x");
-    v.field("vy", lateral_velocity, "m/s", Range::closed(-2.0, 2.0), "lateral velocity V_f,y");
-    v.field("fs", gait.step_frequency, "Hz", kStepFrequencyRange, "step frequency f_s");
-    v.field("df", gait.duty_factor, "-", kDutyFactorRange, "duty factor D_f");
-    v.field("hs", gait.step_height, "m", kStepHeightRange, "step height h_s");
-    v.field("rate", rate, "Hz", Range::closed(10.0, 10000.0), "sampling (task) rate");
     v.field("cycles", cycles, "-", Range::closed(1, 100), "gait cycles");
   }
 };

@@ -8,6 +8,8 @@
 #include <thread>
 
 #include "analysis/plot.hpp"
+#include "analysis/settings_file.hpp"
+#include "analysis/settings_tree.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
@@ -27,7 +29,38 @@ struct Run {
   std::vector<ConfigurationSwitch> switches;
   RolloutResult result;
   std::shared_ptr<const Terrain> terrain;  ///< null: flat ground
+  std::string robot_spec;                  ///< as given: a shipped name or a URDF path
 };
+
+/// The settings of one run as a rollout's (`trotlab rollout --config` replays it).
+Settings runSettings(const Settings& st, const Run& run) {
+  Settings r = st;
+  r.robot = run.robot_spec;
+  r.controller = run.config;
+  r.rollout = run.rollout;
+  r.scenario = run.terrain ? st.scenario : "";
+  r.pushes.clear();
+  for (const Push& p : run.rollout.pushes) {
+    r.pushes.push_back(formatShortestNumber(p.magnitude) + "@" + formatShortestNumber(p.start) + "+" +
+                       formatShortestNumber(p.duration) + "@" + (p.body_frame ? "body:" : "world:") +
+                       formatShortestNumber(p.direction.x()) + "," + formatShortestNumber(p.direction.y()) +
+                       "," + formatShortestNumber(p.direction.z()));
+  }
+  r.rollout.pushes.clear();  // given as text above
+  r.switches.clear();
+  for (const auto& sw : run.switches) {
+    r.switches.push_back(sw.configuration.name + "@" + formatShortestNumber(sw.t));
+  }
+  return r;
+}
+
+/// Writes a run's rollout outputs and its settings (DIR/<label>_settings.yaml).
+void writeRunOutputs(const std::filesystem::path& dir, const Settings& st, const Run& run,
+                     const std::string& started, const std::string& controller_text) {
+  writeRolloutOutputs(dir, run.label + "_", *run.model, run.result, run.rollout, controller_text);
+  writeSettingsFile(dir, runSettings(st, run), kRolloutSections, started, {run.robot_spec},
+                    run.label + "_settings.yaml");
+}
 
 // Space-separated lists for plots/*.gp: the rollout CSV of every run that `take` accepts
 // and its label in the plot.
@@ -46,17 +79,13 @@ PlotInputs collectPlotInputs(const std::vector<Run>& runs, const std::filesystem
   return in;
 }
 
-void executeRun(Run& run, const StudyBase& base, const StudySettings& s) {
-  ControllerSettings cs = base.controller;
-  cs.gait.step_frequency = s.fs;
-  cs.gait.duty_factor = s.df;
-  cs.gait.step_height = s.hs;
-  cs.task_rate = run.rollout.control_rate;
+void executeRun(Run& run, const StudyBase& base) {
+  const ControllerSettings& cs = base.controller;
   const std::shared_ptr<const Terrain> terrain =
       run.terrain ? run.terrain : std::make_shared<FlatTerrain>();
   Plant plant(run.model, terrain, base.plant);
   LocomotionController controller(run.model, findConfiguration(run.config), cs,
-                                  findGaitSequence(base.sequence));
+                                  findGaitSequence(cs.gait.sequence));
   if (run.terrain) setupTerrainAwareness(controller, run.model, run.terrain, base.footholds,
                                         base.swing_reach);
   run.result = runRollout(plant, controller, run.rollout, run.switches);
@@ -76,7 +105,7 @@ void executeAll(std::vector<Run>& runs, const StudyBase& base, const StudySettin
         i = next++;
       }
       try {
-        executeRun(runs[i], base, s);
+        executeRun(runs[i], base);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -91,12 +120,9 @@ void executeAll(std::vector<Run>& runs, const StudyBase& base, const StudySettin
     if (e) std::rethrow_exception(e);
 }
 
-RolloutSettings baseRollout(const StudySettings& s, double duration) {
-  RolloutSettings r;
-  r.command.v_H = Vec3(s.vf, 0.0, 0.0);
+RolloutSettings baseRollout(const StudyBase& base, double duration) {
+  RolloutSettings r = base.rollout;
   r.duration = duration;
-  r.line_gain = s.line_gain;
-  r.heading_gain = s.heading_gain;
   return r;
 }
 
@@ -112,20 +138,34 @@ std::string tableRow(const char* fmt_, ...) {
 
 }  // namespace
 
-std::string runCompensationStudy(const std::vector<std::string>& robots, const StudySettings& s,
-                                 const StudyBase& base, const std::filesystem::path& dir) {
+StudyBase makeStudyBase(const Settings& st) {
+  StudyBase b;
+  b.controller = st.control;
+  b.plant = st.plant;
+  b.rollout = st.rollout;
+  b.footholds = st.footholds;
+  b.footholds.step_height = st.control.gait.step_height;
+  b.swing_reach = st.swing_reach;
+  return b;
+}
+
+std::string runCompensationStudy(const std::vector<std::string>& robots, const Settings& st,
+                                 const std::filesystem::path& dir) {
+  const std::string started = nowUtc();
+  const StudyBase base = makeStudyBase(st);
+  const StudySettings& s = st.study;
   const std::vector<std::string> configs = configurationNames();
   std::vector<Run> runs;
   for (const auto& robot : robots) {
     const auto model = Model::load(robot);
     for (const auto& c : configs) {
-      Run r{model->name(), c, model->name() + "_" + c, model, baseRollout(s, s.duration), {}, {},
-            nullptr};
+      Run r{model->name(), c, model->name() + "_" + c, model, baseRollout(base, base.rollout.duration), {}, {},
+            nullptr, robot};
       runs.push_back(std::move(r));
     }
     // The thesis' protocol: one continuous trot switching C1 -> C2 -> ... -> C6.
     Run p{model->name(), "C1", model->name() + "_protocol", model,
-          baseRollout(s, s.segment * configs.size()), {}, {}, nullptr};
+          baseRollout(base, s.segment * configs.size()), {}, {}, nullptr, robot};
     for (std::size_t i = 1; i < configs.size(); ++i) {
       p.switches.push_back({p.rollout.settle + s.segment * i, findConfiguration(configs[i])});
     }
@@ -171,11 +211,10 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
       }
     }
   }
-  csv.commit();
   for (Run& run : runs) {
-    writeRolloutOutputs(dir, run.label + "_", *run.model, run.result, run.rollout,
-                        run.switches.empty() ? run.config : "protocol C1-C6");
+    writeRunOutputs(dir, st, run, started, run.switches.empty() ? run.config : "protocol C1-C6");
   }
+  csv.commit();  // the summary after every per-run file
   for (const auto& robot : robots) {
     const std::string name = Model::load(robot)->name();
     const PlotInputs in = collectPlotInputs(
@@ -189,15 +228,19 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   return text;
 }
 
-std::string runTerrainStudy(const std::vector<std::string>& robots,
-                            const std::vector<std::string>& configs,
-                            const std::filesystem::path& scenario, int trials, unsigned seed,
-                            const StudySettings& s, const StudyBase& base,
+std::string runTerrainStudy(const std::vector<std::string>& robots, const Settings& st,
                             const std::filesystem::path& dir) {
+  const std::string started = nowUtc();
+  const StudyBase base = makeStudyBase(st);
+  const StudySettings& s = st.study;
+  const std::vector<std::string>& configs = st.controllers;
+  const std::filesystem::path scenario = st.scenario;
+  require(!st.scenario.empty(), "scenario: the terrain study needs a scenario file");
   require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
   require(!robots.empty(), "robot: at least one robot is needed");
   const std::shared_ptr<const Terrain> terrain = loadScenario(scenario);
-  std::mt19937 rng(seed);
+  std::mt19937 rng(static_cast<unsigned>(s.seed));
+  const int trials = s.trials;
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::vector<Vec3> starts;
   for (int k = 0; k < trials; ++k) {
@@ -213,8 +256,8 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
     for (const auto& c : configs) {
       for (int k = 0; k < trials; ++k) {
         Run r{model->name(), c, model->name() + "_terrain_" + c + "_" + std::to_string(k),
-              model, baseRollout(s, s.duration), {}, {}, terrain};
-        r.rollout.start = starts[k];
+              model, baseRollout(base, base.rollout.duration), {}, {}, terrain, robot};
+        r.rollout.start = base.rollout.start + starts[k];
         runs.push_back(std::move(r));
       }
     }
@@ -261,7 +304,7 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
                      run.robot.c_str(), run.config.c_str(), trial, r.status.c_str(),
                      crossed ? 1 : 0, dist, m.mean_vx, m.rms_pitch, m.max_pitch, height_std,
                      max_pred);
-    writeRolloutOutputs(dir, run.label + "_", *run.model, r, run.rollout, run.config);
+    writeRunOutputs(dir, st, run, started, run.config);
   }
   csv.commit();
   text += tableRow("crossed: %d of %zu trials%s\n", crossed_count, runs.size(),
@@ -276,15 +319,18 @@ std::string runTerrainStudy(const std::vector<std::string>& robots,
   return text;
 }
 
-std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
-                         const StudySettings& s, const StudyBase& base,
-                         const std::filesystem::path& dir) {
+std::string runPushStudy(const Settings& st, const std::filesystem::path& dir) {
+  const std::string started = nowUtc();
+  const StudyBase base = makeStudyBase(st);
+  const StudySettings& s = st.study;
+  const std::vector<std::string>& configs = st.controllers;
+  const std::string& robot = st.robot;
   require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
   const auto model = Model::load(robot);
   std::vector<Run> runs;
   for (const auto& c : configs) {
-    Run r{model->name(), c, model->name() + "_push_" + c, model, baseRollout(s, s.duration), {},
-          {}, nullptr};
+    Run r{model->name(), c, model->name() + "_push_" + c, model, baseRollout(base, base.rollout.duration), {},
+          {}, nullptr, robot};
     for (int k = 0; k < s.pushes; ++k) {
       Push p;
       p.magnitude = s.push_force;
@@ -324,7 +370,7 @@ std::string runPushStudy(const std::string& robot, const std::vector<std::string
                        p.max_apex, m.rms_velocity_error, m.max_velocity_error, m.max_roll,
                        m.max_pitch);
     }
-    writeRolloutOutputs(dir, run.label + "_", *model, run.result, run.rollout, run.config);
+    writeRunOutputs(dir, st, run, started, run.config);
   }
   csv.commit();
   const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.config; });

@@ -11,13 +11,9 @@
 
 namespace trotlab {
 
-/// Common gait and command of the studies.
+/// What the studies add to the rollouts they run (the gait, command and rollout settings
+/// come from their own sections: gait, command, rollout).
 struct StudySettings {
-  double vf = 0.5;        ///< [m/s]
-  double fs = 1.4;        ///< [Hz]
-  double df = 0.6;        ///< [-]
-  double hs = 0.10;       ///< [m]
-  double duration = 10.0; ///< [s] walking time of each run
   double segment = 5.0;   ///< [s] time per configuration in the switching protocol
   double transition = 1.0;  ///< [s] after a switch, excluded from the segment metrics
   double push_force = 700.0;     ///< [N] along trunk x
@@ -26,17 +22,12 @@ struct StudySettings {
   double push_interval = 2.0;    ///< [s]
   int pushes = 3;
   int jobs = 2;                  ///< rollouts run in parallel
-  double line_gain = 0.0;        ///< [1/s] operator steering onto the start line (terrain)
-  double heading_gain = 0.0;     ///< [1/s] operator steering onto heading +x (terrain)
   double finish_x = 0.0;         ///< [m] terrain: a trial crosses if its trunk reaches this
                                  ///< x without falling (0: no finish line)
+  int trials = 3;                ///< terrain: trials per robot and configuration
+  int seed = 1;                  ///< terrain: seed of the trials' start offsets
   template <class V>
   void visit(V& v) {
-    v.field("vf", vf, "m/s", Range::closed(-3, 3), "forward velocity");
-    v.field("fs", fs, "Hz", kStepFrequencyRange, "step frequency");
-    v.field("df", df, "-", kDutyFactorRange, "duty factor");
-    v.field("hs", hs, "m", kStepHeightRange, "step height");
-    v.field("duration", duration, "s", Range::openLow(0, 3600), "walking time per run");
     v.field("segment", segment, "s", Range::openLow(0, 3600), "protocol time per config");
     v.field("transition", transition, "s", Range::closed(0, 60), "excluded after a switch");
     v.field("push_force", push_force, "N", Range::closed(0, 1e5), "push magnitude");
@@ -44,42 +35,44 @@ struct StudySettings {
     v.field("push_first", push_first, "s", Range::closed(0, 3600), "first push time");
     v.field("push_interval", push_interval, "s", Range::openLow(0, 3600), "time between pushes");
     v.field("pushes", pushes, "-", Range::closed(0, 100), "number of pushes");
-    v.field("jobs", jobs, "-", Range::closed(1, 64), "parallel rollouts");
-    v.field("line_gain", line_gain, "1/s", Range::closed(0, 20),
-            "operator steering: sideways command -line_gain * offset from the start line "
-            "along +x (terrain study default 1)");
-    v.field("heading_gain", heading_gain, "1/s", Range::closed(0, 20),
-            "operator steering: yaw rate command -heading_gain * yaw (terrain study default 1)");
+    v.field("jobs", jobs, "-", Range::closed(1, 64),
+            "parallel rollouts (results do not depend on it)");
     v.field("finish_x", finish_x, "m", Range::closed(0, 1e3),
             "terrain study: a trial has crossed (crossed = 1) if its trunk reaches this x "
             "without falling; 0: no finish line (crossed = not fallen)");
+    v.field("trials", trials, "-", Range::closed(1, 1000),
+            "terrain study: trials per robot and configuration");
+    v.field("seed", seed, "-", Range::closed(0, 2147483647),
+            "terrain study: seed of the trials' start offsets (y, yaw)");
   }
 };
 
-/// Base controller/plant settings used by the studies (defaults unless a config sets them).
+/// What every run of a study starts from: controller, plant and rollout settings (each
+/// run sets its configuration, duration, pushes or start on a copy).
 struct StudyBase {
   ControllerSettings controller;
   PlantSettings plant;
+  RolloutSettings rollout;               ///< command, duration, settle, steering, ...
   FootholdEvaluationSettings footholds;  ///< terrain runs: the foothold evaluation (4.2.2)
   SwingReachSettings swing_reach;        ///< terrain runs: the adjuster's reach lookahead
-  std::string sequence = "trot";
 };
 
-/// Compensation study: returns the printed table; writes into dir.
-std::string runCompensationStudy(const std::vector<std::string>& robots, const StudySettings& s,
-                                 const StudyBase& base, const std::filesystem::path& dir);
-/// Terrain study: crossing a scenario (`trials` runs per robot and configuration with
-/// seeded lateral/yaw start offsets); success, velocity, pitch, height variation, foothold
-/// prediction error.
-std::string runTerrainStudy(const std::vector<std::string>& robots,
-                            const std::vector<std::string>& configs,
-                            const std::filesystem::path& scenario, int trials, unsigned seed,
-                            const StudySettings& s, const StudyBase& base,
-                            const std::filesystem::path& dir);
+struct Settings;
 
-/// Push study (HyQReal by default, C1 and C5).
-std::string runPushStudy(const std::string& robot, const std::vector<std::string>& configs,
-                         const StudySettings& s, const StudyBase& base,
-                         const std::filesystem::path& dir);
+/// The base of every run of a study, from the settings tree.
+StudyBase makeStudyBase(const Settings& st);
+
+/// Compensation study (C1-C6 and the switching protocol per robot): returns the printed
+/// table; writes into dir, each run with its own <label>_settings.yaml (a rollout's
+/// settings: `trotlab rollout --config` on it replays the run).
+std::string runCompensationStudy(const std::vector<std::string>& robots, const Settings& st,
+                                 const std::filesystem::path& dir);
+/// Terrain study: crossing st.scenario (study.trials runs per robot and configuration of
+/// st.controllers with seeded lateral/yaw start offsets); success, velocity, pitch, height
+/// variation, foothold prediction error.
+std::string runTerrainStudy(const std::vector<std::string>& robots, const Settings& st,
+                            const std::filesystem::path& dir);
+/// Push study (st.robot, st.controllers): study.pushes pushes along trunk x.
+std::string runPushStudy(const Settings& st, const std::filesystem::path& dir);
 
 }  // namespace trotlab

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/common.hpp"
+#include "cli/settings_cli.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
@@ -91,8 +92,8 @@ void addDynamicsCommand(CLI::App& app) {
       "dynamics",
       "Full floating-base dynamics of one state: M (18x18), h, foot Jacobian J_feet (12x18), "
       "foot positions and, with --qdd, the leg-inertia wrench w_l = M_ua qdd (5.26), as JSON.");
-  sub->add_option("--robot", args->robot, "hyq, hyqreal or a path to a URDF quadruped")
-      ->required();
+  auto o = std::make_shared<SettingsOptions>(*sub, Settings{}, std::vector<std::string>{"robot"});
+  o->shorthand("--robot", "robot", "hyq, hyqreal or a path to a URDF quadruped");
   sub->add_option("--base-pos", args->base_pos, "trunk origin x,y,z in World [m]")
       ->capture_default_str();
   sub->add_option("--base-quat", args->base_quat, "trunk orientation quaternion w,x,y,z [-]")
@@ -104,9 +105,11 @@ void addDynamicsCommand(CLI::App& app) {
                   "World axes, then 12 joint speeds [rad/s] (default: zero)");
   sub->add_option("--qdd", args->qdd, "12 joint accelerations [rad/s^2]; adds w_l to the output");
   sub->add_option("--out", args->out, "write the JSON to this file instead of stdout");
-  sub->callback([args, sub] {
+  sub->callback([args, sub, o] {
     require(!(given(*sub, "--out") && args->out.empty()), "--out: empty path (give a file)");
-    runDynamics(*args);
+    DynamicsArgs a = *args;
+    a.robot = o->resolve().robot;
+    runDynamics(a);
   });
 }
 

@@ -7,6 +7,7 @@
 #include "analysis/margin_study.hpp"
 #include "analysis/plot.hpp"
 #include "cli/common.hpp"
+#include "cli/settings_cli.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
@@ -21,10 +22,8 @@ namespace {
 
 struct FootholdArgs {
   std::string robot = "hyq", leg = "LF";
-  std::string scenario, heightmap, at, config, out;
+  std::string scenario, heightmap, at, out;
   double yaw = 0.0, ground = 0.0;
-  int margin = 3;
-  double step_height = 0.10;
   int early_outs = 0;
   FootholdEvaluationSettings settings;
 };
@@ -37,23 +36,14 @@ char reasonLetter(std::uint8_t r) {
   return '.';
 }
 
-void readFootholdConfig(const CLI::App& app, FootholdArgs& a) {
-  if (a.config.empty()) return;
-  const YAML::Node cfg = loadConfig(a.config, {"robot", "leg", "footholds"});
-  if (cfg["robot"] && !given(app, "--robot")) a.robot = configScalar(cfg, "robot", "--config " + a.config);
-  if (cfg["leg"] && !given(app, "--leg")) a.leg = configScalar(cfg, "leg", "--config " + a.config);
-  readSettings(cfg["footholds"], a.config + ": footholds", a.settings);
-}
-
-void runFootholds(const CLI::App& app, FootholdArgs a) {
-  readFootholdConfig(app, a);
+void runFootholds(const CLI::App& app, FootholdArgs a, const Settings& st) {
   require(!(given(app, "--out") && a.out.empty()), "--out: empty path (give a folder)");
-  FootholdEvaluationSettings& s = a.settings;
-  if (given(app, "--margin") || a.config.empty()) s.margin = a.margin;
-  if (given(app, "--step-height") || a.config.empty()) s.step_height = a.step_height;
+  a.robot = st.robot;
+  a.leg = st.leg;
+  a.scenario = st.scenario;
+  FootholdEvaluationSettings s = st.footholds;
+  s.step_height = st.control.gait.step_height;
   s.all_reasons = a.early_outs ? 0 : 1;
-  checkRange("--margin", s.margin, "cells", Range::closed(0, 15));
-  checkRange("--step-height", s.step_height, "m", Range::closed(0.0, 0.5));
   checkRange("--yaw", a.yaw, "rad", Range::closed(-10.0, 10.0));
   const int leg = findLegIndex(a.leg);
   require(a.scenario.empty() != a.heightmap.empty(),
@@ -149,8 +139,9 @@ void runFootholds(const CLI::App& app, FootholdArgs a) {
 
 struct GenerateArgs {
   std::string robot = "hyq", leg = "LF", out;
-  int n = 1000, seed = 1, margin = 3;
+  int n = 1000, seed = 1;
   double noise = 0.03;
+  FootholdEvaluationSettings settings;  ///< footholds section (margin of the labels)
 };
 
 void runGenerate(const GenerateArgs& a) {
@@ -158,8 +149,7 @@ void runGenerate(const GenerateArgs& a) {
   checkRange("--noise", a.noise, "m", Range::closed(0.0, 1.0));
   checkRange("--seed", a.seed, "-", kSeedRange);
   const int leg = findLegIndex(a.leg);
-  FootholdEvaluationSettings s;
-  s.margin = a.margin;
+  FootholdEvaluationSettings s = a.settings;
   const auto model = Model::load(a.robot);
   const FootholdEvaluator ev(*model, leg, s);
   const int n = s.cells, N = n * n;
@@ -194,7 +184,7 @@ void runGenerate(const GenerateArgs& a) {
   csv.commit();
   std::printf("heightmaps: %d examples (%s leg %s, margin %d, noise %.3g m, seed %d) -> %s; "
               "%.1f feasible cells per map, %d without a feasible foothold\n",
-              a.n, model->name().c_str(), a.leg.c_str(), a.margin, a.noise, a.seed,
+              a.n, model->name().c_str(), a.leg.c_str(), s.margin, a.noise, a.seed,
               (std::filesystem::path(a.out) / "heightmaps.csv").c_str(),
               double(feasible) / a.n, none);
 }
@@ -211,7 +201,6 @@ void addFootholdsCommand(CLI::App& app) {
       "from the lift-off point 14 cm behind (F), shin collision at stance and along the swing "
       "(L); the optimal foothold is the feasible cell nearest the nominal. Prints the grid; "
       "--out writes footholds.csv and footholds.png.");
-  sub->add_option("--scenario", a->scenario, "scenario YAML (terrain/scenario.hpp); needs --at");
   sub->add_option("--heightmap", a->heightmap,
                   "heightmap CSV (rows = y, columns = x, heights [m], cells of 2 cm); "
                   "without --at it must be 15 x 15 and its centre cell is the nominal");
@@ -219,19 +208,19 @@ void addFootholdsCommand(CLI::App& app) {
   addNumber(*sub, "--yaw", a->yaw, "rad", "robot heading (map x axis)");
   addNumber(*sub, "--ground", a->ground, "m",
             "ground height under the nominal geometry (default: terrain height at --at)");
-  sub->add_option("--robot", a->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
-  sub->add_option("--leg", a->leg, "LF, RF, LH or RH")->capture_default_str();
-  addInteger(*sub, "--margin", a->margin, "cells", "uncertainty margin, <= 7",
-             findSettingRange(FootholdEvaluationSettings{}, "margin"));
-  addNumber(*sub, "--step-height", a->step_height, "m", "swing apex above the chord h_s");
   sub->add_flag("--early-outs", a->early_outs,
                 "skip collision checks on cells already discarded (same feasible mask)");
-  sub->add_option("--config", a->config, "YAML: robot, leg, footholds section; flags override");
   sub->add_option("--out", a->out, "directory for footholds.csv and footholds.png (optional)");
-  FootholdEvaluationSettings s;
-  sub->footer("footholds section (key [unit] = default  range  meaning):\n" +
-              documentSettings(s));
-  sub->callback([a, sub] { runFootholds(*sub, *a); });
+  Settings d;
+  d.robot = "hyq";
+  auto o = std::make_shared<SettingsOptions>(
+      *sub, d, std::vector<std::string>{"robot", "leg", "scenario", "gait", "footholds"});
+  o->shorthand("--robot", "robot", "hyq, hyqreal or a URDF path");
+  o->shorthand("--leg", "leg", "LF, RF, LH or RH");
+  o->shorthand("--scenario", "scenario", "scenario YAML; needs --at");
+  o->shorthand("--margin", "footholds.margin", "uncertainty margin");
+  o->shorthand("--step-height", "gait.step_height", "swing apex above the chord h_s");
+  sub->callback([a, sub, o] { runFootholds(*sub, *a, o->resolve()); });
 
   auto g = std::make_shared<GenerateArgs>();
   CLI::App* hm = app.add_subcommand("heightmaps", "Foothold heightmap datasets (thesis 4.2)");
@@ -250,12 +239,21 @@ void addFootholdsCommand(CLI::App& app) {
   addInteger(*gen, "--n", g->n, "-", "examples (about 3.6 kB each)", kExamplesRange);
   addNumber(*gen, "--noise", g->noise, "m", "std of the Gaussian noise on the written heights");
   addInteger(*gen, "--seed", g->seed, "-", "RNG seed", kSeedRange);
-  addInteger(*gen, "--margin", g->margin, "cells", "uncertainty margin of the labels",
-             findSettingRange(FootholdEvaluationSettings{}, "margin"));
-  gen->add_option("--robot", g->robot, "hyq, hyqreal or a URDF path")->capture_default_str();
-  gen->add_option("--leg", g->leg, "LF, RF, LH or RH")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();
-  gen->callback([g] { runGenerate(*g); });
+  auto go = std::make_shared<SettingsOptions>(
+      *gen, d, std::vector<std::string>{"robot", "leg", "gait", "footholds"});
+  go->shorthand("--robot", "robot", "hyq, hyqreal or a URDF path");
+  go->shorthand("--leg", "leg", "LF, RF, LH or RH");
+  go->shorthand("--margin", "footholds.margin", "uncertainty margin of the labels");
+  gen->callback([g, go] {
+    const Settings st = go->resolve();
+    GenerateArgs a = *g;
+    a.robot = st.robot;
+    a.leg = st.leg;
+    a.settings = st.footholds;
+    a.settings.step_height = st.control.gait.step_height;
+    runGenerate(a);
+  });
 }
 
 }  // namespace trotlab::cli

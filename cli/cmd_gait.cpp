@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/common.hpp"
+#include "cli/settings_cli.hpp"
 #include "control/gait.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv_writer.hpp"
@@ -86,16 +87,20 @@ void addGaitCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "gait", "Gait timings: every lift-off/touchdown per leg (Table 5.1) and the ordered "
               "stance changes k with Delta t[k] (Table 5.2). LF and RH lift off at t = 0.");
-  addNumber(*sub, "--fs", args->gait.step_frequency, "Hz", "step frequency f_s, > 0");
-  addNumber(*sub, "--df", args->gait.duty_factor, "-", "duty factor D_f, in (0, 1)");
   addInteger(*sub, "--cycles", args->cycles, "-", "gait cycles to list", Range::closed(1, 1000));
-  sub->add_option("--gait", args->sequence, "gait sequence G: trot, pace, bound, crawl")
-      ->capture_default_str();
   sub->add_option("--out", args->out,
                   "directory for gait_events.csv and stance_changes.csv (optional)");
-  sub->callback([args, sub] {
+  auto o = std::make_shared<SettingsOptions>(*sub, Settings{}, std::vector<std::string>{"gait"});
+  o->shorthand("--fs", "gait.step_frequency", "step frequency f_s");
+  o->shorthand("--df", "gait.duty_factor", "duty factor D_f");
+  o->shorthand("--gait", "gait.sequence", "gait sequence G");
+  sub->callback([args, sub, o] {
     require(!(given(*sub, "--out") && args->out.empty()), "--out: empty path (give a folder)");
-    runGait(*args);
+    const Settings st = o->resolve();
+    GaitArgs a = *args;
+    a.gait = st.control.gait;
+    a.sequence = st.control.gait.sequence;
+    runGait(a);
   });
 }
 

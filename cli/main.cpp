@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "cli/common.hpp"
+#include "analysis/settings_file.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
                "URDF quadruped). Outputs are CSV with units in the headers, plus PNG plots."};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every subcommand");
+  app.set_version_flag("--version", trotlab::versionText());
+  trotlab::setCommandLine(argc, argv);
   trotlab::cli::addDynamicsCommand(app);
   trotlab::cli::addGaitCommand(app);
   trotlab::cli::addLegInertiaCommand(app);
@@ -64,6 +67,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     staging.commitAll();
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);

@@ -66,7 +66,7 @@ struct FootholdEvaluationSettings {
   int margin = 3;               ///< [cells] uncertainty margin (roughness neighbourhood)
   double roughness_threshold = 0.0;  ///< [-] slope; 0 = derived from the foot radius
   double shin_diameter = 0.045;      ///< [m] lower-leg tube
-  double step_height = 0.10;         ///< [m] h_s, apex above the chord
+  double step_height = 0.10;         ///< [m] h_s, apex above the chord (= gait.step_height)
   double liftoff_distance = 0.14;    ///< [m] lift-off point behind the nominal along x
   int swing_samples = 20;            ///< [-] N, swing path samples theta_k = pi k / N
   double shin_spacing = 0.02;        ///< [m] between the shin tube's sample spheres
@@ -84,8 +84,7 @@ struct FootholdEvaluationSettings {
             "max mean + std of the edge slopes; 0 = tan(asin(res / (2 r_foot)))");
     v.field("shin_diameter", shin_diameter, "m", Range::closed(0.0, 0.5),
             "lower-leg tube diameter");
-    v.field("step_height", step_height, "m", Range::closed(0.0, 0.5),
-            "swing apex above the lift-off/touchdown chord");
+    // step_height: the gait's (gait.step_height), set by whoever builds the evaluator.
     v.field("liftoff_distance", liftoff_distance, "m", Range::closed(0.0, 1.0),
             "lift-off point behind the nominal foothold along the heading");
     v.field("swing_samples", swing_samples, "-", Range::closed(2, 200),

@@ -18,13 +18,17 @@ inline const Range kStepFrequencyRange = Range::closed(0.1, 10.0);  ///< [Hz]
 inline const Range kDutyFactorRange = Range::closed(0.01, 0.99);    ///< [-]
 inline const Range kStepHeightRange = Range::closed(0.0, 0.5);      ///< [m]
 
-/// Gait timing parameters.
+std::vector<std::string> gaitSequenceNames();
+
+/// Gait sequence and timing parameters.
 struct GaitSettings {
+  std::string sequence = "trot";  ///< G: trot, pace, bound, crawl
   double step_frequency = 1.4;  ///< f_s [Hz]
   double duty_factor = 0.6;     ///< D_f [-], stance time / step period
   double step_height = 0.10;    ///< h_s [m], apex of the swing above the lift-off height
   template <class V>
   void visit(V& v) {
+    v.choice("sequence", sequence, gaitSequenceNames(), "gait sequence G");
     v.field("step_frequency", step_frequency, "Hz", kStepFrequencyRange, "f_s");
     v.field("duty_factor", duty_factor, "-", kDutyFactorRange, "D_f");
     v.field("step_height", step_height, "m", kStepHeightRange, "h_s");

@@ -86,9 +86,14 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
     com_above_foot_[leg] = Vec2(com_height_ - up + m, com_height_ + reach.y() - m);
   }
   terrain_ = std::make_shared<FlatTerrain>(0.0);
+  // One friction pyramid and one pair of normal-force bounds for the mapper and the MPC.
+  MpcSettings mpc = settings_.mpc;
+  mpc.friction = settings_.mapper.friction;
+  mpc.f_min = settings_.mapper.f_min;
+  mpc.f_max = settings_.mapper.f_max;
   mpc_ = std::make_unique<MpcController>(model_->getTotalMass(), I_B_, com_height_,
-                                         model_->getNominalFootPositions(), gait_,
-                                         settings_.mpc, settings_.mpc_formulation);
+                                         model_->getNominalFootPositions(), gait_, mpc,
+                                         findMpcFormulation(mpc.formulation));
   mpc_->setHeightBounds(com_above_foot_);
   reset(x);
 }

@@ -119,7 +119,6 @@ struct ControllerSettings {
   LegGainSettings legs;
   IkSettings ik;
   MpcSettings mpc;
-  MpcFormulation mpc_formulation = MpcFormulation::Condensed;
   double task_rate = 250.0;  ///< [Hz] control ticks per second (the MPC rate divides it)
 };
 
@@ -137,6 +136,12 @@ struct MpcSolveRecord {
 struct VelocityCommand {
   Vec3 v_H = Vec3::Zero();  ///< [m/s] trunk velocity in the horizontal frame (z ignored)
   double yaw_rate = 0.0;    ///< [rad/s]
+  template <class V>
+  void visit(V& v) {
+    v.field("vf", v_H.x(), "m/s", Range::closed(-3.0, 3.0), "forward velocity V_f,x");
+    v.field("vy", v_H.y(), "m/s", Range::closed(-2.0, 2.0), "lateral velocity V_f,y");
+    v.field("yaw_rate", yaw_rate, "rad/s", Range::closed(-3.0, 3.0), "yaw rate");
+  }
 };
 
 struct ControllerInput {
@@ -195,6 +200,7 @@ class LocomotionController {
     config_ = c;
   }
   const ControlConfiguration& configuration() const { return config_; }
+  double getTaskRate() const { return settings_.task_rate; }  ///< [Hz] ticks per second
   const GaitSchedule& gait() const { return gait_; }
   const ControllerSettings& settings() const { return settings_; }
   /// Every MPC solve so far (if log_mpc).

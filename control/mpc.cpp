@@ -11,7 +11,7 @@ namespace trotlab {
 MpcFormulation findMpcFormulation(const std::string& name) {
   if (name == "condensed") return MpcFormulation::Condensed;
   if (name == "sparse") return MpcFormulation::Sparse;
-  throw InputError("--mpc-formulation: unknown '" + name + "' (allowed: condensed, sparse)");
+  throw InputError("mpc.formulation: unknown '" + name + "' (allowed: condensed, sparse)");
 }
 
 std::string toString(MpcFormulation f) {

@@ -47,17 +47,20 @@ struct MpcSettings {
   double weight_velocity = 1.0;     ///< L on r_dot [s^2/m^2]
   double weight_input = 1e-9;       ///< K [1/N^2]
   int warm_start = 1;               ///< 1: warm-start each solve from the last one
-  double friction = 0.55;           ///< mu of the friction pyramid [-] (as the mapper's)
-  double f_min = 10.0;              ///< u_min on F_z [N]
-  double f_max = 2000.0;            ///< u_max on F_z [N]
+  double friction = 0.55;           ///< mu of the friction pyramid [-] (= mapper.friction)
+  double f_min = 10.0;              ///< u_min on F_z [N] (= mapper.f_min)
+  double f_max = 2000.0;            ///< u_max on F_z [N] (= mapper.f_max)
   double height_offset = -1.0;      ///< Delta z [m] CoM above the foothold plane; < 0: nominal
   int max_qp_iterations = 2000;     ///< active-set changes / IPM iterations (<= 200) per solve
+  std::string formulation = "condensed";  ///< condensed (5.21) or sparse
   double attitude_gain = 1.0;       ///< [-] share of the footholds plane's roll and pitch in
                                     ///< the attitude reference (1 = the plane, 0 = level)
   double reference_smoothing = 0.25;  ///< [s] height, roll and pitch references averaged
                                       ///< over this window (0 = the plane's steps)
   template <class V>
   void visit(V& v) {
+    v.choice("formulation", formulation, {"condensed", "sparse"},
+             "QP form: condensed (dense, forces only) or sparse (states and forces, CHOLMOD)");
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
     v.field("samples", samples, "-", Range::closed(1, kMaxMpcSamples),
             "horizon samples N (solve cost grows as N^3 condensed, N sparse)");
@@ -73,9 +76,7 @@ struct MpcSettings {
     v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3), "K (> 0)");
     v.field("warm_start", warm_start, "-", Range::closed(0, 1),
             "1: warm starts across solves (active set / shifted primal)");
-    v.field("friction", friction, "-", Range::openLow(0, 3), "mu");
-    v.field("f_min", f_min, "N", Range::closed(0, 1e4), "u_min");
-    v.field("f_max", f_max, "N", Range::openLow(0, 1e5), "u_max");
+    // friction, f_min and f_max: the controller sets the mapper's (one pyramid, one key).
     v.field("height_offset", height_offset, "m", Range::closed(-1, 5),
             "Delta z (negative: the nominal CoM height)");
     v.field("attitude_gain", attitude_gain, "-", Range::closed(0, 1),

@@ -21,9 +21,12 @@ struct TorqueMapperSettings {
                                ///< of (5.3) may use (0 = no actuator limits in the QP)
   template <class V>
   void visit(V& v) {
-    v.field("friction", friction, "-", Range::openLow(0.0, 3.0), "friction coefficient mu");
-    v.field("f_min", f_min, "N", Range::closed(0.0, 1e4), "minimum normal force");
-    v.field("f_max", f_max, "N", Range::openLow(0.0, 1e5), "maximum normal force");
+    v.field("friction", friction, "-", Range::openLow(0.0, 3.0),
+            "friction coefficient mu of the pyramid (the mapper's and the MPC's)");
+    v.field("f_min", f_min, "N", Range::closed(0.0, 1e4),
+            "minimum normal force of a stance foot (mapper and MPC)");
+    v.field("f_max", f_max, "N", Range::openLow(0.0, 1e5),
+            "maximum normal force of a stance foot (mapper and MPC)");
     v.field("weight_force", weight_force, "1/N^2", Range::closed(0.0, 1e6), "L (force rows)");
     v.field("weight_moment", weight_moment, "1/(N*m)^2", Range::closed(0.0, 1e6),
             "L (moment rows)");

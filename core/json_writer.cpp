@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace trotlab {
@@ -12,6 +13,14 @@ std::string formatNumber(double x, int digits) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
+}
+
+std::string formatShortestNumber(double x) {
+  for (int digits = 15; digits < 17; ++digits) {
+    const std::string s = formatNumber(x, digits);
+    if (std::strtod(s.c_str(), nullptr) == x) return s;
+  }
+  return formatNumber(x, 17);
 }
 
 void JsonWriter::newlineIndent() {

@@ -37,5 +37,7 @@ class JsonWriter {
 
 /// Formats a double with `digits` significant digits; finite values only.
 std::string formatNumber(double x, int digits);
+/// The shortest decimal that reads back as the same double (0.4, not 0.40000000000000002).
+std::string formatShortestNumber(double x);
 
 }  // namespace trotlab

@@ -157,6 +157,9 @@ class YamlSettingsReader {
 /// comment; numbers with 17 significant digits so that reading it back gives the same bits.
 class YamlSettingsWriter {
  public:
+  YamlSettingsWriter() = default;
+  /// Only these top-level keys (all if empty): a run's file holds the keys its command takes.
+  explicit YamlSettingsWriter(std::vector<std::string> only) : only_(std::move(only)) {}
   void field(const char* key, double& v, const char* unit, const Range& r, const char* doc);
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
   void flag(const char* key, bool& v, const char* doc);
@@ -165,6 +168,7 @@ class YamlSettingsWriter {
   void list(const char* key, std::vector<std::string>& v, const char* doc);
   template <class S>
   void section(const char* key, S& s) {
+    if (!wanted(key)) return;
     line(std::string(key) + ":", "");
     indent_ += 2;
     s.visit(*this);
@@ -173,7 +177,9 @@ class YamlSettingsWriter {
   std::string str() const { return out_.str(); }
 
  private:
+  bool wanted(const char* key) const;
   void line(const std::string& text, const std::string& comment);
+  std::vector<std::string> only_;
   int indent_ = 0;
   std::ostringstream out_;
 };
@@ -264,8 +270,8 @@ void readSettings(const YAML::Node& node, const std::string& where, S& s) {
 }
 
 template <class S>
-std::string writeSettingsYaml(S& s) {
-  YamlSettingsWriter w;
+std::string writeSettingsYaml(S& s, std::vector<std::string> only = {}) {
+  YamlSettingsWriter w(std::move(only));
   s.visit(w);
   return w.str();
 }

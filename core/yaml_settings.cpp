@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "core/json_writer.hpp"
@@ -36,22 +37,24 @@ bool parseBool(const std::string& name, const std::string& text) {
   throw InputError(name + ": '" + text + "' is not a boolean (true or false)");
 }
 
-/// "a,b" or "[a, b]" -> {"a", "b"}; "" or "[]" -> {}.
-std::vector<std::string> parseNameList(const std::string& text) {
-  std::string t = text;
-  const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
-  t = (b == std::string::npos) ? "" : t.substr(b, e - b + 1);
-  if (t.size() >= 2 && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
+/// "[a, b]" (a YAML flow list, items may be quoted) -> {"a", "b"}; "" or "[]" -> {}; any
+/// other text is one item (so that "700@1+0.1@world:0,1,0" stays one push).
+std::vector<std::string> parseNameList(const std::string& name, const std::string& text) {
+  const auto b = text.find_first_not_of(" \t"), e = text.find_last_not_of(" \t");
+  const std::string t = (b == std::string::npos) ? "" : text.substr(b, e - b + 1);
+  if (t.empty()) return {};
+  if (t.front() != '[') return {t};
+  YAML::Node n;
+  try {
+    n = YAML::Load(t);
+  } catch (const YAML::Exception&) {
+    throw InputError(name + ": '" + text + "' is not a list like [a, b]");
+  }
+  if (!n.IsSequence()) throw InputError(name + ": '" + text + "' is not a list like [a, b]");
   std::vector<std::string> items;
-  std::size_t start = 0;
-  while (start <= t.size()) {
-    const std::size_t comma = t.find(',', start);
-    std::string item = t.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const auto ib = item.find_first_not_of(" \t"), ie = item.find_last_not_of(" \t");
-    item = (ib == std::string::npos) ? "" : item.substr(ib, ie - ib + 1);
-    if (!item.empty()) items.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) throw InputError(name + " item " + std::to_string(i + 1) + ": expected a single value");
+    items.push_back(n[i].Scalar());
   }
   return items;
 }
@@ -244,6 +247,10 @@ void YamlSettingsReader::finish() {
 
 // ---- YAML writing ---------------------------------------------------------------------------
 
+bool YamlSettingsWriter::wanted(const char* key) const {
+  return indent_ > 0 || only_.empty() || std::find(only_.begin(), only_.end(), key) != only_.end();
+}
+
 void YamlSettingsWriter::line(const std::string& text, const std::string& comment) {
   out_ << std::string(static_cast<std::size_t>(indent_), ' ') << text;
   if (!comment.empty()) out_ << "  # " << comment;
@@ -251,25 +258,31 @@ void YamlSettingsWriter::line(const std::string& text, const std::string& commen
 }
 void YamlSettingsWriter::field(const char* key, double& v, const char* unit, const Range& r,
                                const char* doc) {
-  line(std::string(key) + ": " + formatNumber(v, 17),
+  if (!wanted(key)) return;
+  line(std::string(key) + ": " + formatShortestNumber(v),
        std::string("[") + unit + "] " + r.str() + " " + doc);
 }
 void YamlSettingsWriter::field(const char* key, int& v, const char* unit, const Range& r,
                                const char* doc) {
+  if (!wanted(key)) return;
   line(std::string(key) + ": " + std::to_string(v),
        std::string("[") + unit + "] " + r.str() + " " + doc);
 }
 void YamlSettingsWriter::flag(const char* key, bool& v, const char* doc) {
+  if (!wanted(key)) return;
   line(std::string(key) + ": " + (v ? "true" : "false"), doc);
 }
 void YamlSettingsWriter::choice(const char* key, std::string& v, const Choices& c,
                                 const char* doc) {
+  if (!wanted(key)) return;
   line(std::string(key) + ": " + yamlScalar(v), joined(c, "|") + " " + doc);
 }
 void YamlSettingsWriter::text(const char* key, std::string& v, const char* doc) {
+  if (!wanted(key)) return;
   line(std::string(key) + ": " + (v.empty() ? std::string("\"\"") : yamlScalar(v)), doc);
 }
 void YamlSettingsWriter::list(const char* key, std::vector<std::string>& v, const char* doc) {
+  if (!wanted(key)) return;
   std::string items;
   for (const auto& i : v) items += (items.empty() ? "" : ", ") + yamlScalar(i);
   line(std::string(key) + ": [" + items + "]", doc);
@@ -310,7 +323,7 @@ void SettingsSetter::text(const char* key, std::string& v, const char*) {
   if (matches(key)) v = value_;
 }
 void SettingsSetter::list(const char* key, std::vector<std::string>& v, const char*) {
-  if (matches(key)) v = parseNameList(value_);
+  if (matches(key)) v = parseNameList(name(key), value_);
 }
 
 void SettingsSetter::finish() const {

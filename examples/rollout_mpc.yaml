@@ -3,11 +3,12 @@
 #   trotlab rollout --config examples/rollout_mpc.yaml --mpc-log --export-qp 2.0 --out out/mpc
 robot: hyqreal
 controller: C5
-mpc_formulation: condensed
-rollout:
+command:
   vf: 0.5
+rollout:
   duration: 10.0
 mpc:
+  formulation: condensed
   samples: 20          # N
   horizon_cycles: 2    # 8 footholds, 16 stance changes
   rate: 25             # [Hz]

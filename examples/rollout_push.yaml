@@ -2,12 +2,13 @@
 #   trotlab rollout --config examples/rollout_push.yaml --out out/push
 robot: hyqreal
 controller: C1
-gait: trot
-rollout:
+command:
   vf: 0.5          # [m/s]
+rollout:
   duration: 10.0   # [s] walking time after settle
   settle: 0.5      # [s]
-gait_timing:
+gait:
+  sequence: trot
   step_frequency: 1.4   # [Hz]
   duty_factor: 0.6      # [-]
   step_height: 0.10     # [m]

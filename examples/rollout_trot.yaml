@@ -2,9 +2,10 @@
 #   trotlab rollout --config examples/rollout_trot.yaml --robot hyq --out out/trot_hyq
 robot: hyqreal
 controller: C1
-rollout:
+command:
   vf: 0.5
+rollout:
   duration: 10.0
-gait_timing:
+gait:
   step_frequency: 1.4
   duty_factor: 0.6

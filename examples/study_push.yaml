@@ -3,11 +3,14 @@
 #   trotlab study push --config examples/study_push.yaml --out out/push
 robot: hyqreal
 controllers: [C1, C5]
-study:
+command:
   vf: 0.5
-  fs: 1.4
-  df: 0.6
+gait:
+  step_frequency: 1.4
+  duty_factor: 0.6
+rollout:
   duration: 10.0
+study:
   push_force: 700
   push_duration: 0.1
   push_first: 3.0

@@ -101,8 +101,9 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
   x0.p_WB.z() += ground;
   plant.reset(x0);
   controller.reset(x0);
-  const double dt = 1.0 / s.control_rate;
-  const long n = std::lround(std::ceil(t_end * s.control_rate - 1e-9));
+  const double rate = controller.getTaskRate();  // torques held between ticks
+  const double dt = 1.0 / rate;
+  const long n = std::lround(std::ceil(t_end * rate - 1e-9));
   res.samples.reserve(n + 1);
   const double h_nom = model.getNominalTrunkHeight();
   std::size_t next_switch = 0;

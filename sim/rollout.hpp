@@ -26,7 +26,6 @@ struct RolloutSettings {
   double duration = 10.0;      ///< [s] walking time (after settling)
   double settle = 0.5;         ///< [s] standing on four feet before the gait starts
   double ramp = 1.0;           ///< [s] the velocity command ramps up over this time
-  double control_rate = 250.0; ///< [Hz] task rate (torques held in between)
   double fall_height_ratio = 0.5;  ///< trunk height below this share of nominal: fell
   double max_tilt = 1.0;       ///< [rad] |roll| or |pitch| above this: fell
   VelocityCommand command;
@@ -46,13 +45,9 @@ struct RolloutSettings {
     v.field("duration", duration, "s", Range::openLow(0.0, 3600.0), "walking time");
     v.field("settle", settle, "s", Range::closed(0.0, 60.0), "standing time first");
     v.field("ramp", ramp, "s", Range::closed(0.0, 60.0), "velocity command ramp");
-    v.field("control_rate", control_rate, "Hz", Range::closed(10.0, 10000.0), "task rate");
     v.field("fall_height_ratio", fall_height_ratio, "-", Range::open(0.0, 1.0),
             "fall threshold on trunk height");
     v.field("max_tilt", max_tilt, "rad", Range::openLow(0.0, 3.2), "fall threshold on tilt");
-    v.field("vf", command.v_H.x(), "m/s", Range::closed(-3.0, 3.0), "forward velocity V_f,x");
-    v.field("vy", command.v_H.y(), "m/s", Range::closed(-2.0, 2.0), "lateral velocity V_f,y");
-    v.field("yaw_rate", command.yaw_rate, "rad/s", Range::closed(-3.0, 3.0), "yaw rate");
     v.field("line_gain", line_gain, "1/s", Range::closed(0.0, 20.0),
             "operator steering: sideways command -line_gain * offset from the line y = start "
             "y along +x (0 = off)");
@@ -62,6 +57,12 @@ struct RolloutSettings {
             "bound of the steering sideways command");
     v.field("max_steer_yaw_rate", max_steer_yaw_rate, "rad/s", Range::closed(0.0, 3.0),
             "bound of the steering yaw rate");
+    v.field("start_x", start.x(), "m", Range::closed(-1e4, 1e4), "start position x on the terrain");
+    v.field("start_y", start.y(), "m", Range::closed(-1e4, 1e4), "start position y");
+    v.field("start_yaw", start.z(), "rad", Range::closed(-3.2, 3.2), "start heading");
+    v.field("export_qp_at", export_qp_at, "s", Range::closed(-1.0, 3600.0),
+            "write mpc_qp.json: the MPC QP solved first at or after this time (-1 = none)");
+    v.flag("log_mpc", log_mpc, "write mpc.csv: each solve's reference and prediction");
   }
 };
 

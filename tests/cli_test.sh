@@ -204,7 +204,7 @@ expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --config "$T/missing.yam
 expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --config "$T/not_yaml.yaml" --out "$N"
 
 # A good config file is accepted (control for the rejections above).
-printf 'robot: hyqreal\ncontroller: C1\nrollout:\n  duration: 0.5\n  vf: 0.3\n' >"$T/good.yaml"
+printf 'robot: hyqreal\ncontroller: C1\nrollout:\n  duration: 0.5\ncommand:\n  vf: 0.3\n' >"$T/good.yaml"
 expect_exit 0 "$TROTLAB" rollout --config "$T/good.yaml" --out "$T/ro_cfg"
 check "rollout from a config writes summary.yaml" test -s "$T/ro_cfg/summary.yaml"
 
@@ -261,7 +261,7 @@ if expect_exit 0 "$TROTLAB" study terrain --robot hyqreal --controllers C1 --tri
 fi
 printf 'footholds:\n  margin: 8\n' >"$T/terr_bad_margin.yaml"
 printf 'footholds:\n  margn: 2\n' >"$T/terr_bad_key.yaml"
-printf 'study:\n  line_gain: -1\n' >"$T/terr_bad_gain.yaml"
+printf 'rollout:\n  line_gain: -1\n' >"$T/terr_bad_gain.yaml"
 printf 'swing_reach:\n  reach_samples: -1\n' >"$T/terr_bad_reach.yaml"
 printf 'study:\n  finish_x: -2\n' >"$T/terr_bad_finish.yaml"
 printf 'trunk:\n  workspace_load: 5\n' >"$T/terr_bad_load.yaml"
@@ -331,8 +331,8 @@ printf 'controllers: C1\n' >"$H/ctl_scalar.yaml"
 printf 'robot: [hyq, hyqreal]\n' >"$H/robot_list.yaml"
 printf 'controller: [C1]\n' >"$H/controller_list.yaml"
 printf 'pushes: [{force: 700}]\n' >"$H/pushes_map.yaml"
-printf 'trials: 1.5\n' >"$H/trials_frac.yaml"
-printf 'seed: abc\n' >"$H/seed_text.yaml"
+printf 'study:\n  trials: 1.5\n' >"$H/trials_frac.yaml"
+printf 'study:\n  seed: abc\n' >"$H/seed_text.yaml"
 printf 'mpc:\n  rate: 25\n  rate: 50\n' >"$H/dup_key.yaml"
 printf 'rollout:\n  duration: 1\n---\nrollout:\n  duration: 2\n' >"$H/two_docs.yaml"
 printf ',\n' >"$H/stray_comma.yaml"
@@ -359,7 +359,7 @@ expect_exit 2 "$TROTLAB" dynamics --robot hyq --qdd 1e308,1e308,1e308,1,1,1,1,1,
 expect_exit 2 "$TROTLAB" dynamics --robot hyq --u 1e200,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0
 expect_rejected "$N" "$TROTLAB" rollout --push 1e50@1+0.1 --duration 1 --out "$N"
 expect_rejected "$N" "$TROTLAB" study margin --scenario "$BEAMS" --path 0,0,1e9,0 --out "$N"
-printf 'study:\n  path_step: 1e-9\n' >"$H/path_step.yaml"
+printf 'margin:\n  path_step: 1e-9\n' >"$H/path_step.yaml"
 expect_rejected "$N" timeout 60 "$TROTLAB" study margin --config "$H/path_step.yaml" \
   --scenario "$BEAMS" --path 0,0,4,0 --out "$N"
 printf 'footholds:\n  cells: 14\n' >"$H/even_cells.yaml"
@@ -410,7 +410,7 @@ check "margin_errors.csv has no nan" test -z "$(grep -i nan "$H/mg/margin_errors
 
 # More hostile values found by a sweep: each exit 2 with one line naming the flag or key.
 expect_exit 2 "$TROTLAB" gait --fs 1e-320
-check "--fs 1e-320 named with its range" contains "$LAST_ERR" "--fs = .* outside the allowed range \[0.1, 10\]"
+check "--fs 1e-320 named with its range" contains "$LAST_ERR" "--fs gait.step_frequency = .* outside the allowed range \[0.1, 10\]"
 expect_rejected "$N" "$TROTLAB" leg-inertia --robot hyq --fs 1e-6 --cycles 1 --out "$N"
 expect_exit 2 "$TROTLAB" gait --df 0.9999999999999999
 expect_exit 2 "$TROTLAB" gait --cycles 2147483648
@@ -451,11 +451,73 @@ check "--hs named" contains "$LAST_ERR" "^trotlab: error: --hs"
 expect_rejected "$N" "$TROTLAB" study margin --map-drift -0.1 --out "$N"
 check "--map-drift named as the flag" contains "$LAST_ERR" "--map-drift"
 expect_rejected "$N" "$TROTLAB" rollout --robot hyq --duration 0.2 --switch C9@0.2 --out "$N"
-check "--switch named" contains "$LAST_ERR" "--switch"
+check "the switch named" contains "$LAST_ERR" "switches 'C9@0.2'"
 expect_rejected "$N" "$TROTLAB" rollout --robot hyq --duration 0.2 --switch C2@-1 --out "$N"
 check "switch time: allowed range named" contains "$LAST_ERR" "outside the rollout \[0,"
 expect_rejected "$N" "$TROTLAB" study terrain --controllers C9 --out "$N"
-check "--controllers named" contains "$LAST_ERR" "--controllers"
+check "controllers named" contains "$LAST_ERR" "controllers: unknown configuration"
+
+# ------------------------------------------------------------------------------------------
+# The settings tree: --set on every subcommand, bad keys and values, settings.yaml with
+# provenance, and its replay reproducing the run byte for byte (a rollout and one run of
+# each study), from any working directory.
+S=$T/settings
+rm -rf "$S"
+mkdir -p "$S"
+expect_exit 0 "$TROTLAB" --version
+check "--version names the commit" contains "$LAST_OUT" "commit"
+expect_exit 0 "$TROTLAB" dynamics --set robot=hyq
+expect_exit 0 "$TROTLAB" gait --set gait.duty_factor=0.5
+check "gait --set gait.duty_factor applies" contains "$LAST_OUT" "D_f = 0.5"
+expect_exit 0 "$TROTLAB" leg-inertia --robot hyq --set leg_inertia.cycles=1 --set command.vf=0.3 --out "$S/li"
+expect_exit 0 "$TROTLAB" footholds --heightmap "$H/flat.csv" --set footholds.margin=2
+expect_exit 0 "$TROTLAB" heightmaps generate --n 3 --set footholds.margin=2 --out "$S/hm"
+expect_exit 0 "$TROTLAB" study margin --maps 3 --set margin.max_margin=3 --out "$S/mg"
+check "study margin writes settings.yaml" contains "$S/mg/settings.yaml" "max_margin: 3"
+for bad in 'mpc.sampels=20' 'mpc.samples=abc' 'mpc.samples=0' 'mpc.samples=[1]' 'gait.sequence=gallop' \
+  'mpcsamples' 'leg_inertia.cycles=2' 'command.vf=0.2 --vf 0.3'; do
+  # shellcheck disable=SC2086
+  expect_rejected "$N" "$TROTLAB" rollout --duration 0.2 --set $bad --out "$N"
+done
+check "a key given twice is named" contains "$LAST_ERR" "already set by"
+expect_rejected "$N" "$TROTLAB" rollout --duration 0.2 --set leg_inertia.cycles=2 --out "$N"
+check "a section the command does not take is named" contains "$LAST_ERR" "has no effect on 'trotlab rollout'"
+expect_rejected "$N" "$TROTLAB" rollout --duration 0.2 --set mpc.sampels=20 --out "$N"
+check "unknown key: the section's keys listed" contains "$LAST_ERR" "keys of mpc: .*mpc.samples"
+expect_rejected "$N" "$TROTLAB" rollout --controller C1 --mpc-log --duration 0.2 --out "$N"
+check "--mpc-log with C1: no effect" contains "$LAST_ERR" "has no effect"
+expect_rejected "$N" "$TROTLAB" rollout --controller C5 --export-qp 99 --duration 0.2 --out "$N"
+printf 'mpc:\n  samples: 20\nmpc:\n  rate: 25\n' >"$S/dup_section.yaml"
+expect_rejected "$N" "$TROTLAB" rollout --config "$S/dup_section.yaml" --duration 0.2 --out "$N"
+# settings.yaml: the complete tree and provenance; replayed byte for byte.
+expect_exit 0 "$TROTLAB" rollout --robot hyq --controller C5 --vf 0.4 --duration 1 \
+  --push 300@1.0+0.1 --out "$S/ro"
+for key in 'provenance:' 'git_commit:' 'command_line:' 'sha256:' 'started_utc:' 'finished_utc:' \
+  'mpc:' '  weight_orientation: 1' 'controller: C5' 'pushes: \["300@1.0+0.1"\]'; do
+  check "settings.yaml holds $key" contains "$S/ro/settings.yaml" "$key"
+done
+expect_exit 0 "$TROTLAB" rollout --config "$S/ro/settings.yaml" --out "$S/ro_replay"
+for f in rollout.csv touchdowns.csv; do
+  check "rollout replayed from settings.yaml: $f identical" cmp -s "$S/ro/$f" "$S/ro_replay/$f"
+done
+expect_exit 0 "$TROTLAB" study compensation --robot hyq --duration 0.5 --segment 0.4 --out "$S/comp"
+expect_exit 0 "$TROTLAB" study push --robot hyq --duration 7.2 --set study.pushes=1 --out "$S/push"
+expect_exit 0 "$TROTLAB" study terrain --robot hyq --controllers C5 --trials 1 --duration 1 --out "$S/terr"
+for run in comp/hyq_protocol comp/hyq_C2 push/hyq_push_C5 terr/hyq_terrain_C5_0; do
+  expect_exit 0 "$TROTLAB" rollout --config "$S/${run}_settings.yaml" --out "$S/replay_${run%%/*}"
+  check "study run $run replayed by rollout: identical rollout.csv" \
+    cmp -s "$S/${run}_rollout.csv" "$S/replay_${run%%/*}/rollout.csv"
+done
+check "a study's folder holds its settings.yaml" contains "$S/terr/settings.yaml" "trials: 1"
+# From another working directory: the terrain study's default scenario and a config's
+# relative paths (examples/study_margin.yaml names scenario_beams.yaml beside it).
+TROTLAB_ABS=$(readlink -f "$TROTLAB")
+( cd / && "$TROTLAB_ABS" study terrain --robot hyq --controllers C1 --trials 1 --duration 0.3 \
+    --out "$(readlink -f "$S")/terr_cwd" >/dev/null 2>"$S/cwd.err" )
+check "terrain study from / finds its default scenario" test -s "$S/terr_cwd/terrain_summary.csv"
+( cd / && "$TROTLAB_ABS" study margin --config "$(readlink -f "$MODELS/../examples/study_margin.yaml")" --maps 2 \
+    --set margin.path_step=1 --out "$(readlink -f "$S")/mg_cwd" >/dev/null 2>>"$S/cwd.err" )
+check "margin config from /: scenario relative to the config" test -s "$S/mg_cwd/margin.csv"
 
 # ------------------------------------------------------------------------------------------
 # Interruption: SIGINT and SIGKILL at several points of a study and of heightmaps

@@ -385,7 +385,7 @@ TEST(Mpc, FailedSolvesFallBackSmoothly) {
     const auto model = hyqreal();
     ControllerSettings cs;
     cs.mpc.max_qp_iterations = max_iterations;
-    cs.mpc.friction = mu;
+    cs.mapper.friction = mu;  // the one pyramid of the mapper and the MPC
     LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
     Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
     RolloutSettings rs;

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "analysis/settings_tree.hpp"
 #include "analysis/studies.hpp"
 #include "control/locomotion_controller.hpp"
 #include "models/model.hpp"
@@ -31,19 +32,19 @@ std::string readFile(const fs::path& p) {
 TEST(ParallelStudies, ManyShortParallelStudiesEqualTheSerialOne) {
   const fs::path dir = fs::temp_directory_path() / ("trotlab_parallel_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  StudySettings s;
-  s.duration = 0.3;
-  s.segment = 0.3;
-  s.transition = 0.1;
-  StudyBase base;
-  s.jobs = 1;
-  runCompensationStudy({"hyq"}, s, base, dir / "serial");
+  Settings st;
+  st.rollout.command.v_H.x() = 0.5;
+  st.rollout.duration = 0.3;
+  st.study.segment = 0.3;
+  st.study.transition = 0.1;
+  st.study.jobs = 1;
+  runCompensationStudy({"hyq"}, st, dir / "serial");
   const std::string serial = readFile(dir / "serial" / "compensation_summary.csv");
   ASSERT_FALSE(serial.empty());
-  s.jobs = 2;
+  st.study.jobs = 2;
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir / ("parallel" + std::to_string(k));
-    runCompensationStudy({"hyq"}, s, base, out);
+    runCompensationStudy({"hyq"}, st, out);
     EXPECT_EQ(readFile(out / "compensation_summary.csv"), serial) << "parallel study " << k;
   }
   fs::remove_all(dir);

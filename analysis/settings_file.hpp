@@ -1,0 +1,40 @@
+#pragma once
+// settings.yaml: the complete effective settings of a run plus its provenance, written into
+// every output folder; `--config settings.yaml` reproduces the run.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/settings_tree.hpp"
+
+namespace trotlab {
+
+/// The command line of this process (set once by main), for provenance.
+void setCommandLine(int argc, char** argv);
+const std::string& commandLine();
+
+/// A file shipped with trotlab (examples/, models/, plots/): under $TROTLAB_DATA_DIR if set,
+/// else the source tree the tool was built from; never the current directory.
+std::filesystem::path findDataPath(const std::string& relative);
+
+/// Now as ISO 8601 UTC.
+std::string nowUtc();
+
+/// "trotlab VERSION (commit COMMIT)".
+std::string versionText();
+
+/// The settings text of a run: a `provenance` section that --config ignores (version,
+/// commit, command line, the robots' URDF files and their SHA-256, start and end time), then
+/// the complete tree.
+/// `sections`: the top-level keys of the command that ran (the file holds all of its keys).
+std::string formatSettingsFile(Settings s, const std::vector<std::string>& sections,
+                               const std::string& started_utc,
+                               const std::vector<std::string>& robots);
+
+/// Writes DIR/NAME (default settings.yaml), see formatSettingsFile.
+void writeSettingsFile(const std::filesystem::path& dir, const Settings& s,
+                       const std::vector<std::string>& sections, const std::string& started_utc,
+                       const std::vector<std::string>& robots,
+                       const std::string& name = "settings.yaml");
+
+}  // namespace trotlab
