@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "control/locomotion_controller.hpp"
 #include "core/input_file.hpp"
 #include "models/model.hpp"
@@ -26,14 +28,9 @@
 namespace trotlab {
 namespace {
 
-namespace fs = std::filesystem;
+using test::readFile;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+namespace fs = std::filesystem;
 
 /// One random edit of `text`: flip, insert, delete, duplicate, truncate, or splice in a
 /// token that readers must handle (numbers at the edge, brackets, markup, separators).

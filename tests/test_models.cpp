@@ -17,14 +17,9 @@
 namespace trotlab {
 namespace {
 
-namespace fs = std::filesystem;
+using test::readFile;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace fs = std::filesystem;
 
 /// A scratch directory for one test, removed afterwards.
 class Loader : public ::testing::Test {

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "analysis/settings_tree.hpp"
 #include "analysis/studies.hpp"
 #include "control/locomotion_controller.hpp"
@@ -20,14 +22,9 @@
 namespace trotlab {
 namespace {
 
-namespace fs = std::filesystem;
+using test::readFile;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+namespace fs = std::filesystem;
 
 TEST(ParallelStudies, ManyShortParallelStudiesEqualTheSerialOne) {
   const fs::path dir = fs::temp_directory_path() / ("trotlab_parallel_" + std::to_string(::getpid()));

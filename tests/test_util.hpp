@@ -5,6 +5,9 @@
 // Everything here is written from the documented conventions (models/model.hpp) and
 // textbook rigid-body mechanics, not from the implementation under test.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -16,6 +19,14 @@
 namespace trotlab::test {
 
 /// The shipped robots every model-dependent test runs on.
+/// The whole file as text ("" if unreadable).
+inline std::string readFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 inline const std::vector<std::string>& robotNames() {
   static const std::vector<std::string> names{"hyq", "hyqreal"};
   return names;
