@@ -1,5 +1,6 @@
 // trotlab rollout: one closed-loop trot rollout on the Simbody plant.
 #include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 #include "analysis/rollout_report.hpp"
@@ -15,7 +16,8 @@ namespace trotlab::cli {
 
 namespace {
 
-void runRolloutCommand(const Settings& st, const std::string& out_dir) {
+void runRolloutCommand(const Settings& st, const std::map<std::string, std::string>& given,
+                       const std::string& out_dir) {
   const std::string started = nowUtc();
   RolloutSettings rs = st.rollout;
   for (const auto& p : st.pushes) rs.pushes.push_back(parsePush(p));
@@ -36,6 +38,18 @@ void runRolloutCommand(const Settings& st, const std::string& out_dir) {
                                                                               "(rollout.export_qp_at)") +
                      " has no effect: controller " + st.controller +
                      " and its switches do not run the MPC (C4-C6 do)");
+  }
+  if (!any_mpc) {
+    // MPC keys set on the command line would have no effect: say so (a config file may
+    // well carry an mpc section for other configurations).
+    for (const auto& [key, where] : given) {
+      if (key.rfind("mpc.", 0) == 0) {
+        std::fprintf(stderr,
+                     "trotlab: warning: %s (%s) has no effect: controller %s and its switches "
+                     "do not run the MPC (C4-C6 do)\n",
+                     where.c_str(), key.c_str(), st.controller.c_str());
+      }
+    }
   }
   if (rs.export_qp_at >= 0.0 && rs.export_qp_at > rs.settle + rs.duration) {
     throw InputError("--export-qp (rollout.export_qp_at) = " + fmt(rs.export_qp_at) +
@@ -108,7 +122,10 @@ void addRolloutCommand(CLI::App& app) {
                   "write mpc_qp.json: the MPC QP solved first at or after this time");
   auto out = std::make_shared<std::string>();
   sub->add_option("--out", *out, "output directory")->required();
-  sub->callback([opts, out] { runRolloutCommand(opts->resolve(), *out); });
+  sub->callback([opts, out] {
+    const Settings st = opts->resolve();
+    runRolloutCommand(st, opts->givenKeys(), *out);
+  });
 }
 
 }  // namespace trotlab::cli

@@ -173,6 +173,7 @@ Settings SettingsOptions::resolve() const {
     apply(a.substr(0, eq), a.substr(eq + 1), "--set");
   }
   checkSettings(s, "");
+  *given_ = given;
   return s;
 }
 

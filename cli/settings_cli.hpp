@@ -33,6 +33,9 @@ class SettingsOptions {
   /// The effective settings: defaults, then the config file (relative paths in it resolved
   /// against its folder), then flags and --set in the order given.
   Settings resolve() const;
+  /// The keys set on the command line by the last resolve(), each with the flag or "--set"
+  /// that set it.
+  const std::map<std::string, std::string>& givenKeys() const { return *given_; }
   /// The top-level keys this subcommand takes.
   const std::vector<std::string>& sections() const { return sections_; }
 
@@ -50,6 +53,8 @@ class SettingsOptions {
   std::shared_ptr<std::string> config_;
   std::shared_ptr<std::vector<std::string>> sets_;
   std::vector<Shorthand> shorthands_;
+  std::shared_ptr<std::map<std::string, std::string>> given_ =
+      std::make_shared<std::map<std::string, std::string>>();
 };
 
 }  // namespace trotlab::cli

@@ -487,6 +487,8 @@ check "unknown key: the section's keys listed" contains "$LAST_ERR" "keys of mpc
 expect_rejected "$N" "$TROTLAB" rollout --controller C1 --mpc-log --duration 0.2 --out "$N"
 check "--mpc-log with C1: no effect" contains "$LAST_ERR" "has no effect"
 expect_rejected "$N" "$TROTLAB" rollout --controller C5 --export-qp 99 --duration 0.2 --out "$N"
+"$TROTLAB" rollout --controller C1 --mpc-samples 40 --duration 0.2 --out "$S/c1_mpc" >/dev/null 2>"$S/c1_mpc.err"
+check "--mpc-samples with C1: one warning line" test "$(grep -c 'warning: --mpc-samples (mpc.samples) has no effect' "$S/c1_mpc.err")" -eq 1
 printf 'mpc:\n  samples: 20\nmpc:\n  rate: 25\n' >"$S/dup_section.yaml"
 expect_rejected "$N" "$TROTLAB" rollout --config "$S/dup_section.yaml" --duration 0.2 --out "$N"
 # settings.yaml: the complete tree and provenance; replayed byte for byte.
