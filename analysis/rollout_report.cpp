@@ -26,6 +26,9 @@ struct Rms {
 RolloutMetrics calcRolloutMetrics(const RolloutResult& r, double nominal_height, double from,
                                   double to) {
   RolloutMetrics m;
+  // A run that ended (fell, or was that short) before the window began is measured over
+  // all it ran: never an inverted window, never zeros for want of samples.
+  if (to < from) from = r.samples.empty() ? to : r.samples.front().t;
   m.window_start = from;
   m.window_end = to;
   Rms ev, roll, pitch, height, wf, wm;

@@ -24,7 +24,8 @@ struct RolloutMetrics {
   std::array<LegPredictionStats, kNumLegs> prediction;
 };
 
-/// Metrics over [from, to] (default: after settle and ramp to the end).
+/// Metrics over [from, to] (default: after settle and ramp to the end); a run that ended
+/// before `from` is measured from its start.
 RolloutMetrics calcRolloutMetrics(const RolloutResult& r, double nominal_height, double from,
                                   double to);
 

@@ -392,3 +392,31 @@ obstacles:
 
 }  // namespace
 }  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// A run that ends before its metrics window begins (here: shorter than the command ramp) is
+// measured over all it ran: an ordered window and the roll and pitch its samples show.
+TEST(RolloutMetrics, ShortRunIsMeasuredOverWhatItRan) {
+  const auto model = Model::load("hyq");
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  RolloutSettings rs;
+  rs.command.v_H = Vec3(0.5, 0, 0);
+  rs.duration = 0.3;  // settle 0.5 s + ramp 1 s: the default window would start at 1.5 s
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_LT(r.end_time, r.metrics_start);
+  const RolloutMetrics m = calcRolloutMetrics(r, model->getNominalTrunkHeight(), r.metrics_start,
+                                              r.end_time);
+  EXPECT_LE(m.window_start, m.window_end);
+  EXPECT_EQ(m.window_start, r.samples.front().t);
+  double max_pitch = 0.0;
+  for (const auto& s : r.samples) max_pitch = std::max(max_pitch, std::abs(s.rpy.y()));
+  EXPECT_GT(max_pitch, 0.0);
+  EXPECT_DOUBLE_EQ(m.max_pitch, max_pitch);
+}
+
+}  // namespace
+}  // namespace trotlab
