@@ -7,25 +7,6 @@
 
 namespace trotlab::cli {
 
-YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::string>& allowed) {
-  const YAML::Node root = loadYamlFile(path, "--config");
-  if (root.IsNull()) return root;
-  if (!root.IsMap()) throw InputError("--config: '" + path.string() + "' must be a YAML map");
-  for (const auto& kv : root) {
-    if (!kv.first.IsScalar()) {
-      throw InputError("--config: '" + path.string() + "': a key that is not a single name");
-    }
-    const std::string k = kv.first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      std::string a;
-      for (const auto& s : allowed) a += (a.empty() ? "" : ", ") + s;
-      throw InputError("--config: '" + path.string() + "': unknown key '" + k +
-                       "' (allowed: " + a + ")");
-    }
-  }
-  return root;
-}
-
 std::vector<std::string> resolveRobots(const std::string& robot) {
   std::vector<std::string> robots;
   if (robot == "all") robots = shippedRobotNames();
@@ -67,38 +48,6 @@ ControlConfiguration findConfigurationFor(const std::string& what, const std::st
   } catch (const InputError& e) {
     throw InputError(what + ": " + e.what());
   }
-}
-
-std::string configScalar(const YAML::Node& cfg, const std::string& key, const std::string& where) {
-  const YAML::Node n = cfg[key];
-  if (!n.IsScalar()) {
-    throw InputError(where + ": " + key + " must be a single value" +
-                     (n.IsSequence() ? ", not a list" : n.IsMap() ? ", not a map" : ""));
-  }
-  return n.Scalar();
-}
-
-std::vector<std::string> configList(const YAML::Node& cfg, const std::string& key,
-                                    const std::string& where, const std::string& example) {
-  const YAML::Node n = cfg[key];
-  if (!n.IsSequence()) {
-    throw InputError(where + ": " + key + " must be a list, e.g. " + key + ": " + example);
-  }
-  if (n.size() == 0) throw InputError(where + ": " + key + " is empty (e.g. " + example + ")");
-  std::vector<std::string> items;
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    if (!n[i].IsScalar()) {
-      throw InputError(where + ": " + key + " item " + std::to_string(i + 1) +
-                       " must be a single value (e.g. " + example + ")");
-    }
-    items.push_back(n[i].Scalar());
-  }
-  return items;
-}
-
-int configInteger(const YAML::Node& cfg, const std::string& key, const std::string& where, int lo,
-                  int hi) {
-  return parseInteger(where + ": " + key, configScalar(cfg, key, where), lo, hi);
 }
 
 }  // namespace trotlab::cli

@@ -11,10 +11,6 @@
 
 namespace trotlab::cli {
 
-/// Loads a YAML config file; InputError with the file name if unreadable or malformed.
-/// Top-level keys must be among `allowed`.
-YAML::Node loadConfig(const std::filesystem::path& path, const std::vector<std::string>& allowed);
-
 /// --robot values: "all" = the shipped models, else the one name or path. Each is loaded
 /// once so that a bad robot fails before any work starts.
 std::vector<std::string> resolveRobots(const std::string& robot);
@@ -39,14 +35,6 @@ inline const Range kExamplesRange = Range::closed(1, 1000000);
 
 /// findConfiguration with the flag or key that named it in the message.
 ControlConfiguration findConfigurationFor(const std::string& what, const std::string& name);
-
-/// Typed top-level values of a config (`where` names the file): a single value, a non-empty
-/// list of single values, a whole number in [lo, hi]; InputError naming the key otherwise.
-std::string configScalar(const YAML::Node& cfg, const std::string& key, const std::string& where);
-std::vector<std::string> configList(const YAML::Node& cfg, const std::string& key,
-                                    const std::string& where, const std::string& example);
-int configInteger(const YAML::Node& cfg, const std::string& key, const std::string& where, int lo,
-                  int hi);
 
 void addDynamicsCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
