@@ -23,11 +23,9 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-/// The default of `key` in `defaults`, as text for --help.
-std::string defaultText(Settings defaults, const std::string& key) {
-  SettingsDocumenter d;
-  defaults.visit(d);
-  std::istringstream lines(d.str());
+/// The line of `key` in the documentation `doc` (default, range), for --help.
+std::string defaultText(const std::string& doc, const std::string& key) {
+  std::istringstream lines(doc);
   std::string line;
   while (std::getline(lines, line)) {
     const std::string head = "  " + key + " ";
@@ -65,7 +63,8 @@ SettingsOptions::SettingsOptions(CLI::App& sub, Settings defaults,
   SettingsDocumenter d;
   Settings shown = defaults_;
   shown.visit(d);
-  std::istringstream lines(d.str());
+  doc_ = d.str();
+  std::istringstream lines(doc_);
   std::string line, footer = "Settings (KEY [unit] = default  range  meaning):\n";
   while (std::getline(lines, line)) {
     const std::string key = line.substr(2, line.find_first_of(" .", 2) - 2);
@@ -79,7 +78,7 @@ SettingsOptions::SettingsOptions(CLI::App& sub, Settings defaults,
 void SettingsOptions::shorthand(const std::string& flag, const std::string& key,
                                 const std::string& doc) {
   Shorthand s{flag, key, false, std::make_shared<std::string>(), nullptr, nullptr};
-  sub_.add_option(flag, *s.value, doc + " (= --set " + key + "; " + defaultText(defaults_, key) + ")")
+  sub_.add_option(flag, *s.value, doc + " (= --set " + key + "; " + defaultText(doc_, key) + ")")
       ->type_name("VALUE");
   shorthands_.push_back(s);
 }

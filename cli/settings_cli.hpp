@@ -49,6 +49,7 @@ class SettingsOptions {
   };
   CLI::App& sub_;
   Settings defaults_;
+  std::string doc_;  ///< documentation of the defaults (one line per key)
   std::vector<std::string> sections_;
   std::shared_ptr<std::string> config_;
   std::shared_ptr<std::vector<std::string>> sets_;

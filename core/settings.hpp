@@ -212,41 +212,6 @@ class SettingsSetter {
   std::vector<std::string> keys_;  ///< every key seen, for the message of finish()
 };
 
-/// Visitor: the range of one field, found by key (flags that set a field check its range).
-class RangeFinder {
- public:
-  explicit RangeFinder(std::string key) : key_(std::move(key)) {}
-  template <class T>
-  void field(const char* key, T&, const char*, const Range& r, const char*) {
-    if (key_ == path_.name(key)) range_ = r, found_ = true;
-  }
-  void flag(const char*, bool&, const char*) {}
-  void choice(const char*, std::string&, const Choices&, const char*) {}
-  void text(const char*, std::string&, const char*) {}
-  void list(const char*, std::vector<std::string>&, const char*) {}
-  template <class S>
-  void section(const char* key, S& s) {
-    path_.enter(key, s, *this);
-  }
-  Range range() const {
-    if (!found_) throw std::logic_error("no settings field '" + key_ + "'");
-    return range_;
-  }
-
- private:
-  std::string key_;
-  SettingsPath path_;
-  Range range_{0, 0};
-  bool found_ = false;
-};
-
-template <class S>
-Range findSettingRange(S s, const std::string& key) {
-  RangeFinder f(key);
-  s.visit(f);
-  return f.range();
-}
-
 template <class S>
 void checkSettings(S& s, const std::string& prefix) {
   RangeChecker c(prefix);

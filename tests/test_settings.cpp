@@ -146,7 +146,6 @@ TEST(Settings, DocumentationListsDottedKeys) {
   EXPECT_NE(doc.find("  inner.gain [1/s] = 0.1  [0, 10]  a gain"), std::string::npos) << doc;
   EXPECT_NE(doc.find("  mode = fast  fast|exact  a mode"), std::string::npos) << doc;
   EXPECT_NE(doc.find("  names = [C1, C5]  names"), std::string::npos) << doc;
-  EXPECT_EQ(findSettingRange(Outer{}, "inner.count").hi, 100.0);
 }
 
 TEST(Settings, FlagStyleRangeMessages) {
