@@ -73,6 +73,11 @@ std::string formatSettingsFile(Settings s, const std::vector<std::string>& secti
     out += "    - {file: " + quoted(file) + ", sha256: " +
            quoted(calcSha256(readInputFile(file, "robot", kMaxUrdfBytes))) + "}\n";
   }
+  // A measured latency makes the run depend on this machine's speed and load.
+  out += s.control.mpc.latency == "measured"
+             ? "  reproducible: false  # mpc.latency = measured: the run depends on this "
+               "machine's speed and load\n"
+             : "  reproducible: true  # same settings, same outputs (timings aside)\n";
   out +=
       "  started_utc: " + quoted(started_utc) + "\n"
       "  finished_utc: " + quoted(nowUtc()) + "\n";

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "analysis/batch.hpp"
 #include "analysis/plot.hpp"
 #include "analysis/settings_file.hpp"
 #include "analysis/settings_tree.hpp"
@@ -23,42 +24,43 @@ namespace trotlab {
 namespace {
 
 struct Run {
-  std::string robot, config, label;
-  std::shared_ptr<const Model> model;
-  RolloutSettings rollout;
-  std::vector<ConfigurationSwitch> switches;
-  RolloutResult result;
-  std::shared_ptr<const Terrain> terrain;  ///< null: flat ground
-  std::string robot_spec;                  ///< as given: a shipped name or a URDF path
+  std::string robot, config, label;  ///< robot name, configuration (the first), file label
+  RolloutJob job;
+  RolloutOutcome outcome;
+  const RolloutResult& result() const { return outcome.result; }
+  const Model& model() const { return *job.model; }
 };
 
-/// The settings of one run as a rollout's (`trotlab rollout --config` replays it).
-Settings runSettings(const Settings& st, const Run& run) {
+/// A run of a study: the study's settings with this run's robot, configuration and
+/// changes; built (and checked) at once.
+Run makeRun(RolloutJobBuilder& builder, Settings r, const std::string& robot_spec,
+            const std::string& config, const std::string& label_suffix) {
+  r.robot = robot_spec;
+  r.controller = config;
+  Run run;
+  run.config = config;
+  run.job = builder.build(r, "");
+  run.robot = run.job.model->name();
+  run.label = run.robot + "_" + label_suffix;
+  run.job.label = run.label;
+  return run;
+}
+
+/// The study's settings as a plain rollout's: no pushes, switches or scenario of its own.
+Settings plainRollout(const Settings& st) {
   Settings r = st;
-  r.robot = run.robot_spec;
-  r.controller = run.config;
-  r.rollout = run.rollout;
-  r.scenario = run.terrain ? st.scenario : "";
+  r.scenario.clear();
   r.pushes.clear();
-  for (const Push& p : run.rollout.pushes) {
-    r.pushes.push_back(formatShortestNumber(p.magnitude) + "@" + formatShortestNumber(p.start) + "+" +
-                       formatShortestNumber(p.duration) + "@" + (p.body_frame ? "body:" : "world:") +
-                       formatShortestNumber(p.direction.x()) + "," + formatShortestNumber(p.direction.y()) +
-                       "," + formatShortestNumber(p.direction.z()));
-  }
-  r.rollout.pushes.clear();  // given as text above
   r.switches.clear();
-  for (const auto& sw : run.switches) {
-    r.switches.push_back(sw.configuration.name + "@" + formatShortestNumber(sw.t));
-  }
   return r;
 }
 
 /// Writes a run's rollout outputs and its settings (DIR/<label>_settings.yaml).
-void writeRunOutputs(const std::filesystem::path& dir, const Settings& st, const Run& run,
-                     const std::string& started, const std::string& controller_text) {
-  writeRolloutOutputs(dir, run.label + "_", *run.model, run.result, run.rollout, controller_text);
-  writeSettingsFile(dir, runSettings(st, run), kRolloutSections, started, {run.robot_spec},
+void writeRunOutputs(const std::filesystem::path& dir, const Run& run, const std::string& started,
+                     const std::string& controller_text) {
+  writeRolloutOutputs(dir, run.label + "_", run.model(), run.result(), run.outcome.metrics,
+                      run.job.rollout, controller_text);
+  writeSettingsFile(dir, run.job.settings, kRolloutSections, started, {run.job.settings.robot},
                     run.label + "_settings.yaml");
 }
 
@@ -79,51 +81,15 @@ PlotInputs collectPlotInputs(const std::vector<Run>& runs, const std::filesystem
   return in;
 }
 
-void executeRun(Run& run, const StudyBase& base) {
-  const ControllerSettings& cs = base.controller;
-  const std::shared_ptr<const Terrain> terrain =
-      run.terrain ? run.terrain : std::make_shared<FlatTerrain>();
-  Plant plant(run.model, terrain, base.plant);
-  LocomotionController controller(run.model, findConfiguration(run.config), cs,
-                                  findGaitSequence(cs.gait.sequence));
-  if (run.terrain) setupTerrainAwareness(controller, run.model, run.terrain, base.footholds,
-                                        base.swing_reach);
-  run.result = runRollout(plant, controller, run.rollout, run.switches);
-}
-
-// Runs independent rollouts on `jobs` threads; results do not depend on the thread count.
-void executeAll(std::vector<Run>& runs, const StudyBase& base, const StudySettings& s) {
-  std::vector<std::exception_ptr> errors(runs.size());
-  std::size_t next = 0;
-  std::mutex m;
-  auto worker = [&] {
-    while (true) {
-      std::size_t i;
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (next >= runs.size()) return;
-        i = next++;
-      }
-      try {
-        executeRun(runs[i], base);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const int n = std::max(1, std::min<int>(s.jobs, static_cast<int>(runs.size())));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-RolloutSettings baseRollout(const StudyBase& base, double duration) {
-  RolloutSettings r = base.rollout;
-  r.duration = duration;
-  return r;
+// Runs the study's rollouts on study.jobs threads; results do not depend on the count.
+void executeAll(std::vector<Run>& runs, const StudySettings& s) {
+  std::vector<RolloutJob> jobs;
+  for (const Run& r : runs) jobs.push_back(r.job);
+  BatchOptions options;
+  options.jobs = s.jobs;
+  options.progress_label = "study";
+  std::vector<RolloutOutcome> outcomes = runBatch(jobs, options);
+  for (std::size_t i = 0; i < runs.size(); ++i) runs[i].outcome = std::move(outcomes[i]);
 }
 
 std::string tableRow(const char* fmt_, ...) __attribute__((format(printf, 1, 2)));
@@ -138,88 +104,72 @@ std::string tableRow(const char* fmt_, ...) {
 
 }  // namespace
 
-StudyBase makeStudyBase(const Settings& st) {
-  StudyBase b;
-  b.controller = st.control;
-  b.plant = st.plant;
-  b.rollout = st.rollout;
-  b.footholds = st.footholds;
-  b.footholds.step_height = st.control.gait.step_height;
-  b.swing_reach = st.swing_reach;
-  return b;
-}
-
 std::string runCompensationStudy(const std::vector<std::string>& robots, const Settings& st,
                                  const std::filesystem::path& dir) {
   const std::string started = nowUtc();
-  const StudyBase base = makeStudyBase(st);
   const StudySettings& s = st.study;
   const std::vector<std::string> configs = configurationNames();
+  RolloutJobBuilder builder;
+  const Settings plain = plainRollout(st);
   std::vector<Run> runs;
   for (const auto& robot : robots) {
-    const auto model = Model::load(robot);
-    for (const auto& c : configs) {
-      Run r{model->name(), c, model->name() + "_" + c, model, baseRollout(base, base.rollout.duration), {}, {},
-            nullptr, robot};
-      runs.push_back(std::move(r));
-    }
+    for (const auto& c : configs) runs.push_back(makeRun(builder, plain, robot, c, c));
     // The thesis' protocol: one continuous trot switching C1 -> C2 -> ... -> C6.
-    Run p{model->name(), "C1", model->name() + "_protocol", model,
-          baseRollout(base, s.segment * configs.size()), {}, {}, nullptr, robot};
+    Settings p = plain;
+    p.rollout.duration = s.segment * configs.size();
     for (std::size_t i = 1; i < configs.size(); ++i) {
-      p.switches.push_back({p.rollout.settle + s.segment * i, findConfiguration(configs[i])});
+      p.switches.push_back(configs[i] + "@" +
+                           formatShortestNumber(p.rollout.settle + s.segment * i));
     }
-    runs.push_back(std::move(p));
+    runs.push_back(makeRun(builder, p, robot, "C1", "protocol"));
   }
-  executeAll(runs, base, s);
+  executeAll(runs, s);
 
   ensureOutputDirectory(dir);
-  CsvWriter csv(dir / "compensation_summary.csv",
-                {"robot", "run", "configuration", "components", "status", "t_from[s]",
-                 "t_to[s]", "rms_verr[m/s]", "max_verr[m/s]", "rms_roll[rad]", "rms_pitch[rad]",
-                 "rms_wl_force[N]", "max_wl_force[N]", "rms_wl_moment[N*m]",
-                 "max_wl_moment[N*m]", "mean_vx[m/s]"});
+  std::vector<std::string> header{"robot", "run", "configuration", "components"};
+  for (const auto& h : metricHeaders(true, false)) header.push_back(h);
+  CsvWriter csv(dir / "compensation_summary.csv", header);
   std::string text = tableRow("%-8s %-9s %-4s %-14s %-6s %9s %9s %9s %9s %9s %9s %9s\n",
                               "robot", "run", "cfg", "components", "status", "rmsVerr",
                               "maxVerr", "rmsRoll", "rmsPitch", "rms|wl|", "max|wl|", "meanVx");
   auto addRow = [&](const Run& run, const std::string& config, const std::string& kind,
                     double from, double to) {
-    const RolloutMetrics m =
-        calcRolloutMetrics(run.result, run.model->getNominalTrunkHeight(), from, to);
-    const std::string status = run.result.end_time + 1e-9 < to ? run.result.status : "ok";
+    RolloutMetrics m = calcRolloutMetrics(run.result(), run.model().getNominalTrunkHeight(),
+                                          from, to, run.job.uses_mpc() ? st.control.mpc.rate : 0.0);
+    if (run.result().end_time + 1e-9 >= to) {  // the run outlived this segment
+      m.status = RolloutStatus::Ok;
+      m.reason.clear();
+    }
     const std::string comp = findConfiguration(config).describe();
-    csv.rowCells({run.robot, kind, config, comp, status, formatNumber(from, 6),
-                  formatNumber(to, 6), formatNumber(m.rms_velocity_error, 6),
-                  formatNumber(m.max_velocity_error, 6), formatNumber(m.rms_roll, 6),
-                  formatNumber(m.rms_pitch, 6), formatNumber(m.rms_wl_force, 6),
-                  formatNumber(m.max_wl_force, 6), formatNumber(m.rms_wl_moment, 6),
-                  formatNumber(m.max_wl_moment, 6), formatNumber(m.mean_vx, 6)});
+    std::vector<std::string> cells{run.robot, kind, config, comp};
+    for (auto& c : metricCells(m, true, false)) cells.push_back(std::move(c));
+    csv.rowCells(cells);
     text += tableRow("%-8s %-9s %-4s %-14s %-6s %9.4f %9.4f %9.5f %9.5f %9.2f %9.2f %9.4f\n",
                      run.robot.c_str(), kind.c_str(), config.c_str(), comp.c_str(),
-                     status.c_str(), m.rms_velocity_error, m.max_velocity_error, m.rms_roll,
-                     m.rms_pitch, m.rms_wl_force, m.max_wl_force, m.mean_vx);
+                     toString(m.status), m.rms_verr, m.max_verr, m.rms_roll, m.rms_pitch,
+                     m.rms_wl_force, m.max_wl_force, m.mean_vx);
   };
   for (const Run& run : runs) {
-    if (run.switches.empty()) {
-      addRow(run, run.config, "separate", run.result.metrics_start,
-             run.rollout.settle + run.rollout.duration);
+    const RolloutSettings& rs = run.job.rollout;
+    if (run.job.switches.empty()) {
+      addRow(run, run.config, "separate", run.result().metrics_start, rs.settle + rs.duration);
     } else {
       for (std::size_t i = 0; i < configs.size(); ++i) {
-        const double t0 = run.rollout.settle + s.segment * i +
-                          (i == 0 ? std::max(run.rollout.ramp, s.transition) : s.transition);
-        addRow(run, configs[i], "protocol", t0, run.rollout.settle + s.segment * (i + 1) - 1e-6);
+        const double t0 = rs.settle + s.segment * i +
+                          (i == 0 ? std::max(rs.ramp, s.transition) : s.transition);
+        addRow(run, configs[i], "protocol", t0, rs.settle + s.segment * (i + 1) - 1e-6);
       }
     }
   }
   for (Run& run : runs) {
-    writeRunOutputs(dir, st, run, started, run.switches.empty() ? run.config : "protocol C1-C6");
+    writeRunOutputs(dir, run, started, run.job.switches.empty() ? run.config : "protocol C1-C6");
   }
   csv.commit();  // the summary after every per-run file
   for (const auto& robot : robots) {
     const std::string name = Model::load(robot)->name();
     const PlotInputs in = collectPlotInputs(
         runs, dir, [](const Run& r) { return r.config; },
-        [&](const Run& r) { return r.robot == name && r.switches.empty(); });
+        [&](const Run& r) { return r.robot == name && r.job.switches.empty(); });
     renderPlot("compensation.gp",
                {{"csvs", in.csvs}, {"names", in.names},
                 {"title", name + ": velocity error, C1-C6"}},
@@ -231,14 +181,12 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
 std::string runTerrainStudy(const std::vector<std::string>& robots, const Settings& st,
                             const std::filesystem::path& dir) {
   const std::string started = nowUtc();
-  const StudyBase base = makeStudyBase(st);
   const StudySettings& s = st.study;
   const std::vector<std::string>& configs = st.controllers;
   const std::filesystem::path scenario = st.scenario;
   require(!st.scenario.empty(), "scenario: the terrain study needs a scenario file");
   require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
   require(!robots.empty(), "robot: at least one robot is needed");
-  const std::shared_ptr<const Terrain> terrain = loadScenario(scenario);
   std::mt19937 rng(static_cast<unsigned>(s.seed));
   const int trials = s.trials;
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -250,61 +198,62 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
     const double yaw = 0.05 * U(rng);
     starts.push_back(Vec3(0.0, y, yaw));
   }
+  RolloutJobBuilder builder;
+  Settings base = st;
+  base.pushes.clear();
+  base.switches.clear();
   std::vector<Run> runs;
+  std::vector<int> trial_of;
   for (const auto& robot : robots) {
-    const auto model = Model::load(robot);
     for (const auto& c : configs) {
       for (int k = 0; k < trials; ++k) {
-        Run r{model->name(), c, model->name() + "_terrain_" + c + "_" + std::to_string(k),
-              model, baseRollout(base, base.rollout.duration), {}, {}, terrain, robot};
-        r.rollout.start = base.rollout.start + starts[k];
-        runs.push_back(std::move(r));
+        Settings r = base;
+        r.rollout.start = st.rollout.start + starts[k];
+        runs.push_back(makeRun(builder, r, robot, c, "terrain_" + c + "_" + std::to_string(k)));
+        trial_of.push_back(k);
       }
     }
   }
-  executeAll(runs, base, s);
+  executeAll(runs, s);
   ensureOutputDirectory(dir);
-  CsvWriter csv(dir / "terrain_summary.csv",
-                {"robot", "configuration", "trial", "status", "crossed[-]", "end_time[s]",
-                 "distance[m]", "mean_vx[m/s]", "rms_pitch[rad]", "max_pitch[rad]",
-                 "height_std[m]", "max_prediction_error[m]", "reason"});
+  std::vector<std::string> header{"robot", "configuration", "trial", "crossed[-]",
+                                  "height_std[m]"};
+  for (const auto& h : metricHeaders(true, false)) header.push_back(h);
+  CsvWriter csv(dir / "terrain_summary.csv", header);
   std::string text = tableRow("%-8s %-4s %5s %-8s %7s %8s %8s %9s %9s %9s %9s\n", "robot",
                               "cfg", "trial", "status", "crossed", "dist[m]", "vx", "rmsPitch",
                               "maxPitch", "heightStd", "maxPred");
   int crossed_count = 0;
-  for (Run& run : runs) {
-    const RolloutResult& r = run.result;
-    const RolloutMetrics m = calcRolloutMetrics(r, run.model->getNominalTrunkHeight(),
-                                                r.metrics_start, r.end_time);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Run& run = runs[i];
+    const RolloutResult& r = run.result();
+    const RolloutMetrics& m = run.outcome.metrics;
+    const Terrain& terrain = *run.job.terrain;
     // Trunk height above the terrain: its spread over the crossing.
     double sum = 0.0, sum2 = 0.0;
     long n = 0;
     for (const RolloutSample& smp : r.samples) {
       if (smp.t < r.metrics_start) continue;
-      const double h = smp.x.p_WB.z() - terrain->findHeight(smp.x.p_WB.x(), smp.x.p_WB.y());
+      const double h = smp.x.p_WB.z() - terrain.findHeight(smp.x.p_WB.x(), smp.x.p_WB.y());
       sum += h;
       sum2 += h * h;
       ++n;
     }
     const double height_std = n ? std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))) : 0.0;
-    double max_pred = 0.0;
-    for (const auto& p : m.prediction) max_pred = std::max(max_pred, p.max_apex);
-    const double dist = r.samples.empty() ? 0.0
-                                          : r.samples.back().x.p_WB.x() - run.rollout.start.x();
-    const int trial = std::stoi(run.label.substr(run.label.rfind('_') + 1));
-    const bool crossed = r.status == "ok" && (s.finish_x <= 0.0 || (!r.samples.empty() &&
-                                                                   r.samples.back().x.p_WB.x() >=
-                                                                       s.finish_x));
+    const int trial = trial_of[i];
+    const bool crossed = !m.fell() && (s.finish_x <= 0.0 || (!r.samples.empty() &&
+                                                            r.samples.back().x.p_WB.x() >=
+                                                                s.finish_x));
     crossed_count += crossed;
-    csv.rowCells({run.robot, run.config, std::to_string(trial), r.status, crossed ? "1" : "0",
-                  formatNumber(r.end_time, 6), formatNumber(dist, 6), formatNumber(m.mean_vx, 6),
-                  formatNumber(m.rms_pitch, 6), formatNumber(m.max_pitch, 6),
-                  formatNumber(height_std, 6), formatNumber(max_pred, 6), r.reason});
+    std::vector<std::string> cells{run.robot, run.config, std::to_string(trial),
+                                   crossed ? "1" : "0", formatNumber(height_std, 6)};
+    for (auto& c : metricCells(m, true, false)) cells.push_back(std::move(c));
+    csv.rowCells(cells);
     text += tableRow("%-8s %-4s %5d %-8s %7d %8.3f %8.3f %9.4f %9.4f %9.4f %9.4f\n",
-                     run.robot.c_str(), run.config.c_str(), trial, r.status.c_str(),
-                     crossed ? 1 : 0, dist, m.mean_vx, m.rms_pitch, m.max_pitch, height_std,
-                     max_pred);
-    writeRunOutputs(dir, st, run, started, run.config);
+                     run.robot.c_str(), run.config.c_str(), trial, toString(m.status),
+                     crossed ? 1 : 0, m.distance, m.mean_vx, m.rms_pitch, m.max_pitch,
+                     height_std, m.prediction_all.max);
+    writeRunOutputs(dir, run, started, run.config);
   }
   csv.commit();
   text += tableRow("crossed: %d of %zu trials%s\n", crossed_count, runs.size(),
@@ -321,62 +270,58 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
 
 std::string runPushStudy(const Settings& st, const std::filesystem::path& dir) {
   const std::string started = nowUtc();
-  const StudyBase base = makeStudyBase(st);
   const StudySettings& s = st.study;
   const std::vector<std::string>& configs = st.controllers;
   const std::string& robot = st.robot;
   require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
-  const auto model = Model::load(robot);
-  std::vector<Run> runs;
-  for (const auto& c : configs) {
-    Run r{model->name(), c, model->name() + "_push_" + c, model, baseRollout(base, base.rollout.duration), {},
-          {}, nullptr, robot};
-    for (int k = 0; k < s.pushes; ++k) {
-      Push p;
-      p.magnitude = s.push_force;
-      p.start = s.push_first + k * s.push_interval;
-      p.duration = s.push_duration;
-      r.rollout.pushes.push_back(p);
-    }
-    runs.push_back(std::move(r));
+  RolloutJobBuilder builder;
+  Settings base = plainRollout(st);
+  for (int k = 0; k < s.pushes; ++k) {
+    Push p;
+    p.magnitude = s.push_force;
+    p.start = s.push_first + k * s.push_interval;
+    p.duration = s.push_duration;
+    base.pushes.push_back(formatPush(p));
   }
-  executeAll(runs, base, s);
+  std::vector<Run> runs;
+  for (const auto& c : configs) runs.push_back(makeRun(builder, base, robot, c, "push_" + c));
+  const Model& model = runs.front().model();
+  executeAll(runs, s);
   ensureOutputDirectory(dir);
   CsvWriter csv(dir / "push_summary.csv",
                 {"robot", "configuration", "status", "leg", "touchdowns[-]",
-                 "rms_prediction_error[m]", "max_prediction_error[m]",
-                 "rms_swing_mean_error[m]", "rms_verr[m/s]", "max_verr[m/s]", "rms_roll[rad]",
+                 "rms_pred_error[m]", "max_pred_error[m]",
+                 "rms_pred_swing_mean[m]", "rms_verr[m/s]", "max_verr[m/s]", "rms_roll[rad]",
                  "max_roll[rad]", "rms_pitch[rad]", "max_pitch[rad]"});
   std::string text = tableRow("%-8s %-4s %-6s %-4s %5s %9s %9s %9s %9s %9s %9s\n", "robot",
                               "cfg", "status", "leg", "n", "rmsPred", "maxPred", "rmsVerr",
                               "maxVerr", "maxRoll", "maxPitch");
   std::string pushes;
-  for (const Push& p : runs.front().rollout.pushes)
+  for (const Push& p : runs.front().job.rollout.pushes)
     pushes += (pushes.empty() ? "" : " ") + formatNumber(p.start, 6);
   for (Run& run : runs) {
-    const RolloutMetrics m = calcRolloutMetrics(run.result, model->getNominalTrunkHeight(),
-                                                run.result.metrics_start, run.result.end_time);
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const auto& p = m.prediction[leg];
-      csv.rowCells({run.robot, run.config, run.result.status, std::string(kLegNames[leg]),
-                    std::to_string(p.touchdowns), formatNumber(p.rms_apex, 6),
-                    formatNumber(p.max_apex, 6), formatNumber(p.rms_mean, 6),
-                    formatNumber(m.rms_velocity_error, 6), formatNumber(m.max_velocity_error, 6),
+    const RolloutMetrics& m = run.outcome.metrics;
+    for (int leg = 0; leg <= kNumLegs; ++leg) {  // each leg, then all legs
+      const PredictionStats& p = leg < kNumLegs ? m.prediction[leg] : m.prediction_all;
+      const std::string name = leg < kNumLegs ? std::string(kLegNames[leg]) : "all";
+      csv.rowCells({run.robot, run.config, toString(m.status), name,
+                    std::to_string(p.touchdowns), formatNumber(p.rms, 6),
+                    formatNumber(p.max, 6), formatNumber(p.rms_swing_mean, 6),
+                    formatNumber(m.rms_verr, 6), formatNumber(m.max_verr, 6),
                     formatNumber(m.rms_roll, 6), formatNumber(m.max_roll, 6),
                     formatNumber(m.rms_pitch, 6), formatNumber(m.max_pitch, 6)});
-      text += tableRow("%-8s %-4s %-6s %-4s %5d %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n",
-                       run.robot.c_str(), run.config.c_str(), run.result.status.c_str(),
-                       std::string(kLegNames[leg]).c_str(), p.touchdowns, p.rms_apex,
-                       p.max_apex, m.rms_velocity_error, m.max_velocity_error, m.max_roll,
-                       m.max_pitch);
+      text += tableRow("%-8s %-4s %-6s %-4s %5ld %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n",
+                       run.robot.c_str(), run.config.c_str(), toString(m.status),
+                       name.c_str(), p.touchdowns, p.rms, p.max, m.rms_verr, m.max_verr,
+                       m.max_roll, m.max_pitch);
     }
-    writeRunOutputs(dir, st, run, started, run.config);
+    writeRunOutputs(dir, run, started, run.config);
   }
   csv.commit();
   const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.config; });
   renderPlot("push.gp",
              {{"csvs", in.csvs}, {"names", in.names}, {"pushes", pushes},
-              {"title", model->name() + ": " + std::to_string(s.pushes) + " pushes of " +
+              {"title", model.name() + ": " + std::to_string(s.pushes) + " pushes of " +
                             formatNumber(s.push_force, 6) + " N for " +
                             formatNumber(s.push_duration, 6) + " s along trunk x"}},
              dir / "push.png");

@@ -47,20 +47,7 @@ struct StudySettings {
   }
 };
 
-/// What every run of a study starts from: controller, plant and rollout settings (each
-/// run sets its configuration, duration, pushes or start on a copy).
-struct StudyBase {
-  ControllerSettings controller;
-  PlantSettings plant;
-  RolloutSettings rollout;               ///< command, duration, settle, steering, ...
-  FootholdEvaluationSettings footholds;  ///< terrain runs: the foothold evaluation (4.2.2)
-  SwingReachSettings swing_reach;        ///< terrain runs: the adjuster's reach lookahead
-};
-
 struct Settings;
-
-/// The base of every run of a study, from the settings tree.
-StudyBase makeStudyBase(const Settings& st);
 
 /// Compensation study (C1-C6 and the switching protocol per robot): returns the printed
 /// table; writes into dir, each run with its own <label>_settings.yaml (a rollout's

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "analysis/batch.hpp"
 #include "analysis/rollout_report.hpp"
 #include "cli/common.hpp"
 #include "cli/settings_cli.hpp"
@@ -19,27 +20,9 @@ namespace {
 void runRolloutCommand(const Settings& st, const std::map<std::string, std::string>& given,
                        const std::string& out_dir) {
   const std::string started = nowUtc();
-  RolloutSettings rs = st.rollout;
-  for (const auto& p : st.pushes) rs.pushes.push_back(parsePush(p));
-  const ControlConfiguration config = findConfigurationFor("controller", st.controller);
-  std::vector<ConfigurationSwitch> switches;
-  for (const auto& sw : st.switches) {
-    const auto at = sw.find('@');
-    if (at == std::string::npos) {
-      throw InputError("switches '" + sw + "': expected CONFIG@TIME, e.g. C2@3.0 [s]");
-    }
-    switches.push_back({parseDouble("switches '" + sw + "' time", sw.substr(at + 1)),
-                        findConfigurationFor("switches '" + sw + "'", sw.substr(0, at))});
-  }
-  const bool any_mpc = config.mpc || std::any_of(switches.begin(), switches.end(),
-                                                 [](const auto& w) { return w.configuration.mpc; });
-  if (!any_mpc && (rs.log_mpc || rs.export_qp_at >= 0.0)) {
-    throw InputError(std::string(rs.log_mpc ? "--mpc-log (rollout.log_mpc)" : "--export-qp "
-                                                                              "(rollout.export_qp_at)") +
-                     " has no effect: controller " + st.controller +
-                     " and its switches do not run the MPC (C4-C6 do)");
-  }
-  if (!any_mpc) {
+  RolloutJobBuilder builder;
+  const RolloutJob job = builder.build(st, "rollout");
+  if (!job.uses_mpc()) {
     // MPC keys set on the command line would have no effect: say so (a config file may
     // well carry an mpc section for other configurations).
     for (const auto& [key, where] : given) {
@@ -51,25 +34,11 @@ void runRolloutCommand(const Settings& st, const std::map<std::string, std::stri
       }
     }
   }
-  if (rs.export_qp_at >= 0.0 && rs.export_qp_at > rs.settle + rs.duration) {
-    throw InputError("--export-qp (rollout.export_qp_at) = " + fmt(rs.export_qp_at) +
-                     " s is after the end of the run (" + fmt(rs.settle + rs.duration) + " s)");
-  }
-  const GaitSequence seq = findGaitSequence(st.control.gait.sequence);
-  const auto model = Model::load(st.robot);
-  std::shared_ptr<const Terrain> terrain = std::make_shared<FlatTerrain>();
-  if (!st.scenario.empty()) terrain = loadScenario(st.scenario);
-  Plant plant(model, terrain, st.plant);
-  LocomotionController controller(model, config, st.control, seq);
-  if (!st.scenario.empty()) {
-    FootholdEvaluationSettings fs = st.footholds;
-    fs.step_height = st.control.gait.step_height;
-    setupTerrainAwareness(controller, model, terrain, fs, st.swing_reach);
-  }
-  const RolloutResult r = runRollout(plant, controller, rs, switches);
+  const RolloutOutcome r = runJob(job);
   ensureOutputDirectory(out_dir);
   writeSettingsFile(out_dir, st, kRolloutSections, started, {st.robot});
-  const std::string summary = writeRolloutOutputs(out_dir, "", *model, r, rs, st.controller);
+  const std::string summary =
+      writeRolloutOutputs(out_dir, "", *job.model, r.result, r.metrics, job.rollout, st.controller);
   std::cout << summary;
 }
 

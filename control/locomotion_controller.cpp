@@ -52,6 +52,8 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
                       "rate " + fmt(settings_.task_rate) + " Hz";
   }
   ticks_per_solve_ = std::max(1, static_cast<int>(std::lround(ratio)));
+  measured_latency_ = settings_.mpc.latency == "measured";
+  fixed_latency_ = measured_latency_ ? 0.0 : std::stod(settings_.mpc.latency);  // checked above
   checkConfiguration(config_);
   require(settings_.mapper.f_min < settings_.mapper.f_max,
           "mapper.f_min must be below mapper.f_max");
@@ -110,6 +112,7 @@ void LocomotionController::reset(const RobotState& x0) {
   for (auto& t : track_) t = SwingTrack{};
   tick_ = 0;
   have_solution_ = false;
+  pending_.reset();
   mpc_log_.clear();
   // Footholds: where the feet stand now; the ground reference is their mean height.
   ground_ = 0.0;
@@ -448,7 +451,8 @@ Wrench LocomotionController::calcPdWrench(const ControllerInput& in, double dt, 
 void LocomotionController::updateMpc(const ControllerInput& in,
                                      const std::array<Vec3, kNumLegs>& p_contact) {
   const Data& data = *data_;
-  const bool solve_now = !have_solution_ || tick_ % ticks_per_solve_ == 0;
+  const bool solve_now = !pending_ && (!have_solution_ || tick_ % ticks_per_solve_ == 0);
+  bool applied_now = false;
   if (solve_now) {
     const auto t0 = std::chrono::steady_clock::now();
     MpcInput mi;
@@ -479,18 +483,29 @@ void LocomotionController::updateMpc(const ControllerInput& in,
     rec.dt = pb.dt;
     rec.solve_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (log_mpc_) {
+      rec.x_ref = pb.x_ref;
+      rec.x_pred = r.status == QpStatus::Solved ? r.x_pred
+                   : have_solution_            ? last_.x_pred
+                                               : std::vector<MpcState>{};
+    }
     if (r.status == QpStatus::Solved) {
-      last_ = std::move(r);
-      have_solution_ = true;
-      t_solution_ = in.t;
+      const double latency = measured_latency_ ? rec.solve_time : fixed_latency_;
+      pending_ = PendingPlan{std::move(r), in.t, in.t + latency, latency};
     } else {
       rec.fallback = true;
     }
-    if (log_mpc_) {
-      rec.x_ref = pb.x_ref;
-      rec.x_pred = have_solution_ ? last_.x_pred : std::vector<MpcState>{};
-    }
     mpc_log_.push_back(std::move(rec));
+  }
+  if (pending_ && in.t + 1e-9 >= pending_->t_apply) {
+    // The plan's latency has passed: it replaces the one in use, indexed from the time of
+    // the state it was solved from.
+    last_ = std::move(pending_->result);
+    t_solution_ = pending_->t_state;
+    plan_latency_ = pending_->latency;
+    have_solution_ = true;
+    applied_now = true;
+    pending_.reset();
   }
   // (5.23) from the input in force now: the newest solution's first input, or, after a
   // failed solve, the last good solution shifted to the current time.
@@ -503,7 +518,7 @@ void LocomotionController::updateMpc(const ControllerInput& in,
     // An open-loop plan goes stale: it is used for two MPC periods at most.
     const double age = in.t - t_solution_;
     if (j >= static_cast<int>(last_.forces.size()) ||
-        age > 2.0 / settings_.mpc.rate + 1e-9) {
+        age > 2.0 / settings_.mpc.rate + plan_latency_ + 1e-9) {
       ok = false;
     }
     else {
@@ -519,7 +534,7 @@ void LocomotionController::updateMpc(const ControllerInput& in,
     out_.trunk_source = 3;
     return;
   }
-  if (solve_now || out_.trunk_source == 2) {
+  if (solve_now || applied_now || out_.trunk_source == 2) {
     // Held (zero-order hold) until the next solve: w_MPC about the CoM at solve time.
     std::array<Vec3, kNumLegs> p = p_contact;
     out_.w_mpc = calcMpcWrench(F, p, data.p_WC);

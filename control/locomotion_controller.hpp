@@ -8,6 +8,7 @@
 // One update() per control tick (250 Hz).
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "control/configuration.hpp"
@@ -289,8 +290,18 @@ class LocomotionController {
   std::string mpc_rate_error_;  ///< why the MPC cannot run at these rates ("" = it can)
   int ticks_per_solve_ = 10;
   bool have_solution_ = false;
-  double t_solution_ = 0.0;
+  double t_solution_ = 0.0;     ///< [s] time of the state the plan in use was solved from
+  double plan_latency_ = 0.0;   ///< [s] latency of the plan in use
   MpcResult last_;
+  /// A solved plan waiting for its latency to pass (mpc.latency); no new solve starts
+  /// while one is pending, as a solver busy on a robot.
+  struct PendingPlan {
+    MpcResult result;
+    double t_state = 0.0, t_apply = 0.0, latency = 0.0;
+  };
+  std::optional<PendingPlan> pending_;
+  bool measured_latency_ = false;
+  double fixed_latency_ = 0.0;  ///< [s]
   bool log_mpc_ = false;
   std::vector<MpcSolveRecord> mpc_log_;
 };

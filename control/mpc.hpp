@@ -57,6 +57,9 @@ struct MpcSettings {
                                     ///< the attitude reference (1 = the plane, 0 = level)
   double reference_smoothing = 0.25;  ///< [s] height, roll and pitch references averaged
                                       ///< over this window (0 = the plane's steps)
+  /// [s] a solve's result is applied this long after the state it was solved from (the
+  /// previous plan is held until then), or "measured": the solve's own compute time.
+  std::string latency = "0";
   template <class V>
   void visit(V& v) {
     v.choice("formulation", formulation, {"condensed", "sparse"},
@@ -86,6 +89,11 @@ struct MpcSettings {
             "the footholds plane steps when a foot lands on a new height; height, roll and "
             "pitch references are averaged over this window centred on each sample (a ramp "
             "across the step instead of a vertical-velocity spike); 0 = steps");
+    v.quantity("latency", latency, "s", Range::closed(0, 1), {"measured"},
+               "a solve's result is applied this long after the state it was solved from, the "
+               "previous plan held until then, as on a robot; 'measured': the solve's own "
+               "compute time (the run then depends on the machine's speed and load and is "
+               "not reproducible byte for byte); 0 = at once");
     v.field("max_qp_iterations", max_qp_iterations, "-", Range::closed(1, 10000),
             "QP iterations per solve (beyond: failed solve, fallback)");
   }

@@ -15,8 +15,9 @@
 //   };
 //
 // Field kinds: field (double or int, with unit and range), flag (bool), choice (one of a
-// list of names), text (a name or path), list (names), and section (a nested struct with
-// its own visit(), addressed as "section.key").
+// list of names), quantity (a number with unit and range, or one of a few words, e.g.
+// `mpc.latency: 0.01 | measured`), text (a name or path), list (names), and section (a
+// nested struct with its own visit(), addressed as "section.key").
 #include <functional>
 #include <set>
 #include <sstream>
@@ -50,6 +51,10 @@ using Choices = std::vector<std::string>;
 void checkRange(const std::string& name, double value, const std::string& unit, const Range& r);
 /// InputError naming `name` unless `value` is one of `choices`.
 void checkChoice(const std::string& name, const std::string& value, const Choices& choices);
+/// A quantity's text, normalised: one of `words`, or a number within `r` (written in its
+/// shortest round-trip form). InputError naming `name`, the value and what is allowed.
+std::string checkQuantity(const std::string& name, const std::string& value, const char* unit,
+                          const Range& r, const Choices& words);
 
 /// Dotted names of nested sections: "mpc.samples".
 class SettingsPath {
@@ -84,6 +89,10 @@ class RangeChecker {
   void choice(const char* key, std::string& v, const Choices& c, const char*) {
     checkChoice(name(key), v, c);
   }
+  void quantity(const char* key, std::string& v, const char* unit, const Range& r,
+                const Choices& words, const char*) {
+    checkQuantity(name(key), v, unit, r, words);
+  }
   void text(const char*, std::string&, const char*) {}
   void list(const char*, std::vector<std::string>&, const char*) {}
   template <class S>
@@ -109,6 +118,8 @@ class SettingsDocumenter {
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
   void flag(const char* key, bool& v, const char* doc);
   void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void quantity(const char* key, std::string& v, const char* unit, const Range& r,
+                const Choices& words, const char* doc);
   void text(const char* key, std::string& v, const char* doc);
   void list(const char* key, std::vector<std::string>& v, const char* doc);
   template <class S>
@@ -135,6 +146,8 @@ class YamlSettingsReader {
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
   void flag(const char* key, bool& v, const char* doc);
   void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void quantity(const char* key, std::string& v, const char* unit, const Range& r,
+                const Choices& words, const char* doc);
   void text(const char* key, std::string& v, const char* doc);
   void list(const char* key, std::vector<std::string>& v, const char* doc);
   template <class S>
@@ -164,6 +177,8 @@ class YamlSettingsWriter {
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
   void flag(const char* key, bool& v, const char* doc);
   void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void quantity(const char* key, std::string& v, const char* unit, const Range& r,
+                const Choices& words, const char* doc);
   void text(const char* key, std::string& v, const char* doc);
   void list(const char* key, std::vector<std::string>& v, const char* doc);
   template <class S>
@@ -195,6 +210,8 @@ class SettingsSetter {
   void field(const char* key, int& v, const char* unit, const Range& r, const char* doc);
   void flag(const char* key, bool& v, const char* doc);
   void choice(const char* key, std::string& v, const Choices& c, const char* doc);
+  void quantity(const char* key, std::string& v, const char* unit, const Range& r,
+                const Choices& words, const char* doc);
   void text(const char* key, std::string& v, const char* doc);
   void list(const char* key, std::vector<std::string>& v, const char* doc);
   template <class S>

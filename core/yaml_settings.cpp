@@ -96,6 +96,20 @@ void checkChoice(const std::string& name, const std::string& value, const Choice
   }
 }
 
+std::string checkQuantity(const std::string& name, const std::string& value, const char* unit,
+                          const Range& r, const Choices& words) {
+  if (std::find(words.begin(), words.end(), value) != words.end()) return value;
+  double x = 0.0;
+  try {
+    x = parseDouble(name, value);
+  } catch (const InputError&) {
+    throw InputError(name + ": '" + value + "' is neither a number [" + unit + "] in " + r.str() +
+                     " nor one of " + joined(words));
+  }
+  checkRange(name, x, unit, r);
+  return formatShortestNumber(x);
+}
+
 // ---- documentation --------------------------------------------------------------------------
 
 void SettingsDocumenter::field(const char* key, double& v, const char* unit, const Range& r,
@@ -115,6 +129,11 @@ void SettingsDocumenter::flag(const char* key, bool& v, const char* doc) {
 void SettingsDocumenter::choice(const char* key, std::string& v, const Choices& c,
                                 const char* doc) {
   out_ << "  " << path_.name(key) << " = " << v << "  " << joined(c, "|") << "  " << doc << "\n";
+}
+void SettingsDocumenter::quantity(const char* key, std::string& v, const char* unit,
+                                  const Range& r, const Choices& words, const char* doc) {
+  out_ << "  " << path_.name(key) << " [" << unit << "] = " << v << "  " << r.str() << "|"
+       << joined(words, "|") << "  " << doc << "\n";
 }
 void SettingsDocumenter::text(const char* key, std::string& v, const char* doc) {
   out_ << "  " << path_.name(key) << " = " << (v.empty() ? "\"\"" : v) << "  " << doc << "\n";
@@ -204,6 +223,14 @@ void YamlSettingsReader::choice(const char* key, std::string& v, const Choices& 
   v = s;
 }
 
+void YamlSettingsReader::quantity(const char* key, std::string& v, const char* unit,
+                                  const Range& r, const Choices& words, const char*) {
+  YAML::Node n;
+  if (!impl_->get(key, n)) return;
+  const std::string what = "a number [" + std::string(unit) + "] or one of " + joined(words);
+  v = checkQuantity(impl_->name(key), impl_->scalar(n, key, what.c_str()), unit, r, words);
+}
+
 void YamlSettingsReader::text(const char* key, std::string& v, const char*) {
   YAML::Node n;
   if (!impl_->get(key, n)) return;
@@ -277,6 +304,12 @@ void YamlSettingsWriter::choice(const char* key, std::string& v, const Choices& 
   if (!wanted(key)) return;
   line(std::string(key) + ": " + yamlScalar(v), joined(c, "|") + " " + doc);
 }
+void YamlSettingsWriter::quantity(const char* key, std::string& v, const char* unit,
+                                  const Range& r, const Choices& words, const char* doc) {
+  if (!wanted(key)) return;
+  line(std::string(key) + ": " + yamlScalar(v),
+       std::string("[") + unit + "] " + r.str() + "|" + joined(words, "|") + " " + doc);
+}
 void YamlSettingsWriter::text(const char* key, std::string& v, const char* doc) {
   if (!wanted(key)) return;
   line(std::string(key) + ": " + (v.empty() ? std::string("\"\"") : yamlScalar(v)), doc);
@@ -318,6 +351,10 @@ void SettingsSetter::choice(const char* key, std::string& v, const Choices& c, c
   if (!matches(key)) return;
   checkChoice(name(key), value_, c);
   v = value_;
+}
+void SettingsSetter::quantity(const char* key, std::string& v, const char* unit, const Range& r,
+                              const Choices& words, const char*) {
+  if (matches(key)) v = checkQuantity(name(key), value_, unit, r, words);
 }
 void SettingsSetter::text(const char* key, std::string& v, const char*) {
   if (matches(key)) v = value_;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ostream>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -57,6 +58,17 @@ Vec3 rollPitchYaw(const Mat3& R) {
               std::atan2(R(1, 0), R(0, 0)));
 }
 
+const char* toString(RolloutStatus s) {
+  switch (s) {
+    case RolloutStatus::Ok: return "ok";
+    case RolloutStatus::Fell: return "fell";
+    case RolloutStatus::Diverged: return "diverged";
+  }
+  return "?";
+}
+
+std::ostream& operator<<(std::ostream& os, RolloutStatus s) { return os << toString(s); }
+
 RobotState standingState(const Model& model) {
   RobotState x;
   x.q = model.getNominalJointAngles();
@@ -65,7 +77,8 @@ RobotState standingState(const Model& model) {
 }
 
 RolloutResult runRollout(Plant& plant, LocomotionController& controller,
-                         const RolloutSettings& s, const std::vector<ConfigurationSwitch>& switches) {
+                         const RolloutSettings& s, const std::vector<ConfigurationSwitch>& switches,
+                         bool show_progress) {
   RolloutSettings checked = s;
   checkSettings(checked, "");
   const double t_end = s.settle + s.duration;
@@ -108,7 +121,8 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
   const double h_nom = model.getNominalTrunkHeight();
   std::size_t next_switch = 0;
   controller.setLogMpc(s.log_mpc);
-  Progress progress("rollout " + model.name() + " " + controller.configuration().name, n);
+  Progress progress("rollout " + model.name() + " " + controller.configuration().name, n,
+                    show_progress);
   for (long k = 0; k <= n; ++k) {
     const double t = k * dt;
     while (next_switch < switches.size() && switches[next_switch].t <= t + 1e-12) {
@@ -123,7 +137,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     smp.rpy = rollPitchYaw(R_WB);
     // Failure detection.
     if (!plant.isFinite()) {
-      res.status = "diverged";
+      res.status = RolloutStatus::Diverged;
       res.reason = "non-finite state at t = " + fmt(t) + " s";
       break;
     }
@@ -135,7 +149,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       for (const auto& c : smp.contact) max_force = std::max(max_force, c.force_W.norm());
       const double weight = model.getTotalMass() * kGravity;
       if (speed > kDivergedSpeed || travel > kDivergedTravel || max_force > kDivergedLoad * weight) {
-        res.status = "diverged";
+        res.status = RolloutStatus::Diverged;
         res.reason = "state beyond any trot (a numerical blow-up) at t = " + fmt(t) + " s: trunk speed " + fmt(speed) +
                      " m/s, height change " + fmt(travel) + " m, contact force " + fmt(max_force) +
                      " N (bounds " + fmt(kDivergedSpeed) + " m/s, " + fmt(kDivergedTravel) +
@@ -151,13 +165,13 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     }
     const double above = smp.x.p_WB.z() - ground;
     if (above < s.fall_height_ratio * h_nom) {
-      res.status = "fell";
+      res.status = RolloutStatus::Fell;
       res.reason = "trunk " + fmt(above) + " m above the ground at t = " + fmt(t) +
                    " s, below " + fmt(s.fall_height_ratio * h_nom) + " m";
       break;
     }
     if (std::abs(smp.rpy.x()) > s.max_tilt || std::abs(smp.rpy.y()) > s.max_tilt) {
-      res.status = "fell";
+      res.status = RolloutStatus::Fell;
       res.reason = "tilt above " + fmt(s.max_tilt) + " rad at t = " + fmt(t) + " s";
       break;
     }
@@ -195,6 +209,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     const double yaw = smp.rpy.z();
     const Mat3 R_WH = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
     smp.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
+    smp.yaw_rate_cmd = in.walking ? in.command.yaw_rate : 0.0;
     smp.v_H = R_WH.transpose() * smp.x.u.segment<3>(3);
     if (k == n) {  // last sample: state only
       res.samples.push_back(smp);
@@ -220,7 +235,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       // a blow-up): the run diverged; its first line says why.
       std::string why = e.what();
       why = why.substr(0, why.find('\n'));
-      res.status = "diverged";
+      res.status = RolloutStatus::Diverged;
       res.reason = "the plant failed at t = " + fmt(t) + " s: " + why;
       break;
     }

@@ -1,6 +1,7 @@
 #pragma once
 // A closed-loop rollout: the controller at its task rate (zero-order hold on the torques)
 // driving the plant, with pushes, configuration switches and failure detection.
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,7 @@ struct RolloutSample {
   RobotState x;
   Vec3 rpy = Vec3::Zero();    ///< roll, pitch, yaw (ZYX) [rad]
   Vec3 v_cmd_H = Vec3::Zero();
+  double yaw_rate_cmd = 0.0;  ///< [rad/s] commanded yaw rate (with steering)
   Vec3 v_H = Vec3::Zero();    ///< trunk origin velocity in the horizontal frame
   ControllerOutput ctrl;      ///< touchdowns not kept here
   std::array<FootContact, kNumLegs> contact;
@@ -80,8 +82,14 @@ struct RolloutSample {
   std::string configuration;
 };
 
+/// How a rollout ended: it ran to its end, the trunk fell (height or tilt), or the
+/// simulation diverged (non-finite or impossible state, the integrator refused).
+enum class RolloutStatus { Ok, Fell, Diverged };
+const char* toString(RolloutStatus s);  ///< "ok" | "fell" | "diverged"
+std::ostream& operator<<(std::ostream& os, RolloutStatus s);
+
 struct RolloutResult {
-  std::string status = "ok";  ///< ok | fell | diverged
+  RolloutStatus status = RolloutStatus::Ok;
   std::string reason;
   double end_time = 0.0;      ///< [s] simulated
   double wall_time = 0.0;     ///< [s]
@@ -101,10 +109,12 @@ struct ConfigurationSwitch {
 };
 
 /// Runs a rollout from the nominal standing pose on the plant's terrain at (0, 0). Pushes
-/// outside [0, settle + duration] are InputErrors.
+/// outside [0, settle + duration] are InputErrors. `show_progress`: the rollout's own
+/// progress on stderr (a batch shows its own instead).
 RolloutResult runRollout(Plant& plant, LocomotionController& controller,
                          const RolloutSettings& settings,
-                         const std::vector<ConfigurationSwitch>& switches = {});
+                         const std::vector<ConfigurationSwitch>& switches = {},
+                         bool show_progress = true);
 
 /// The initial state: nominal pose, feet just touching flat ground at z = 0.
 RobotState standingState(const Model& model);

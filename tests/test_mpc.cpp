@@ -336,7 +336,7 @@ TEST(Mpc, DefaultWeightsHoldTheRobotStanding) {
   rs.settle = 3.0;
   rs.duration = 0.004;  // stand only
   const RolloutResult r = runRollout(plant, ctrl, rs);
-  ASSERT_EQ(r.status, "ok") << r.reason;
+  ASSERT_EQ(r.status, RolloutStatus::Ok) << r.reason;
   const RolloutSample& last = r.samples.back();
   EXPECT_NEAR(last.x.p_WB.z(), model->getNominalTrunkHeight(), 0.02);
   EXPECT_LT(std::abs(last.rpy.x()), 0.03);
@@ -358,7 +358,7 @@ TEST(Mpc, RobotsTrotUnderC5AndC6) {
       rs.command.v_H = Vec3(0.5, 0, 0);
       rs.duration = 10.0;
       const RolloutResult r = runRollout(plant, ctrl, rs);
-      EXPECT_EQ(r.status, "ok") << robot << " " << config << ": " << r.reason;
+      EXPECT_EQ(r.status, RolloutStatus::Ok) << robot << " " << config << ": " << r.reason;
     }
   }
 }
@@ -374,7 +374,7 @@ TEST(Mpc, HyQRealSurvivesPushesUnderC5) {
   rs.duration = 10.0;
   for (double t : {3.0, 5.0, 7.0}) rs.pushes.push_back({700.0, t, 0.1, Vec3::UnitX(), true});
   const RolloutResult r = runRollout(plant, ctrl, rs);
-  EXPECT_EQ(r.status, "ok") << r.reason;
+  EXPECT_EQ(r.status, RolloutStatus::Ok) << r.reason;
 }
 
 // Failed solves (QP iteration cap of 1 with a low friction coefficient, so most solves need
@@ -397,7 +397,7 @@ TEST(Mpc, FailedSolvesFallBackSmoothly) {
   long failures = 0;
   for (const auto& rec : bad.mpc_solves) failures += rec.fallback;
   ASSERT_GT(failures, 0) << "no failed solve: weak test";
-  EXPECT_EQ(bad.status, "ok") << bad.reason;
+  EXPECT_EQ(bad.status, RolloutStatus::Ok) << bad.reason;
   auto maxJump = [](const RolloutResult& r) {
     double m = 0.0;
     for (std::size_t k = 1; k + 1 < r.samples.size(); ++k)
@@ -458,6 +458,67 @@ TEST(Mpc, BadSettingsAreInputErrors) {
                                     findGaitSequence("trot")),
                InputError);
   EXPECT_THROW(findMpcFormulation("dense"), InputError);
+}
+
+}  // namespace
+}  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// mpc.latency: a solve's plan is applied `latency` after the state it was solved from and
+// the previous plan (or, before the first, the PD fallback) holds until then. At 250 Hz and
+// 25 Hz MPC with a 12 ms latency: the first plan acts from tick 3, each later solve's plan
+// from 3 ticks after its solve, and in between the wrench is the older plan's.
+TEST(Mpc, LatencyHoldsThePreviousPlanUntilTheSolveIsDone) {
+  const auto model = Model::load("hyqreal");
+  ControllerSettings cs;
+  cs.mpc.latency = "0.012";
+  LocomotionController ctrl(model, findConfiguration("C6"), cs, findGaitSequence("trot"));
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.settle = 0.2;
+  rs.duration = 0.004;
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_EQ(r.status, RolloutStatus::Ok) << r.reason;
+  ASSERT_GE(r.samples.size(), 40u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(r.samples[k].ctrl.trunk_source, 3) << "tick " << k;
+  EXPECT_EQ(r.samples[3].ctrl.trunk_source, 1);
+  // Solves every 10 ticks, as without latency (12 ms < the 40 ms period).
+  ASSERT_GE(r.mpc_solves.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.mpc_solves[i].t, 0.04 * i, 1e-12);
+  for (int solve = 1; solve <= 2; ++solve) {
+    const int k = 10 * solve;
+    for (int d = 0; d < 3; ++d) {  // the older plan, held: the wrench does not change
+      EXPECT_EQ(r.samples[k + d].ctrl.w_mpc.force, r.samples[k - 1].ctrl.w_mpc.force)
+          << "tick " << k + d;
+    }
+    EXPECT_NE(r.samples[k + 3].ctrl.w_mpc.force, r.samples[k + 2].ctrl.w_mpc.force)
+        << "the new plan acts from tick " << k + 3;
+  }
+  // Without latency the first plan acts at once.
+  LocomotionController now(model, findConfiguration("C6"), ControllerSettings{},
+                           findGaitSequence("trot"));
+  Plant plant2(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  const RolloutResult r0 = runRollout(plant2, now, rs);
+  EXPECT_EQ(r0.samples[0].ctrl.trunk_source, 1);
+  EXPECT_NE(r0.samples[10].ctrl.w_mpc.force, r0.samples[9].ctrl.w_mpc.force);
+}
+
+// A latency longer than the MPC period: no solve starts while a plan is pending, so solves
+// come every other period.
+TEST(Mpc, LatencyLongerThanThePeriodSkipsSolves) {
+  const auto model = Model::load("hyq");
+  ControllerSettings cs;
+  cs.mpc.latency = "0.05";  // > 40 ms
+  LocomotionController ctrl(model, findConfiguration("C6"), cs, findGaitSequence("trot"));
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.settle = 0.4;
+  rs.duration = 0.004;
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_GE(r.mpc_solves.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r.mpc_solves[i].t, 0.08 * i, 1e-12);
 }
 
 }  // namespace

@@ -367,7 +367,7 @@ TEST(PlantDeterminism, RolloutIsBitIdentical) {
     return runRollout(plant, ctrl, rs);
   };
   const RolloutResult a = run(), b = run();
-  ASSERT_EQ(a.status, "ok") << a.reason;
+  ASSERT_EQ(a.status, RolloutStatus::Ok) << a.reason;
   ASSERT_EQ(a.samples.size(), b.samples.size());
   ASSERT_GT(a.samples.size(), 600u);  // 2.5 s at 250 Hz
   for (std::size_t k = 0; k < a.samples.size(); ++k) {

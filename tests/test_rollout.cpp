@@ -56,7 +56,7 @@ RunResult rollout(const std::string& robot, const std::string& config, double vf
   std::printf("[ info ] %s %s vf %.2f: status %s%s%s, end %.2f s, mean vx %.4f m/s, max |roll| "
               "%.4f rad, max |pitch| %.4f rad, rms height err %.4f m, mapper failures %ld, "
               "torque clips %ld\n",
-              robot.c_str(), config.c_str(), vf, r.result.status.c_str(),
+              robot.c_str(), config.c_str(), vf, toString(r.result.status),
               r.result.reason.empty() ? "" : ": ", r.result.reason.c_str(), r.result.end_time,
               r.metrics.mean_vx, r.max_roll, r.max_pitch, r.metrics.rms_height_error,
               r.result.mapper_failures, r.result.torque_clips);
@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, Acceptance, ::testing::ValuesIn(test::robotName
 // 10. C1 trot at 0.5 m/s for 10 s.
 TEST_P(Acceptance, C1TrotsAtCommandedSpeed) {
   const RunResult r = rollout(GetParam(), "C1", 0.5, 10.0, {}, 1.4, 0.6);
-  ASSERT_EQ(r.result.status, "ok") << r.result.reason;
+  ASSERT_EQ(r.result.status, RolloutStatus::Ok) << r.result.reason;
   // The whole rollout was simulated: settle 0.5 s + 10 s.
   EXPECT_NEAR(r.result.end_time, 10.5, 1e-9);
   // Velocity tracking: the default window starts after settle and ramp, so the mean of
@@ -92,7 +92,7 @@ TEST(Acceptance, HyqRealC1RecoversFromPushes) {
   std::vector<Push> pushes;
   for (const char* p : {"700@3+0.1", "700@5+0.1", "700@7+0.1"}) pushes.push_back(parsePush(p));
   const RunResult r = rollout("hyqreal", "C1", 0.5, 10.0, pushes);
-  ASSERT_EQ(r.result.status, "ok") << r.result.reason;
+  ASSERT_EQ(r.result.status, RolloutStatus::Ok) << r.result.reason;
   EXPECT_NEAR(r.result.end_time, 10.5, 1e-9);
   // The pushes were applied: 0.1 s at 250 Hz = 25 ticks each with |f| = 700 N.
   int pushed = 0;
@@ -109,7 +109,7 @@ TEST(Acceptance, HyqRealC1RecoversFromPushes) {
   // PD (kp_xy = 10 1/s^2) and the stance legs take back part of it within 0.1 s: measured
   // ~0.67 J / m; at least half is required.
   const RunResult quiet = rollout("hyqreal", "C1", 0.5, 7.0);  // identical up to the pushes
-  ASSERT_EQ(quiet.result.status, "ok");
+  ASSERT_EQ(quiet.result.status, RolloutStatus::Ok);
   const double m = test::robot("hyqreal")->getTotalMass();
   auto at = [](const RolloutResult& res, double t) -> const RolloutSample* {
     for (const RolloutSample& s : res.samples)
@@ -135,7 +135,7 @@ TEST(Acceptance, HyqRealC1RecoversFromPushes) {
 TEST_P(Acceptance, C2AndC3Walk) {
   for (const char* c : {"C2", "C3"}) {
     const RunResult r = rollout(GetParam(), c, 0.5, 5.0);
-    EXPECT_EQ(r.result.status, "ok") << c << ": " << r.result.reason;
+    EXPECT_EQ(r.result.status, RolloutStatus::Ok) << c << ": " << r.result.reason;
     EXPECT_NEAR(r.result.end_time, 5.5, 1e-9) << c;
   }
 }
@@ -193,7 +193,7 @@ TEST(Push, OutsideTheRolloutIsAnInputError) {
 // gait_t[s]).
 TEST(RolloutLog, GaitTimeStartsAfterSettling) {
   const RolloutResult r = rollout("hyqreal", "C1", 0.0, 0.5).result;
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, RolloutStatus::Ok);
   for (const RolloutSample& smp : r.samples) {
     EXPECT_NEAR(smp.gait_time, std::max(0.0, smp.t - RolloutSettings{}.settle), 1e-12) << smp.t;
   }
@@ -207,7 +207,7 @@ TEST(RolloutLog, GaitTimeStartsAfterSettling) {
 TEST(RolloutLog, FootCentresAgreeWithThePlantsContactPoints) {
   const auto model = test::robot("hyqreal");
   const RolloutResult r = rollout("hyqreal", "C1", 0.4, 2.0).result;
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, RolloutStatus::Ok);
   int checked = 0;
   for (const RolloutSample& smp : r.samples) {
     for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -262,8 +262,8 @@ TEST(Terrain, StanceFeetDoNotCreepOnBeamTops) {
     }
   }
   std::printf("[ info ] hyq C5 onto the beams: %s, %d stances, max stance foot travel %.4f m\n",
-              r.status.c_str(), stances, max_slip);
-  EXPECT_EQ(r.status, "ok") << r.reason;
+              toString(r.status), stances, max_slip);
+  EXPECT_EQ(r.status, RolloutStatus::Ok) << r.reason;
   EXPECT_GT(stances, 25);
   EXPECT_LT(max_slip, 0.015);
 }
@@ -285,7 +285,7 @@ TEST(RolloutSteering, BringsTheTrunkBackOntoTheLine) {
     rs.start = Vec3(0.0, 0.0, 0.1);
     rs.line_gain = rs.heading_gain = gain;
     const RolloutResult r = runRollout(plant, ctrl, rs);
-    ASSERT_EQ(r.status, "ok") << r.reason;
+    ASSERT_EQ(r.status, RolloutStatus::Ok) << r.reason;
     const RolloutSample& last = r.samples.back();
     std::printf("[ info ] steering gain %.1f: y %.4f m, yaw %.4f rad after %.1f s\n", gain,
                 last.x.p_WB.y(), last.rpy.z(), last.t);
@@ -373,7 +373,7 @@ obstacles:
     rs.duration = 11.0;
     rs.command.v_H.x() = 0.4;
     const RolloutResult r = runRollout(plant, ctrl, rs);
-    EXPECT_EQ(r.status, "ok") << robot << " " << config << ": " << r.reason;
+    EXPECT_EQ(r.status, RolloutStatus::Ok) << robot << " " << config << ": " << r.reason;
     EXPECT_GT(r.samples.back().x.p_WB.x(), 4.0) << robot << " " << config;
     double max_err = 0.0, max_dz = 0.0;
     for (const TouchdownEvent& ev : r.touchdowns) {
