@@ -90,15 +90,26 @@ RolloutOutcome execute(const RolloutJob& job, bool show_progress) {
   Plant plant(job.model, job.terrain, st.plant);
   LocomotionController controller(job.model, job.configuration, st.control,
                                   findGaitSequence(st.control.gait.sequence));
+  std::shared_ptr<const FootholdAdjusterStats> footholds;
   if (!st.scenario.empty()) {
     FootholdEvaluationSettings fs = st.footholds;
     fs.step_height = st.control.gait.step_height;  // one key: gait.step_height
-    setupTerrainAwareness(controller, job.model, job.terrain, fs, st.swing_reach);
+    footholds = setupTerrainAwareness(controller, job.model, job.terrain, fs, st.swing_reach);
   }
   RolloutOutcome out;
-  out.result = runRollout(plant, controller, job.rollout, job.switches, show_progress);
-  out.metrics = calcRolloutMetrics(out.result, job.model->getNominalTrunkHeight(),
-                                   job.uses_mpc() ? st.control.mpc.rate : 0.0);
+  const RolloutResult& r = out.result =
+      runRollout(plant, controller, job.rollout, job.switches, show_progress);
+  RolloutMetrics& m = out.metrics = calcRolloutMetrics(
+      r, job.model->getNominalTrunkHeight(), job.uses_mpc() ? st.control.mpc.rate : 0.0);
+  const double finish = job.rollout.finish_x;
+  m.crossed = !m.fell() && (finish <= 0.0 || (!r.samples.empty() &&
+                                              r.samples.back().x.p_WB.x() >= finish));
+  if (footholds) {
+    m.foothold_evaluations = footholds->evaluations;
+    m.no_feasible_foothold = footholds->none_feasible;
+    m.mean_feasible_footholds =
+        footholds->evaluations ? double(footholds->feasible_cells) / footholds->evaluations : 0.0;
+  }
   return out;
 }
 

@@ -41,6 +41,12 @@ struct RolloutMetrics {
   PredictionStats prediction_all;  ///< over every leg's touchdowns
   long torque_clips = 0, mapper_failures = 0;
   long mpc_solves = 0, mpc_failures = 0;
+  // Set by the batch runner: the finish line (rollout.finish_x) and, on a terrain, the
+  // foothold evaluations (4.2.2).
+  bool crossed = false;             ///< not fallen and (no finish line or trunk reached it)
+  long foothold_evaluations = 0;
+  double mean_feasible_footholds = 0.0;  ///< feasible cells per evaluation [-]
+  long no_feasible_foothold = 0;    ///< evaluations without a feasible cell
   // Compute (this machine): the MPC's build + solve time per solve, solves longer than
   // the MPC period, the rollout's wall time.
   double mpc_solve_time_median = 0.0, mpc_solve_time_p99 = 0.0, mpc_solve_time_max = 0.0;
@@ -105,6 +111,13 @@ struct RolloutMetrics {
              true);
     v.count("torque_clips", torque_clips, "joint torques clipped to their effort limit", O);
     v.count("mapper_failures", mapper_failures, "ticks the torque mapper QP failed", O);
+    v.count("crossed", crossed ? 1 : 0, "1: not fallen and the trunk reached rollout.finish_x "
+            "(or no finish line)", O);
+    v.count("foothold_evaluations", foothold_evaluations, "heightmap evaluations (4.2.2)", O);
+    v.number("mean_feasible_footholds", "-", mean_feasible_footholds,
+             "feasible cells per evaluation", O, true);
+    v.count("no_feasible_foothold", no_feasible_foothold, "evaluations with no feasible cell",
+            O);
     v.count("mpc_solves", mpc_solves, "MPC solves", O);
     v.count("mpc_failures", mpc_failures, "MPC solves that failed (plan held or PD fallback)",
             O);

@@ -1,5 +1,9 @@
 #include "analysis/settings_file.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
 #include <cstdlib>
 #include <ctime>
 
@@ -39,6 +43,63 @@ fs::path findDataPath(const std::string& relative) {
   return fs::path(TROTLAB_SOURCE_DIR) / relative;
 }
 
+namespace {
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+/// A relative path given in a settings file is relative to the file's folder.
+void resolveRelative(std::string& value, const fs::path& folder) {
+  if (value.empty() || value == "all") return;
+  const fs::path p(value);
+  if (p.is_absolute()) return;
+  // A robot named like a shipped model stays a name.
+  const auto names = shippedRobotNames();
+  if (std::find(names.begin(), names.end(), value) != names.end()) return;
+  value = (folder / p).lexically_normal().string();
+}
+}  // namespace
+
+void readSettingsTree(const YAML::Node& root, const std::string& where,
+                      const std::vector<std::string>& sections, const std::string& command,
+                      const fs::path& folder, Settings& s) {
+  if (!root || root.IsNull()) return;
+  if (!root.IsMap()) throw InputError(where + " must be a YAML map of settings");
+  YAML::Node tree(YAML::NodeType::Map);
+  for (const auto& kv : root) {
+    if (!kv.first.IsScalar()) throw InputError(where + ": a key that is not a single name");
+    const std::string key = kv.first.Scalar();
+    if (key == "provenance") continue;  // a settings.yaml's record of its run
+    if (std::find(sections.begin(), sections.end(), key) == sections.end()) {
+      throw InputError(where + ": '" + key + "' has no effect on '" + command +
+                       "' (it takes: " + joined(sections) + ")");
+    }
+    tree[key] = kv.second;
+  }
+  const Settings before = s;
+  YamlSettingsReader reader(tree, where + ":");
+  s.visit(reader);
+  reader.finish();
+  if (s.robot != before.robot) resolveRelative(s.robot, folder);
+  if (s.scenario != before.scenario) resolveRelative(s.scenario, folder);
+  if (s.margin_inputs.touchdowns != before.margin_inputs.touchdowns) {
+    resolveRelative(s.margin_inputs.touchdowns, folder);
+  }
+}
+
+void readSettingsFile(const fs::path& path, const std::string& what,
+                      const std::vector<std::string>& sections, const std::string& command,
+                      Settings& s) {
+  const YAML::Node root = loadYamlFile(path, what);
+  if (root && !root.IsNull() && !root.IsMap()) {
+    throw InputError(what + ": '" + path.string() + "' must be a YAML map");
+  }
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  readSettingsTree(root, what + " " + path.string(), sections, command, folder, s);
+}
+
 std::string versionText() {
   return std::string("trotlab ") + TROTLAB_VERSION + " (commit " + TROTLAB_GIT_COMMIT + ")";
 }
@@ -52,17 +113,15 @@ std::string nowUtc() {
   return buf;
 }
 
-std::string formatSettingsFile(Settings s, const std::vector<std::string>& sections,
-                               const std::string& started_utc,
-                               const std::vector<std::string>& robots) {
+std::string formatProvenance(const std::vector<std::string>& robots,
+                             const std::string& started_utc, bool reproducible,
+                             const std::string& extra) {
   auto quoted = [](const std::string& v) {
     std::string q = "\"";
     for (char c : v) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
     return q + "\"";
   };
   std::string out =
-      "# trotlab settings: the complete effective settings of this run (every key, defaults\n"
-      "# filled in). Reproduce the run with: trotlab SUBCOMMAND --config settings.yaml --out DIR\n"
       "provenance:  # a record of the run; --config ignores this section\n"
       "  trotlab_version: " + quoted(TROTLAB_VERSION) + "\n"
       "  git_commit: " + quoted(TROTLAB_GIT_COMMIT) + "\n"
@@ -74,14 +133,23 @@ std::string formatSettingsFile(Settings s, const std::vector<std::string>& secti
            quoted(calcSha256(readInputFile(file, "robot", kMaxUrdfBytes))) + "}\n";
   }
   // A measured latency makes the run depend on this machine's speed and load.
-  out += s.control.mpc.latency == "measured"
-             ? "  reproducible: false  # mpc.latency = measured: the run depends on this "
-               "machine's speed and load\n"
-             : "  reproducible: true  # same settings, same outputs (timings aside)\n";
+  out += reproducible ? "  reproducible: true  # same settings, same outputs (timings aside)\n"
+                      : "  reproducible: false  # mpc.latency = measured: the run depends on "
+                        "this machine's speed and load\n";
+  out += extra;
   out +=
       "  started_utc: " + quoted(started_utc) + "\n"
       "  finished_utc: " + quoted(nowUtc()) + "\n";
-  return out + writeSettingsYaml(s, sections);
+  return out;
+}
+
+std::string formatSettingsFile(Settings s, const std::vector<std::string>& sections,
+                               const std::string& started_utc,
+                               const std::vector<std::string>& robots) {
+  return "# trotlab settings: the complete effective settings of this run (every key, defaults\n"
+         "# filled in). Reproduce the run with: trotlab SUBCOMMAND --config settings.yaml --out DIR\n" +
+         formatProvenance(robots, started_utc, s.control.mpc.latency != "measured", "") +
+         writeSettingsYaml(s, sections);
 }
 
 void writeSettingsFile(const fs::path& dir, const Settings& s,

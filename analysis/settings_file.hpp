@@ -7,6 +7,10 @@
 
 #include "analysis/settings_tree.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace trotlab {
 
 /// The command line of this process (set once by main), for provenance.
@@ -17,11 +21,31 @@ const std::string& commandLine();
 /// else the source tree the tool was built from; never the current directory.
 std::filesystem::path findDataPath(const std::string& relative);
 
+/// Reads a settings tree from the YAML map `root` onto `s` (absent keys keep their value):
+/// only the top-level keys in `sections` are allowed (`command` names who takes them, for
+/// the message), a `provenance` section is skipped, and relative paths (robot, scenario,
+/// touchdowns) resolve against `folder`. `where` names the source in messages.
+void readSettingsTree(const YAML::Node& root, const std::string& where,
+                      const std::vector<std::string>& sections, const std::string& command,
+                      const std::filesystem::path& folder, Settings& s);
+/// readSettingsTree() of a YAML file (its folder resolves relative paths); `what` names the
+/// option that gave it ("--config").
+void readSettingsFile(const std::filesystem::path& path, const std::string& what,
+                      const std::vector<std::string>& sections, const std::string& command,
+                      Settings& s);
+
 /// Now as ISO 8601 UTC.
 std::string nowUtc();
 
 /// "trotlab VERSION (commit COMMIT)".
 std::string versionText();
+
+/// The `provenance` section of a settings.yaml: version, commit, command line, the robots'
+/// URDF files and their SHA-256, whether the run is reproducible byte for byte, `extra`
+/// (indented lines), start and end time.
+std::string formatProvenance(const std::vector<std::string>& robots,
+                             const std::string& started_utc, bool reproducible,
+                             const std::string& extra);
 
 /// The settings text of a run: a `provenance` section that --config ignores (version,
 /// commit, command line, the robots' URDF files and their SHA-256, start and end time), then

@@ -216,8 +216,7 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
   }
   executeAll(runs, s);
   ensureOutputDirectory(dir);
-  std::vector<std::string> header{"robot", "configuration", "trial", "crossed[-]",
-                                  "height_std[m]"};
+  std::vector<std::string> header{"robot", "configuration", "trial", "height_std[m]"};
   for (const auto& h : metricHeaders(true, false)) header.push_back(h);
   CsvWriter csv(dir / "terrain_summary.csv", header);
   std::string text = tableRow("%-8s %-4s %5s %-8s %7s %8s %8s %9s %9s %9s %9s\n", "robot",
@@ -241,12 +240,10 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
     }
     const double height_std = n ? std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n))) : 0.0;
     const int trial = trial_of[i];
-    const bool crossed = !m.fell() && (s.finish_x <= 0.0 || (!r.samples.empty() &&
-                                                            r.samples.back().x.p_WB.x() >=
-                                                                s.finish_x));
+    const bool crossed = m.crossed;
     crossed_count += crossed;
     std::vector<std::string> cells{run.robot, run.config, std::to_string(trial),
-                                   crossed ? "1" : "0", formatNumber(height_std, 6)};
+                                   formatNumber(height_std, 6)};
     for (auto& c : metricCells(m, true, false)) cells.push_back(std::move(c));
     csv.rowCells(cells);
     text += tableRow("%-8s %-4s %5d %-8s %7d %8.3f %8.3f %9.4f %9.4f %9.4f %9.4f\n",
@@ -257,7 +254,7 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
   }
   csv.commit();
   text += tableRow("crossed: %d of %zu trials%s\n", crossed_count, runs.size(),
-                   s.finish_x > 0.0 ? (" (trunk at x >= " + formatNumber(s.finish_x, 6) +
+                   st.rollout.finish_x > 0.0 ? (" (trunk at x >= " + formatNumber(st.rollout.finish_x, 6) +
                                        " m without falling)").c_str()
                                     : " (not fallen; no finish line)");
   const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.label; });

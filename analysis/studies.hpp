@@ -22,8 +22,6 @@ struct StudySettings {
   double push_interval = 2.0;    ///< [s]
   int pushes = 3;
   int jobs = 2;                  ///< rollouts run in parallel
-  double finish_x = 0.0;         ///< [m] terrain: a trial crosses if its trunk reaches this
-                                 ///< x without falling (0: no finish line)
   int trials = 3;                ///< terrain: trials per robot and configuration
   int seed = 1;                  ///< terrain: seed of the trials' start offsets
   template <class V>
@@ -37,9 +35,6 @@ struct StudySettings {
     v.field("pushes", pushes, "-", Range::closed(0, 100), "number of pushes");
     v.field("jobs", jobs, "-", Range::closed(1, 64),
             "parallel rollouts (results do not depend on it)");
-    v.field("finish_x", finish_x, "m", Range::closed(0, 1e3),
-            "terrain study: a trial has crossed (crossed = 1) if its trunk reaches this x "
-            "without falling; 0: no finish line (crossed = not fallen)");
     v.field("trials", trials, "-", Range::closed(1, 1000),
             "terrain study: trials per robot and configuration");
     v.field("seed", seed, "-", Range::closed(0, 2147483647),

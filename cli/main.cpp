@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addLegInertiaCommand(app);
   trotlab::cli::addRolloutCommand(app);
   trotlab::cli::addStudyCommand(app);
+  trotlab::cli::addSweepCommand(app);
   trotlab::cli::addFootholdsCommand(app);
   try {
     // A command leaves all of its output files or none: they are renamed into place here,

@@ -34,16 +34,6 @@ std::string defaultText(const std::string& doc, const std::string& key) {
   return key;
 }
 
-/// A relative path given in a config file is relative to the config file's folder.
-void resolveRelative(std::string& value, const fs::path& folder) {
-  if (value.empty() || value == "all") return;
-  const fs::path p(value);
-  if (p.is_absolute()) return;
-  // A robot named like a shipped model stays a name.
-  const auto names = shippedRobotNames();
-  if (std::find(names.begin(), names.end(), value) != names.end()) return;
-  value = (folder / p).lexically_normal().string();
-}
 }  // namespace
 
 SettingsOptions::SettingsOptions(CLI::App& sub, Settings defaults,
@@ -109,31 +99,7 @@ Settings SettingsOptions::resolve() const {
   };
   if (!config_->empty()) {
     const fs::path path(*config_);
-    const YAML::Node root = loadYamlFile(path, "--config");
-    if (root && !root.IsNull()) {
-      if (!root.IsMap()) throw InputError("--config: '" + path.string() + "' must be a YAML map");
-      YAML::Node tree(YAML::NodeType::Map);
-      for (const auto& kv : root) {
-        if (!kv.first.IsScalar()) {
-          throw InputError("--config: '" + path.string() + "': a key that is not a single name");
-        }
-        const std::string key = kv.first.Scalar();
-        if (key == "provenance") continue;  // a settings.yaml's record of its run
-        allowed(key, "--config " + path.string());
-        tree[key] = kv.second;
-      }
-      Settings before = s;
-      YamlSettingsReader reader(tree, "--config " + path.string() + ":");
-      s.visit(reader);
-      reader.finish();
-      // Paths inside the file are relative to its folder.
-      const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-      if (s.robot != before.robot) resolveRelative(s.robot, folder);
-      if (s.scenario != before.scenario) resolveRelative(s.scenario, folder);
-      if (s.margin_inputs.touchdowns != before.margin_inputs.touchdowns) {
-        resolveRelative(s.margin_inputs.touchdowns, folder);
-      }
-    }
+    readSettingsFile(path, "--config", sections_, "trotlab " + sub_.get_name(), s);
   }
   // Command line: flags and --set, each key at most once.
   std::map<std::string, std::string> given;  // key -> where

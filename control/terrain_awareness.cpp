@@ -33,7 +33,7 @@ bool isSwingReachable(const FootholdEvaluator& ev, const Terrain& terrain,
 LocomotionController::FootholdAdjuster makeFootholdAdjuster(
     std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain,
     const ControllerSettings& cs, const FootholdEvaluationSettings& settings,
-    const SwingReachSettings& reach) {
+    const SwingReachSettings& reach, std::shared_ptr<FootholdAdjusterStats> stats) {
   SwingReachSettings rs = reach;
   checkSettings(rs, "swing_reach.");
   FootholdEvaluationSettings s = settings;
@@ -50,7 +50,7 @@ LocomotionController::FootholdAdjuster makeFootholdAdjuster(
   const LegGainSettings leg_settings = cs.legs;
   const double h_s = cs.gait.step_height;
   const int samples = rs.reach_samples;
-  auto adjuster = [legs, model, map, terrain, T, T_st, T_sw, leg_settings, h_s, samples](
+  auto adjuster = [legs, model, map, terrain, T, T_st, T_sw, leg_settings, h_s, samples, stats](
                       int leg, const Vec3& p_nominal_W, double yaw, const Vec3* p_liftoff_W,
                       const Vec3& v_W) {
     Vec3 nominal(p_nominal_W.x(), p_nominal_W.y(), map->findHeight(p_nominal_W.x(), p_nominal_W.y()));
@@ -82,6 +82,11 @@ LocomotionController::FootholdAdjuster makeFootholdAdjuster(
       std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
       const double z_around = fm.p_W_hip.z() + h[h.size() / 2];
       if (z_around > nominal.z() + 0.02) fm = evaluateAt(z_around);
+    }
+    if (stats) {
+      ++stats->evaluations;
+      stats->feasible_cells += ev.feasibleCount();
+      stats->none_feasible += !ev.found;
     }
     if (!ev.found) {
       // No cell passes every criterion: the nearest one that is smooth and reachable (its
@@ -127,13 +132,15 @@ LocomotionController::FootholdAdjuster makeFootholdAdjuster(
   return adjuster;
 }
 
-void setupTerrainAwareness(LocomotionController& controller, std::shared_ptr<const Model> model,
-                           std::shared_ptr<const Terrain> terrain,
-                           const FootholdEvaluationSettings& settings,
-                           const SwingReachSettings& reach) {
+std::shared_ptr<const FootholdAdjusterStats> setupTerrainAwareness(
+    LocomotionController& controller, std::shared_ptr<const Model> model,
+    std::shared_ptr<const Terrain> terrain, const FootholdEvaluationSettings& settings,
+    const SwingReachSettings& reach) {
+  auto stats = std::make_shared<FootholdAdjusterStats>();
   auto adjuster = makeFootholdAdjuster(std::move(model), terrain, controller.settings(),
-                                       settings, reach);
+                                       settings, reach, stats);
   controller.setTerrain(std::move(terrain), std::move(adjuster));
+  return stats;
 }
 
 }  // namespace trotlab

@@ -26,20 +26,30 @@ struct SwingReachSettings {
   }
 };
 
-/// The foothold adjuster of setupTerrainAwareness() for a controller with settings `cs`.
+/// What the adjuster's evaluations found over a run (4.2.2).
+struct FootholdAdjusterStats {
+  long evaluations = 0;     ///< heightmap evaluations (one per adjusted foothold)
+  long feasible_cells = 0;  ///< feasible cells summed over the evaluations
+  long none_feasible = 0;   ///< evaluations without any feasible cell
+};
+
+/// The foothold adjuster of setupTerrainAwareness() for a controller with settings `cs`;
+/// it counts into `stats` if given (the adjuster is called on one thread).
 LocomotionController::FootholdAdjuster makeFootholdAdjuster(
     std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain,
     const ControllerSettings& cs, const FootholdEvaluationSettings& settings = {},
-    const SwingReachSettings& reach = {});
+    const SwingReachSettings& reach = {},
+    std::shared_ptr<FootholdAdjusterStats> stats = nullptr);
 
 /// Gives the controller the map and a foothold adjuster that evaluates the 15 x 15
 /// heightmap around each predicted foothold (4.2.2, exact evaluation instead of the thesis'
 /// CNN) and returns the optimal feasible foothold (the nominal one if none is feasible).
 /// The hip is placed where the nominal stance puts it over the foothold; the lift-off
 /// point is the foot's last stance position when known.
-void setupTerrainAwareness(LocomotionController& controller, std::shared_ptr<const Model> model,
-                           std::shared_ptr<const Terrain> terrain,
-                           const FootholdEvaluationSettings& settings = {},
-                           const SwingReachSettings& reach = {});
+/// Returns the counts of the adjuster's evaluations, updated as the controller runs.
+std::shared_ptr<const FootholdAdjusterStats> setupTerrainAwareness(
+    LocomotionController& controller, std::shared_ptr<const Model> model,
+    std::shared_ptr<const Terrain> terrain, const FootholdEvaluationSettings& settings = {},
+    const SwingReachSettings& reach = {});
 
 }  // namespace trotlab

@@ -1,4 +1,4 @@
-add_library(trotlab_core STATIC
+add_library(trotlab_core STATIC append_log.cpp
   error.cpp parse.cpp atomic_file.cpp input_file.cpp sha256.cpp json_writer.cpp csv_writer.cpp progress.cpp yaml_settings.cpp)
 target_include_directories(trotlab_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(trotlab_core PUBLIC Eigen3::Eigen yaml-cpp)

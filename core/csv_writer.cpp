@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/json_writer.hpp"
 
 namespace trotlab {
@@ -33,6 +34,32 @@ void CsvWriter::rowCells(const std::vector<std::string>& cells) {
   auto& out = file_.stream();
   for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << quoteCsvField(cells[i]);
   out << '\n';
+}
+
+std::vector<std::string> parseCsvLine(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cells.back() += c;
+      }
+    } else if (c == '"' && cells.back().empty()) {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  if (quoted) throw InputError("a CSV line with an unterminated quote");
+  return cells;
 }
 
 }  // namespace trotlab

@@ -11,6 +11,9 @@ namespace trotlab {
 /// RFC 4180: a field holding a comma, quote or line break is quoted, quotes doubled.
 std::string quoteCsvField(const std::string& cell);
 
+/// The fields of one CSV line (RFC 4180 quoting); InputError on a malformed quote.
+std::vector<std::string> parseCsvLine(const std::string& line);
+
 /// Every CSV output goes through this writer. "No result" is an empty field (documented
 /// with the column), never NaN.
 class CsvWriter {

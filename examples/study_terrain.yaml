@@ -22,13 +22,13 @@ rollout:
   # walks around the ends of the 1.2 m wide beams.
   line_gain: 1.0
   heading_gain: 1.0
-study:
-  trials: 3
-  seed: 1
   # Crossed = the trunk reaches x = 5.8 m without falling: the hind feet (up to 0.44 m +
   # half a stride behind it) are past the last beam (its far edge at 5.26 m). 18 s leave
   # time for a trial that tracks 0.4 m/s a few per cent slow (16 s: 8 of 128 fell short).
   finish_x: 5.8
+study:
+  trials: 3
+  seed: 1
 # The MPC keeps the trunk level here (mpc.attitude_gain 0): on beams the plane through the
 # four footholds tilts with every beam a foot stands on (it is no slope). Crossings
 # (trunk to finish_x without falling), 8 trials per robot and configuration, seeds 1 and 7:

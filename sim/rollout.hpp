@@ -41,6 +41,7 @@ struct RolloutSettings {
   double heading_gain = 0.0;   ///< [1/s] 0 = off
   double max_steer_velocity = 0.2;   ///< [m/s] bound of the added sideways command
   double max_steer_yaw_rate = 0.5;   ///< [rad/s] bound of the added yaw rate
+  double finish_x = 0.0;  ///< [m] a run has crossed if its trunk reaches this x (0: none)
   template <class V>
   void visit(V& v) {
     v.field("duration", duration, "s", Range::openLow(0.0, 3600.0), "walking time");
@@ -58,6 +59,9 @@ struct RolloutSettings {
             "bound of the steering sideways command");
     v.field("max_steer_yaw_rate", max_steer_yaw_rate, "rad/s", Range::closed(0.0, 3.0),
             "bound of the steering yaw rate");
+    v.field("finish_x", finish_x, "m", Range::closed(0, 1e4),
+            "finish line: a run has crossed (crossed = 1) if its trunk reaches this World x "
+            "without falling; 0: no finish line (crossed = not fallen)");
     v.field("start_x", start.x(), "m", Range::closed(-1e4, 1e4), "start position x on the terrain");
     v.field("start_y", start.y(), "m", Range::closed(-1e4, 1e4), "start position y");
     v.field("start_yaw", start.z(), "rad", Range::closed(-3.2, 3.2), "start heading");

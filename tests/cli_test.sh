@@ -263,7 +263,7 @@ printf 'footholds:\n  margin: 8\n' >"$T/terr_bad_margin.yaml"
 printf 'footholds:\n  margn: 2\n' >"$T/terr_bad_key.yaml"
 printf 'rollout:\n  line_gain: -1\n' >"$T/terr_bad_gain.yaml"
 printf 'swing_reach:\n  reach_samples: -1\n' >"$T/terr_bad_reach.yaml"
-printf 'study:\n  finish_x: -2\n' >"$T/terr_bad_finish.yaml"
+printf 'rollout:\n  finish_x: -2\n' >"$T/terr_bad_finish.yaml"
 printf 'trunk:\n  workspace_load: 5\n' >"$T/terr_bad_load.yaml"
 printf 'mpc:\n  reference_smoothing: -0.1\n' >"$T/terr_bad_smooth.yaml"
 for cfg in terr_bad_margin terr_bad_key terr_bad_gain terr_bad_reach terr_bad_finish \

@@ -1,0 +1,1011 @@
+#include "analysis/sweep.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "analysis/batch.hpp"
+#include "analysis/plot.hpp"
+#include "analysis/rollout_report.hpp"
+#include "analysis/settings_file.hpp"
+#include "core/append_log.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv_writer.hpp"
+#include "core/error.hpp"
+#include "core/input_file.hpp"
+#include "core/json_writer.hpp"
+#include "core/parse.hpp"
+#include "core/sha256.hpp"
+
+namespace trotlab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kJournal = "sweep_journal.csv";
+
+std::string joined(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+/// A YAML double-quoted string.
+std::string quoted(const std::string& v) {
+  std::string q = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') q += '\\', q += c;
+    else if (c == '\n') q += "\\n";
+    else q += c;
+  }
+  return q + "\"";
+}
+
+/// What kind of field a dotted key is (for sampling and the column's unit).
+struct KeyFinder {
+  std::string key, kind, unit;  ///< kind: double, int, flag, choice, quantity, text, list
+  double lo = 0.0, hi = 0.0;
+  SettingsPath path;
+  bool hit(const char* k) { return kind.empty() && path.name(k) == key; }
+  void field(const char* k, double&, const char* u, const Range& r, const char*) {
+    if (hit(k)) kind = "double", unit = u, lo = r.lo, hi = r.hi;
+  }
+  void field(const char* k, int&, const char* u, const Range& r, const char*) {
+    if (hit(k)) kind = "int", unit = u, lo = r.lo, hi = r.hi;
+  }
+  void flag(const char* k, bool&, const char*) {
+    if (hit(k)) kind = "flag", unit = "-";
+  }
+  void choice(const char* k, std::string&, const Choices&, const char*) {
+    if (hit(k)) kind = "choice", unit = "-";
+  }
+  void quantity(const char* k, std::string&, const char* u, const Range& r, const Choices&,
+                const char*) {
+    if (hit(k)) kind = "quantity", unit = u, lo = r.lo, hi = r.hi;
+  }
+  void text(const char* k, std::string&, const char*) {
+    if (hit(k)) kind = "text", unit = "-";
+  }
+  void list(const char* k, std::vector<std::string>&, const char*) {
+    if (hit(k)) kind = "list", unit = "-";
+  }
+  template <class S>
+  void section(const char* k, S& s) {
+    path.enter(k, s, *this);
+  }
+};
+
+KeyFinder findKey(const std::string& key, const std::string& where) {
+  KeyFinder f;
+  f.key = key;
+  Settings s;
+  s.visit(f);
+  if (f.kind.empty()) {
+    // The setter's message lists the keys of the section.
+    Settings probe;
+    setSetting(probe, key + "=0", where);
+    throw InputError(where + ": unknown key '" + key + "'");
+  }
+  const std::string top = key.substr(0, key.find('.'));
+  if (std::find(kRolloutSections.begin(), kRolloutSections.end(), top) == kRolloutSections.end()) {
+    throw InputError(where + ": '" + key + "' has no effect on a sweep's rollouts (they take: " +
+                     joined(kRolloutSections) + ")");
+  }
+  if (key == "robot" || key == "controller") {
+    throw InputError(where + ": '" + key + "' is swept by the spec's " + key + "s list, not as a "
+                     "parameter");
+  }
+  return f;
+}
+
+/// A YAML value as --set takes it: a scalar's text, a sequence as a flow list.
+std::string setterText(const YAML::Node& n, const std::string& where) {
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsSequence()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (!n[i].IsScalar()) throw InputError(where + ": a list item must be a single value");
+      s += (i ? ", " : "") + quoted(n[i].Scalar());
+    }
+    return s + "]";
+  }
+  throw InputError(where + ": expected a value or a list of values, not a map");
+}
+
+void checkKeys(const YAML::Node& map, const std::string& where,
+               const std::vector<std::string>& allowed) {
+  if (!map.IsMap()) throw InputError(where + ": expected a map");
+  for (const auto& kv : map) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      throw InputError(where + ": unknown key '" + k + "' (allowed: " + joined(allowed) + ")");
+    }
+  }
+}
+
+std::vector<std::string> scalarList(const YAML::Node& n, const std::string& where) {
+  if (!n.IsSequence()) throw InputError(where + ": expected a list, e.g. [a, b]");
+  std::vector<std::string> v;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) throw InputError(where + " item " + std::to_string(i + 1) +
+                                           ": expected a single value");
+    v.push_back(n[i].Scalar());
+  }
+  if (v.empty()) throw InputError(where + ": the list is empty");
+  return v;
+}
+
+double scalarNumber(const YAML::Node& n, const std::string& where) {
+  if (!n.IsScalar()) throw InputError(where + ": expected a number");
+  return parseDouble(where, n.Scalar());
+}
+
+/// A uniform number in [0, 1) from a 64-bit generator, the same on every platform.
+double unit(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+/// Points of one axis group: keys and rows of value texts.
+struct Axis {
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> rows;
+};
+
+Axis sampled(const YAML::Node& n, const std::string& where, bool lhs) {
+  checkKeys(n, where, {"count", "seed", "ranges"});
+  if (!n["count"] || !n["ranges"]) throw InputError(where + ": needs count and ranges");
+  const int count = parseInteger(where + ".count", n["count"].IsScalar() ? n["count"].Scalar() : "?",
+                                 1, 100000);
+  const int seed = n["seed"] ? parseInteger(where + ".seed", n["seed"].Scalar(), 0, 2147483647) : 1;
+  const YAML::Node ranges = n["ranges"];
+  if (!ranges.IsMap() || ranges.size() == 0) throw InputError(where + ".ranges: expected a map of keys");
+  struct R {
+    std::string key;
+    KeyFinder info;
+    double lo, hi;
+    bool log;
+  };
+  std::vector<R> rs;
+  for (const auto& kv : ranges) {
+    const std::string key = kv.first.Scalar();
+    const std::string w = where + ".ranges." + key;
+    KeyFinder info = findKey(key, w);
+    if (info.kind != "double" && info.kind != "int") {
+      throw InputError(w + ": only numeric keys can be sampled (this one is " + info.kind + ")");
+    }
+    checkKeys(kv.second, w, {"min", "max", "scale"});
+    if (!kv.second["min"] || !kv.second["max"]) throw InputError(w + ": needs min and max");
+    const double lo = scalarNumber(kv.second["min"], w + ".min");
+    const double hi = scalarNumber(kv.second["max"], w + ".max");
+    const std::string scale = kv.second["scale"] ? kv.second["scale"].Scalar() : "linear";
+    checkChoice(w + ".scale", scale, {"linear", "log"});
+    if (!(lo < hi)) throw InputError(w + ": min (" + fmt(lo) + ") must be below max (" + fmt(hi) + ")");
+    if (scale == "log" && lo <= 0.0) throw InputError(w + ": a log scale needs min > 0");
+    checkRange(w + ".min", lo, info.unit, Range::closed(info.lo, info.hi));
+    checkRange(w + ".max", hi, info.unit, Range::closed(info.lo, info.hi));
+    rs.push_back({key, info, lo, hi, scale == "log"});
+  }
+  std::mt19937_64 g(static_cast<std::uint64_t>(seed));
+  // Latin hypercube: each key's range in `count` strata, one sample per stratum, the strata
+  // shuffled per key (Fisher-Yates on the same generator).
+  std::vector<std::vector<int>> strata(rs.size());
+  if (lhs) {
+    for (auto& p : strata) {
+      p.resize(count);
+      for (int i = 0; i < count; ++i) p[i] = i;
+      for (int i = count - 1; i > 0; --i) {
+        std::swap(p[i], p[static_cast<int>(g() % static_cast<std::uint64_t>(i + 1))]);
+      }
+    }
+  }
+  Axis a;
+  for (const auto& r : rs) a.keys.push_back(r.key);
+  for (int i = 0; i < count; ++i) {
+    std::vector<std::string> row;
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      const R& r = rs[k];
+      const double u = lhs ? (strata[k][i] + unit(g)) / count : unit(g);
+      double x = r.log ? std::exp(std::log(r.lo) + u * (std::log(r.hi) - std::log(r.lo)))
+                       : r.lo + u * (r.hi - r.lo);
+      x = std::clamp(x, r.lo, r.hi);
+      row.push_back(r.info.kind == "int" ? std::to_string(std::lround(x))
+                                         : formatShortestNumber(x));
+    }
+    a.rows.push_back(row);
+  }
+  return a;
+}
+
+/// The product of two axis groups (a's rows outer).
+Axis product(const Axis& a, const Axis& b) {
+  Axis p;
+  p.keys = a.keys;
+  p.keys.insert(p.keys.end(), b.keys.begin(), b.keys.end());
+  for (const auto& ra : a.rows) {
+    for (const auto& rb : b.rows) {
+      std::vector<std::string> r = ra;
+      r.insert(r.end(), rb.begin(), rb.end());
+      p.rows.push_back(r);
+    }
+  }
+  return p;
+}
+
+std::string indent(const std::string& text, int n) {
+  std::string out, pad(static_cast<std::size_t>(n), ' ');
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out += (line.empty() ? "" : pad) + line + "\n";
+  return out;
+}
+
+std::string flowList(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quoted(v[i]);
+  return s + "]";
+}
+
+/// The canonical spec text: the complete base tree and every point spelled out, so that
+/// reading it back gives the same sweep (and the same hash).
+std::string canonicalText(const SweepSpec& spec) {
+  std::string t;
+  t += "settings:  # the base of every run (complete tree)\n";
+  Settings base = spec.base;
+  t += indent(writeSettingsYaml(base, kRolloutSections), 2);
+  t += "scenarios:\n";
+  for (const auto& sc : spec.scenarios) {
+    t += "  - name: " + quoted(sc.name) + "\n    set: {";
+    for (std::size_t i = 0; i < sc.set.size(); ++i) {
+      t += (i ? ", " : "") + quoted(sc.set[i].first) + ": " + quoted(sc.set[i].second);
+    }
+    t += "}\n";
+  }
+  t += "robots: " + flowList(spec.robots) + "\n";
+  t += "controllers: " + flowList(spec.controllers) + "\n";
+  std::vector<std::string> seeds;
+  for (int s : spec.seeds) seeds.push_back(std::to_string(s));
+  t += "seeds: [" + joined(seeds) + "]\n";
+  t += "start_offset: {y: " + formatShortestNumber(spec.offset_y) +
+       ", yaw: " + formatShortestNumber(spec.offset_yaw) + "}  # [m], [rad] for seeds > 0\n";
+  t += "parameters:\n  points:\n    keys: " + flowList(spec.keys) + "\n    values:\n";
+  for (const auto& p : spec.points) t += "      - " + flowList(p) + "\n";
+  if (spec.points.empty()) t.replace(t.size() - std::string("    values:\n").size(),
+                                     std::string::npos, "    values: []\n");
+  t += "plot: {metrics: " + flowList(spec.plot_metrics) + "}\n";
+  return t;
+}
+
+/// The robot's name for labels: a shipped name, or the URDF file's stem.
+std::string robotLabel(const std::string& spec) { return fs::path(spec).stem().string(); }
+
+}  // namespace
+
+SweepSpec loadSweepSpec(const fs::path& given) {
+  const std::string where = "sweep spec " + given.string();
+  // Absolute paths in the canonical spec: its settings.yaml, read from another folder,
+  // names the same files.
+  const fs::path file = fs::absolute(given);
+  const YAML::Node root = loadYamlFile(given, "--config");
+  if (!root || !root.IsMap()) throw InputError(where + ": must be a YAML map (see trotlab sweep --help)");
+  const std::vector<std::string> top{"provenance", "base", "settings", "scenarios", "robots",
+                                     "controllers", "seeds", "trials", "start_offset",
+                                     "parameters", "plot"};
+  checkKeys(root, where, top);
+  const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  SweepSpec spec;
+  if (root["base"]) {
+    if (!root["base"].IsScalar()) throw InputError(where + ": base: expected a file name");
+    fs::path base = root["base"].Scalar();
+    if (base.is_relative()) base = folder / base;
+    readSettingsFile(base, where + ": base", kRolloutSections, "trotlab sweep", spec.base);
+  }
+  readSettingsTree(root["settings"], where + ": settings", kRolloutSections, "trotlab sweep",
+                   folder, spec.base);
+  checkSettings(spec.base, "settings.");
+  // Scenarios.
+  std::set<std::string> scenario_keys;
+  if (root["scenarios"]) {
+    const YAML::Node sc = root["scenarios"];
+    if (!sc.IsSequence() || sc.size() == 0) throw InputError(where + ": scenarios: expected a non-empty list");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < sc.size(); ++i) {
+      const std::string w = where + ": scenarios item " + std::to_string(i + 1);
+      checkKeys(sc[i], w, {"name", "set"});
+      if (!sc[i]["name"] || !sc[i]["name"].IsScalar()) throw InputError(w + ": needs a name");
+      SweepSpec::Scenario s;
+      s.name = sc[i]["name"].Scalar();
+      if (s.name.empty() || s.name.find_first_of(" ,/;\"") != std::string::npos) {
+        throw InputError(w + ": name '" + s.name + "' must be one word (no spaces, , / ; \")");
+      }
+      if (!names.insert(s.name).second) throw InputError(w + ": name '" + s.name + "' is used twice");
+      if (sc[i]["set"]) {
+        const YAML::Node set = sc[i]["set"];
+        if (!set.IsMap()) throw InputError(w + ".set: expected a map of dotted keys to values");
+        for (const auto& kv : set) {
+          const std::string key = kv.first.Scalar();
+          findKey(key, w + ".set");
+          std::string value = setterText(kv.second, w + ".set." + key);
+          // A path in a scenario is relative to the spec, as in a config file.
+          if (key == "scenario" && !value.empty() && fs::path(value).is_relative()) {
+            value = (folder / value).lexically_normal().string();
+          }
+          Settings probe = spec.base;
+          setSetting(probe, key + "=" + value, w + ".set");
+          s.set.emplace_back(key, value);
+          scenario_keys.insert(key);
+        }
+      }
+      spec.scenarios.push_back(s);
+    }
+  } else {
+    spec.scenarios.push_back({"default", {}});
+  }
+  // Robots, controllers, seeds.
+  spec.robots = root["robots"] ? scalarList(root["robots"], where + ": robots")
+                               : std::vector<std::string>{spec.base.robot};
+  for (auto& r : spec.robots) {
+    const auto names = shippedRobotNames();
+    if (std::find(names.begin(), names.end(), r) == names.end() && fs::path(r).is_relative()) {
+      r = (folder / r).lexically_normal().string();
+    }
+  }
+  spec.controllers = root["controllers"] ? scalarList(root["controllers"], where + ": controllers")
+                                         : std::vector<std::string>{spec.base.controller};
+  for (const auto& c : spec.controllers) checkChoice(where + ": controllers", c, configurationNames());
+  if (root["seeds"] && root["trials"]) throw InputError(where + ": give seeds or trials, not both");
+  if (root["seeds"]) {
+    for (const auto& s : scalarList(root["seeds"], where + ": seeds"))
+      spec.seeds.push_back(parseInteger(where + ": seeds", s, 0, 2147483647));
+  } else if (root["trials"]) {
+    const int n = parseInteger(where + ": trials", root["trials"].IsScalar() ? root["trials"].Scalar() : "?", 1, 10000);
+    for (int k = 1; k <= n; ++k) spec.seeds.push_back(k);
+  } else {
+    spec.seeds.push_back(0);
+  }
+  if (std::set<int>(spec.seeds.begin(), spec.seeds.end()).size() != spec.seeds.size()) {
+    throw InputError(where + ": seeds: a seed is given twice");
+  }
+  if (root["start_offset"]) {
+    checkKeys(root["start_offset"], where + ": start_offset", {"y", "yaw"});
+    if (root["start_offset"]["y"]) spec.offset_y = scalarNumber(root["start_offset"]["y"], where + ": start_offset.y");
+    if (root["start_offset"]["yaw"]) spec.offset_yaw = scalarNumber(root["start_offset"]["yaw"], where + ": start_offset.yaw");
+    checkRange(where + ": start_offset.y", spec.offset_y, "m", Range::closed(0, 10));
+    checkRange(where + ": start_offset.yaw", spec.offset_yaw, "rad", Range::closed(0, 3.2));
+  }
+  // Parameters.
+  Axis points;
+  points.rows.push_back({});
+  if (root["parameters"]) {
+    const YAML::Node p = root["parameters"];
+    checkKeys(p, where + ": parameters", {"grid", "zip", "random", "lhs", "points"});
+    if (p["grid"]) {
+      const YAML::Node g = p["grid"];
+      if (!g.IsMap()) throw InputError(where + ": parameters.grid: expected a map of keys to value lists");
+      for (const auto& kv : g) {
+        const std::string key = kv.first.Scalar();
+        const std::string w = where + ": parameters.grid." + key;
+        findKey(key, w);
+        Axis a;
+        a.keys.push_back(key);
+        if (!kv.second.IsSequence() || kv.second.size() == 0) throw InputError(w + ": expected a non-empty list of values");
+        for (std::size_t i = 0; i < kv.second.size(); ++i) a.rows.push_back({setterText(kv.second[i], w)});
+        points = product(points, a);
+      }
+    }
+    if (p["zip"]) {
+      const YAML::Node z = p["zip"];
+      if (!z.IsSequence()) throw InputError(where + ": parameters.zip: expected a list of groups");
+      for (std::size_t gi = 0; gi < z.size(); ++gi) {
+        const std::string w = where + ": parameters.zip item " + std::to_string(gi + 1);
+        if (!z[gi].IsMap() || z[gi].size() == 0) throw InputError(w + ": expected a map of keys to value lists");
+        Axis a;
+        std::size_t n = 0;
+        for (const auto& kv : z[gi]) {
+          const std::string key = kv.first.Scalar();
+          findKey(key, w + "." + key);
+          if (!kv.second.IsSequence() || kv.second.size() == 0) throw InputError(w + "." + key + ": expected a non-empty list");
+          if (a.keys.empty()) n = kv.second.size();
+          if (kv.second.size() != n) {
+            throw InputError(w + "." + key + ": " + std::to_string(kv.second.size()) +
+                             " values, but the group's first key has " + std::to_string(n) +
+                             " (zipped keys need equal lengths)");
+          }
+          a.keys.push_back(key);
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+          std::vector<std::string> row;
+          for (const auto& kv : z[gi]) row.push_back(setterText(kv.second[i], w + "." + kv.first.Scalar()));
+          a.rows.push_back(row);
+        }
+        points = product(points, a);
+      }
+    }
+    int samplers = (p["random"] ? 1 : 0) + (p["lhs"] ? 1 : 0) + (p["points"] ? 1 : 0);
+    if (samplers > 1) throw InputError(where + ": parameters: give at most one of random, lhs and points");
+    if (p["random"]) points = product(points, sampled(p["random"], where + ": parameters.random", false));
+    if (p["lhs"]) points = product(points, sampled(p["lhs"], where + ": parameters.lhs", true));
+    if (p["points"]) {
+      const YAML::Node e = p["points"];
+      const std::string w = where + ": parameters.points";
+      checkKeys(e, w, {"keys", "values"});
+      if (!e["keys"] || !e["values"]) throw InputError(w + ": needs keys and values");
+      Axis a;
+      if (e["keys"].IsSequence() && e["keys"].size() == 0) {
+        a.rows.push_back({});
+      } else {
+        a.keys = scalarList(e["keys"], w + ".keys");
+        for (const auto& k : a.keys) findKey(k, w + ".keys");
+        if (!e["values"].IsSequence()) throw InputError(w + ".values: expected a list of points");
+        for (std::size_t i = 0; i < e["values"].size(); ++i) {
+          const YAML::Node row = e["values"][i];
+          if (!row.IsSequence() || row.size() != a.keys.size()) {
+            throw InputError(w + ".values item " + std::to_string(i + 1) + ": expected a list of " +
+                             std::to_string(a.keys.size()) + " values");
+          }
+          std::vector<std::string> r;
+          for (std::size_t k = 0; k < row.size(); ++k) r.push_back(setterText(row[k], w));
+          a.rows.push_back(r);
+        }
+      }
+      points = product(points, a);
+    }
+  }
+  spec.keys = points.keys;
+  spec.points = points.rows;
+  if (std::set<std::string>(spec.keys.begin(), spec.keys.end()).size() != spec.keys.size()) {
+    throw InputError(where + ": parameters: a key is swept twice");
+  }
+  for (const auto& k : spec.keys) {
+    if (scenario_keys.count(k)) {
+      throw InputError(where + ": '" + k + "' is both swept and set by a scenario (one place)");
+    }
+    spec.units.push_back(findKey(k, where).unit);
+  }
+  // Every point's values are checked now, on the base tree.
+  for (std::size_t i = 0; i < spec.points.size(); ++i) {
+    Settings probe = spec.base;
+    for (std::size_t k = 0; k < spec.keys.size(); ++k) {
+      setSetting(probe, spec.keys[k] + "=" + spec.points[i][k],
+                 where + ": parameters (point " + std::to_string(i + 1) + ")");
+    }
+  }
+  // Plots.
+  spec.plot_metrics = {"rms_verr", "rms_pitch", "rms_pred_error", "fall_rate"};
+  if (root["plot"]) {
+    checkKeys(root["plot"], where + ": plot", {"metrics"});
+    if (root["plot"]["metrics"]) {
+      spec.plot_metrics = scalarList(root["plot"]["metrics"], where + ": plot.metrics");
+      std::vector<std::string> names{"fall_rate"};
+      for (const auto& h : metricHeaders(true, false)) names.push_back(h.substr(0, h.find('[')));
+      for (const auto& m : spec.plot_metrics) checkChoice(where + ": plot.metrics", m, names);
+    }
+  }
+  const std::size_t runs = spec.points.size() * spec.scenarios.size() * spec.robots.size() *
+                           spec.controllers.size() * spec.seeds.size();
+  if (runs == 0) throw InputError(where + ": the sweep has no runs");
+  if (runs > 1000000) throw InputError(where + ": " + std::to_string(runs) + " runs (at most 1000000)");
+  spec.text = canonicalText(spec);
+  spec.hash = calcSha256(spec.text);
+  return spec;
+}
+
+std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
+  std::vector<SweepRun> runs;
+  for (std::size_t p = 0; p < spec.points.size(); ++p) {
+    for (std::size_t sc = 0; sc < spec.scenarios.size(); ++sc) {
+      for (std::size_t r = 0; r < spec.robots.size(); ++r) {
+        for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
+          for (int seed : spec.seeds) {
+            SweepRun run;
+            run.index = runs.size();
+            run.point = p, run.scenario = sc, run.robot = r, run.controller = c;
+            run.seed = seed;
+            Settings& s = run.settings;
+            s = spec.base;
+            s.robot = spec.robots[r];
+            s.controller = spec.controllers[c];
+            for (const auto& [k, v] : spec.scenarios[sc].set) setSetting(s, k + "=" + v, "scenario");
+            for (std::size_t k = 0; k < spec.keys.size(); ++k) {
+              setSetting(s, spec.keys[k] + "=" + spec.points[p][k], "parameter");
+            }
+            if (seed > 0) {  // the start pose's offset, drawn from the seed
+              std::mt19937_64 g(static_cast<std::uint64_t>(seed));
+              const double y = spec.offset_y * (2.0 * unit(g) - 1.0);
+              const double yaw = spec.offset_yaw * (2.0 * unit(g) - 1.0);
+              s.rollout.start.y() += y;
+              s.rollout.start.z() += yaw;
+            }
+            run.key = calcSha256(writeSettingsYaml(s, kRolloutSections)).substr(0, 16);
+            runs.push_back(std::move(run));
+          }
+        }
+      }
+    }
+  }
+  return runs;
+}
+
+namespace {
+
+std::string journalHeader(const SweepSpec& spec, std::size_t runs, int shard, int shards) {
+  return "trotlab sweep journal v1,spec=" + spec.hash + ",runs=" + std::to_string(runs) +
+         ",shard=" + std::to_string(shard) + "/" + std::to_string(shards);
+}
+
+/// A journal row: run index, key, outcome cells, compute cells.
+struct Row {
+  std::vector<std::string> outcome, compute;
+};
+
+std::string oneLine(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+std::string formatRow(const SweepRun& run, const RolloutMetrics& m) {
+  std::vector<std::string> cells{std::to_string(run.index), run.key};
+  for (auto& c : metricCells(m, true, false)) cells.push_back(oneLine(c));
+  for (auto& c : metricCells(m, false, true)) cells.push_back(c);
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + quoteCsvField(cells[i]);
+  return line;
+}
+
+/// Reads the journal of `dir` into rows by run index; checks header and keys.
+void readJournal(const fs::path& dir, const std::string& header, const std::vector<SweepRun>& runs,
+                 std::map<std::size_t, Row>& rows, bool check_header_shard) {
+  const std::vector<std::string> lines = readLogLines(dir / kJournal);
+  if (lines.empty()) return;
+  const std::string& h = lines.front();
+  const auto spec_of = [](const std::string& s) {
+    const auto a = s.find(",spec=");
+    return a == std::string::npos ? std::string() : s.substr(a + 6, 64);
+  };
+  if (h.rfind("trotlab sweep journal v1,", 0) != 0) {
+    throw InputError((dir / kJournal).string() + ": not a trotlab sweep journal");
+  }
+  if (spec_of(h) != spec_of(header)) {
+    throw InputError(dir.string() + " holds a sweep of another spec (the spec changed since it "
+                     "ran, or it is another sweep): use a new --out, or the spec it ran with (its "
+                     "settings.yaml)");
+  }
+  if (check_header_shard && h != header) {
+    throw InputError(dir.string() + " holds another shard of this sweep (" + h.substr(h.rfind(',') + 1) +
+                     "): resume it with the same --shard");
+  }
+  const std::size_t n_out = metricHeaders(true, false).size(), n_cmp = metricHeaders(false, true).size();
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> c = parseCsvLine(lines[i]);
+    const std::string where = (dir / kJournal).string() + " line " + std::to_string(i + 1);
+    if (c.size() != 2 + n_out + n_cmp) throw InputError(where + ": wrong number of fields");
+    const std::size_t idx = static_cast<std::size_t>(parseInteger(where, c[0], 0, 2147483647));
+    if (idx >= runs.size() || runs[idx].key != c[1]) {
+      throw InputError(where + ": run " + c[0] + " with key " + c[1] + " is not a run of this spec");
+    }
+    Row r;
+    r.outcome.assign(c.begin() + 2, c.begin() + 2 + n_out);
+    r.compute.assign(c.begin() + 2 + n_out, c.end());
+    rows[idx] = r;
+  }
+}
+
+double num(const std::string& s) { return s.empty() ? 0.0 : std::strtod(s.c_str(), nullptr); }
+
+struct Group {
+  std::size_t point, scenario, robot, controller;
+  std::vector<std::size_t> runs;  ///< run indices (over seeds)
+};
+
+std::string groupLabel(const SweepSpec& spec, const Group& g) {
+  return spec.scenarios[g.scenario].name + "/" + robotLabel(spec.robots[g.robot]) + "/" +
+         spec.controllers[g.controller];
+}
+
+std::string seriesLabel(const SweepSpec& spec, std::size_t point) {
+  std::string s;
+  for (std::size_t k = 1; k < spec.keys.size(); ++k) {
+    s += (s.empty() ? "" : ";") + spec.keys[k].substr(spec.keys[k].rfind('.') + 1) + "=" +
+         spec.points[point][k];
+  }
+  return s.empty() ? "all" : s;
+}
+
+std::vector<std::string> unique(std::vector<std::string> v) {
+  std::vector<std::string> out;
+  for (auto& x : v)
+    if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+  return out;
+}
+
+/// Writes the outputs from the journal rows. `whole`: every run of the sweep is there.
+std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                         const std::map<std::size_t, Row>& rows, const fs::path& dir,
+                         const std::string& started, const std::string& provenance_extra,
+                         bool whole) {
+  const std::vector<std::string> out_h = metricHeaders(true, false), cmp_h = metricHeaders(false, true);
+  std::vector<std::string> params;
+  for (std::size_t k = 0; k < spec.keys.size(); ++k) params.push_back(spec.keys[k] + "[" + spec.units[k] + "]");
+  {
+    std::vector<std::string> h{"run[-]", "point[-]", "scenario", "robot", "controller", "seed[-]", "key"};
+    h.insert(h.end(), params.begin(), params.end());
+    h.insert(h.end(), out_h.begin(), out_h.end());
+    CsvWriter csv(dir / "sweep_runs.csv", h);
+    for (const auto& [i, row] : rows) {
+      const SweepRun& r = runs[i];
+      std::vector<std::string> c{std::to_string(i), std::to_string(r.point), spec.scenarios[r.scenario].name,
+                                 robotLabel(spec.robots[r.robot]), spec.controllers[r.controller],
+                                 std::to_string(r.seed), r.key};
+      c.insert(c.end(), spec.points[r.point].begin(), spec.points[r.point].end());
+      c.insert(c.end(), row.outcome.begin(), row.outcome.end());
+      csv.rowCells(c);
+    }
+    csv.commit();
+    std::vector<std::string> th{"run[-]", "key"};
+    th.insert(th.end(), cmp_h.begin(), cmp_h.end());
+    CsvWriter timing(dir / "sweep_timing.csv", th);
+    for (const auto& [i, row] : rows) {
+      std::vector<std::string> c{std::to_string(i), runs[i].key};
+      c.insert(c.end(), row.compute.begin(), row.compute.end());
+      timing.rowCells(c);
+    }
+    timing.commit();
+  }
+  std::string summary;
+  long fell = 0;
+  const auto status_col = static_cast<std::size_t>(
+      std::find(out_h.begin(), out_h.end(), "status") - out_h.begin());
+  for (const auto& [i, row] : rows) fell += row.outcome[status_col] != "ok";
+  summary += "sweep: " + std::to_string(rows.size()) + " runs (" + std::to_string(spec.points.size()) +
+             " points x " + std::to_string(spec.scenarios.size()) + " scenarios x " +
+             std::to_string(spec.robots.size()) + " robots x " + std::to_string(spec.controllers.size()) +
+             " controllers x " + std::to_string(spec.seeds.size()) + " seeds), " + std::to_string(fell) +
+             " fell or diverged\n";
+  if (whole) {
+    // Groups: point x scenario x robot x controller, over seeds.
+    std::vector<Group> groups;
+    std::map<std::vector<std::size_t>, std::size_t> at;
+    for (const SweepRun& r : runs) {
+      const std::vector<std::size_t> k{r.point, r.scenario, r.robot, r.controller};
+      auto it = at.find(k);
+      if (it == at.end()) {
+        it = at.emplace(k, groups.size()).first;
+        groups.push_back({r.point, r.scenario, r.robot, r.controller, {}});
+      }
+      groups[it->second].runs.push_back(r.index);
+    }
+    // Rows by group (scenario, robot, controller), then by the other keys' combination (in
+    // the order the points first show it), then by the first key's value: each line of a
+    // plot is one contiguous block.
+    std::map<std::string, std::size_t> series_rank;
+    for (std::size_t p = 0; p < spec.points.size(); ++p) {
+      series_rank.emplace(seriesLabel(spec, p), series_rank.size());
+    }
+    auto x_of = [&](std::size_t p) {
+      return spec.keys.empty() ? 0.0 : std::strtod(spec.points[p][0].c_str(), nullptr);
+    };
+    std::stable_sort(groups.begin(), groups.end(), [&](const Group& a, const Group& b) {
+      const auto ka = std::make_tuple(a.scenario, a.robot, a.controller,
+                                      series_rank[seriesLabel(spec, a.point)], x_of(a.point));
+      const auto kb = std::make_tuple(b.scenario, b.robot, b.controller,
+                                      series_rank[seriesLabel(spec, b.point)], x_of(b.point));
+      return ka < kb;
+    });
+    // Aggregated columns: every numeric outcome metric.
+    std::vector<std::size_t> cols;
+    for (std::size_t j = 0; j < out_h.size(); ++j) {
+      const std::string n = out_h[j].substr(0, out_h[j].find('['));
+      if (n == "status" || n == "reason" || n == "fall_time" || n == "window_start" || n == "window_end") continue;
+      cols.push_back(j);
+    }
+    std::vector<std::string> h{"point[-]", "group", "series", "scenario", "robot", "controller"};
+    h.insert(h.end(), params.begin(), params.end());
+    h.insert(h.end(), {"runs[-]", "fall_rate[-]"});
+    for (std::size_t j : cols) {
+      const std::string name = out_h[j].substr(0, out_h[j].find('[')), u = out_h[j].substr(out_h[j].find('['));
+      for (const char* a : {"_mean", "_min", "_max"}) h.push_back(name + a + u);
+    }
+    CsvWriter csv(dir / "sweep_points.csv", h);
+    std::vector<std::string> pareto_h{"point[-]", "group", "label"};
+    pareto_h.insert(pareto_h.end(), params.begin(), params.end());
+    pareto_h.insert(pareto_h.end(), {"mpc_solve_time_p99_mean[s]", "rms_verr_mean[m/s]", "fall_rate[-]"});
+    const auto p99_col = std::find(cmp_h.begin(), cmp_h.end(), "mpc_solve_time_p99[s]") - cmp_h.begin();
+    const auto verr_col = std::find(out_h.begin(), out_h.end(), "rms_verr[m/s]") - out_h.begin();
+    const auto solves_col = std::find(out_h.begin(), out_h.end(), "mpc_solves[-]") - out_h.begin();
+    bool any_mpc = false;
+    std::vector<std::vector<std::string>> pareto_rows;
+    for (const Group& g : groups) {
+      std::vector<std::string> c{std::to_string(g.point), groupLabel(spec, g), seriesLabel(spec, g.point),
+                                 spec.scenarios[g.scenario].name, robotLabel(spec.robots[g.robot]),
+                                 spec.controllers[g.controller]};
+      c.insert(c.end(), spec.points[g.point].begin(), spec.points[g.point].end());
+      long falls = 0;
+      double p99 = 0.0, verr = 0.0;
+      bool mpc = false;
+      for (std::size_t i : g.runs) {
+        const Row& row = rows.at(i);
+        falls += row.outcome[status_col] != "ok";
+        p99 += num(row.compute[p99_col]);
+        verr += num(row.outcome[verr_col]);
+        mpc = mpc || num(row.outcome[solves_col]) > 0;
+      }
+      const double n = static_cast<double>(g.runs.size());
+      c.push_back(std::to_string(g.runs.size()));
+      c.push_back(formatNumber(falls / n, 6));
+      for (std::size_t j : cols) {
+        double sum = 0.0, lo = 0.0, hi = 0.0;
+        bool first = true;
+        for (std::size_t i : g.runs) {
+          const double v = num(rows.at(i).outcome[j]);
+          sum += v;
+          lo = first ? v : std::min(lo, v);
+          hi = first ? v : std::max(hi, v);
+          first = false;
+        }
+        c.push_back(formatNumber(sum / n, 6));
+        c.push_back(formatNumber(lo, 6));
+        c.push_back(formatNumber(hi, 6));
+      }
+      csv.rowCells(c);
+      if (mpc) {
+        any_mpc = true;
+        std::vector<std::string> pc{std::to_string(g.point), groupLabel(spec, g), joined(spec.points[g.point], "/")};
+        pc.insert(pc.end(), spec.points[g.point].begin(), spec.points[g.point].end());
+        pc.insert(pc.end(), {formatNumber(p99 / n, 6), formatNumber(verr / n, 6), formatNumber(falls / n, 6)});
+        pareto_rows.push_back(pc);
+      }
+    }
+    csv.commit();
+    if (any_mpc) {
+      CsvWriter pareto(dir / "sweep_pareto.csv", pareto_h);
+      for (const auto& r : pareto_rows) pareto.rowCells(r);
+      pareto.commit();
+    }
+    // Plots: sweep_points.csv columns are 1-based in gnuplot.
+    const std::string points_csv = (dir / "sweep_points.csv").string();
+    std::vector<std::string> group_labels, series_labels;
+    for (const Group& g : groups) {
+      group_labels.push_back(groupLabel(spec, g));
+      series_labels.push_back(seriesLabel(spec, g.point));
+    }
+    group_labels = unique(group_labels);
+    series_labels = unique(series_labels);
+    const std::size_t first_metric_col = 6 + params.size() + 2;  // 0-based, after fall_rate
+    auto column_of = [&](const std::string& metric, const char* which) -> std::size_t {
+      if (metric == "fall_rate") return 6 + params.size() + 1 + 1;
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        if (out_h[cols[k]].substr(0, out_h[cols[k]].find('[')) == metric) {
+          const std::size_t off = std::string(which) == "mean" ? 0 : std::string(which) == "min" ? 1 : 2;
+          return first_metric_col + 3 * k + off + 1;
+        }
+      }
+      return 0;
+    };
+    auto label_of = [&](const std::string& metric) {
+      if (metric == "fall_rate") return std::string("fall rate [-]");
+      for (const auto& hh : out_h)
+        if (hh.substr(0, hh.find('[')) == metric) return metric + " " + hh.substr(hh.find('['));
+      return metric;
+    };
+    for (const std::string& metric : spec.plot_metrics) {
+      const fs::path png = dir / ("sweep_" + metric + ".png");
+      const std::size_t mean = column_of(metric, "mean");
+      if (spec.keys.size() == 2) {
+        std::vector<std::string> xs, ys;
+        for (const auto& p : spec.points) xs.push_back(p[0]), ys.push_back(p[1]);
+        renderPlot("sweep_heatmap.gp",
+                   {{"csv", points_csv}, {"gcol", "2"}, {"groups", joined(group_labels, " ")},
+                    {"xcol", std::to_string(7)}, {"ycol", std::to_string(8)},
+                    {"zcol", std::to_string(mean)}, {"xvals", joined(unique(xs), " ")},
+                    {"yvals", joined(unique(ys), " ")}, {"xlabel", params[0]}, {"ylabel", params[1]},
+                    {"zlabel", label_of(metric)}, {"title", "sweep: " + label_of(metric)}},
+                   png);
+      } else if (!spec.keys.empty()) {
+        bool numeric = true, positive = true;
+        double lo = 0.0, hi = 0.0;
+        for (std::size_t i = 0; i < spec.points.size(); ++i) {
+          char* end = nullptr;
+          const double v = std::strtod(spec.points[i][0].c_str(), &end);
+          if (!end || *end != '\0') numeric = false;
+          positive = positive && v > 0.0;
+          lo = i ? std::min(lo, v) : v;
+          hi = i ? std::max(hi, v) : v;
+        }
+        if (!numeric) continue;  // a choice swept first: the CSVs say it
+        const bool logx = positive && hi / lo >= 30.0;
+        const bool band = metric != "fall_rate";
+        renderPlot("sweep_line.gp",
+                   {{"csv", points_csv}, {"gcol", "2"}, {"scol", "3"},
+                    {"groups", joined(group_labels, " ")}, {"series", joined(series_labels, " ")},
+                    {"xcol", "7"}, {"ycol", std::to_string(mean)},
+                    {"locol", std::to_string(band ? column_of(metric, "min") : mean)},
+                    {"hicol", std::to_string(band ? column_of(metric, "max") : mean)},
+                    {"logx", logx ? "1" : "0"}, {"xlabel", params[0]}, {"ylabel", label_of(metric)},
+                    {"title", "sweep: " + label_of(metric) + (band && spec.seeds.size() > 1
+                                                                    ? " (band: min-max over seeds)"
+                                                                    : "")}},
+                   png);
+      }
+    }
+    if (any_mpc) {
+      renderPlot("sweep_pareto.gp",
+                 {{"csv", (dir / "sweep_pareto.csv").string()}, {"groups", joined(group_labels, " ")},
+                  {"title", "compute vs tracking: MPC solve time p99 against RMS velocity error "
+                            "(labels: " + joined(spec.keys, "/") + ")"}},
+                 dir / "sweep_pareto.png");
+    }
+    // The best point of each group by the first plotted metric: the lowest fall rate,
+    // then the lowest mean.
+    const std::string m0 = spec.plot_metrics.front();
+    const auto m0_col = std::find_if(out_h.begin(), out_h.end(), [&](const std::string& hh) {
+                          return hh.substr(0, hh.find('[')) == m0;
+                        }) - out_h.begin();
+    if (!spec.keys.empty()) {
+      struct Best {
+        double fall = 0.0, value = 0.0;
+        std::size_t point = 0;
+      };
+      std::map<std::string, Best> best;
+      for (const Group& g : groups) {
+        double falls = 0.0, v = 0.0;
+        for (std::size_t i : g.runs) {
+          const Row& row = rows.at(i);
+          falls += row.outcome[static_cast<std::size_t>(status_col)] != "ok";
+          if (m0 != "fall_rate") v += num(row.outcome[static_cast<std::size_t>(m0_col)]);
+        }
+        const Best b{falls / g.runs.size(), v / g.runs.size(), g.point};
+        const std::string label = groupLabel(spec, g);
+        auto it = best.find(label);
+        if (it == best.end() || b.fall < it->second.fall ||
+            (b.fall == it->second.fall && b.value < it->second.value)) {
+          best[label] = b;
+        }
+      }
+      for (const auto& [label, b] : best) {
+        std::string values;
+        for (std::size_t k = 0; k < spec.keys.size(); ++k) {
+          values += (values.empty() ? "" : ", ") + spec.keys[k] + " = " + spec.points[b.point][k];
+        }
+        summary += "  best " + m0 + " for " + label + ": " + values +
+                   (m0 == "fall_rate" ? "" : " (" + formatNumber(b.value, 4) + ")") +
+                   ", fall rate " + formatNumber(b.fall, 3) + "\n";
+      }
+    }
+  }
+  // settings.yaml last: the spec (complete) and provenance.
+  writeFileAtomically(dir / "settings.yaml",
+                      "# trotlab sweep settings: the complete spec (base tree, every point). Rerun\n"
+                      "# with: trotlab sweep --config settings.yaml --out DIR\n" +
+                          formatProvenance(spec.robots, started,
+                                           spec.base.control.mpc.latency != "measured",
+                                           provenance_extra) +
+                          spec.text);
+  return summary;
+}
+
+}  // namespace
+
+std::string runSweep(const SweepSpec& spec, const fs::path& dir, const SweepOptions& o) {
+  const std::string started = nowUtc();
+  require(o.shards >= 1 && o.shard >= 1 && o.shard <= o.shards, "--shard: expected I/N with 1 <= I <= N");
+  const std::vector<SweepRun> all = expandSweep(spec);
+  const std::string header = journalHeader(spec, all.size(), o.shard, o.shards);
+  ensureOutputDirectory(dir);
+  const fs::path journal = dir / kJournal;
+  std::error_code ec;
+  const bool exists = fs::exists(journal, ec);
+  if (exists && !o.resume) {
+    throw InputError(dir.string() + " already holds a sweep (" + std::string(kJournal) +
+                     "): --resume continues it; or choose another --out");
+  }
+  std::map<std::size_t, Row> rows;
+  readJournal(dir, header, all, rows, true);
+  // This shard's runs, and which of them are still to do.
+  // With --keep-runs a finished run whose files an interruption lost runs again (its row,
+  // the same, is not appended twice).
+  auto run_files = [&](std::size_t i) {
+    return fs::exists(dir / "runs" / ("run" + std::to_string(i) + "_summary.yaml"), ec);
+  };
+  std::vector<const SweepRun*> todo;
+  std::size_t mine = 0;
+  for (const SweepRun& r : all) {
+    if (static_cast<int>(r.index % static_cast<std::size_t>(o.shards)) != o.shard - 1) continue;
+    ++mine;
+    if (!rows.count(r.index) || (o.keep_runs && !run_files(r.index))) todo.push_back(&r);
+  }
+  RolloutJobBuilder builder;
+  std::vector<RolloutJob> jobs;
+  for (const SweepRun* r : todo) {
+    Settings s = r->settings;
+    if (!o.keep_runs) s.rollout.log_mpc = false;
+    jobs.push_back(builder.build(s, "run" + std::to_string(r->index)));
+  }
+  AppendLog log(journal);
+  if (readLogLines(journal).empty()) log.append(header);
+  BatchOptions bo;
+  bo.jobs = o.jobs;
+  bo.keep_results = false;
+  bo.progress_label = "sweep";
+  bo.progress_summary = true;
+  bo.on_done = [&](std::size_t i, const RolloutJob& job, const RolloutOutcome& out) {
+    const SweepRun& r = *todo[i];
+    if (!rows.count(r.index)) log.append(formatRow(r, out.metrics));
+    if (o.keep_runs) {
+      const fs::path runs_dir = dir / "runs";
+      ensureOutputDirectory(runs_dir);
+      const std::string prefix = "run" + std::to_string(r.index) + "_";
+      writeRolloutOutputs(runs_dir, prefix, *job.model, out.result, out.metrics, job.rollout,
+                          job.settings.controller);
+      writeSettingsFile(runs_dir, job.settings, kRolloutSections, started, {job.settings.robot},
+                        prefix + "settings.yaml");
+    }
+  };
+  runBatch(jobs, bo);
+  readJournal(dir, header, all, rows, true);
+  if (rows.size() != mine) throw InputError("sweep journal incomplete after the run");
+  const bool whole = o.shards == 1;
+  const std::string extra = "  shard: \"" + std::to_string(o.shard) + "/" + std::to_string(o.shards) +
+                            "\"\n  spec_sha256: \"" + spec.hash + "\"\n";
+  std::string summary = writeOutputs(spec, all, rows, dir, started, extra, whole);
+  if (!whole) {
+    summary += "shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards) + ": " +
+               std::to_string(mine) + " of " + std::to_string(all.size()) +
+               " runs; merge the shards with: trotlab sweep merge --out DIR SHARD_DIR...\n";
+  }
+  return summary;
+}
+
+std::string mergeSweeps(const std::vector<fs::path>& shards, const fs::path& dir) {
+  const std::string started = nowUtc();
+  require(!shards.empty(), "sweep merge: give the shard folders");
+  // The spec from the first shard's settings.yaml (every shard must have the same).
+  const SweepSpec spec = loadSweepSpec(shards.front() / "settings.yaml");
+  const std::vector<SweepRun> all = expandSweep(spec);
+  std::map<std::size_t, Row> rows;
+  for (const fs::path& s : shards) {
+    std::error_code ec;
+    if (!fs::exists(s / kJournal, ec)) {
+      throw InputError("sweep merge: " + s.string() + " holds no sweep journal (" + kJournal + ")");
+    }
+    std::map<std::size_t, Row> part;
+    readJournal(s, journalHeader(spec, all.size(), 1, 1), all, part, false);
+    for (auto& [i, row] : part) {
+      auto it = rows.find(i);
+      if (it != rows.end() && (it->second.outcome != row.outcome)) {
+        throw InputError("sweep merge: run " + std::to_string(i) + " differs between shards");
+      }
+      rows[i] = row;
+    }
+  }
+  if (rows.size() != all.size()) {
+    throw InputError("sweep merge: " + std::to_string(all.size() - rows.size()) + " of " +
+                     std::to_string(all.size()) + " runs are missing (a shard not given or not "
+                     "finished: --resume it)");
+  }
+  ensureOutputDirectory(dir);
+  // The merged journal, as the whole sweep would have left it (rows in run order).
+  {
+    std::string text = journalHeader(spec, all.size(), 1, 1) + "\n";
+    for (const auto& [i, row] : rows) {
+      std::vector<std::string> cells{std::to_string(i), all[i].key};
+      cells.insert(cells.end(), row.outcome.begin(), row.outcome.end());
+      cells.insert(cells.end(), row.compute.begin(), row.compute.end());
+      std::string line;
+      for (std::size_t k = 0; k < cells.size(); ++k) line += (k ? "," : "") + quoteCsvField(cells[k]);
+      text += line + "\n";
+    }
+    writeFileAtomically(dir / kJournal, text);
+  }
+  std::string extra = "  merged_from:\n";
+  for (const auto& s : shards) extra += "    - " + quoted(s.string()) + "\n";
+  extra += "  spec_sha256: \"" + spec.hash + "\"\n";
+  return writeOutputs(spec, all, rows, dir, started, extra, true);
+}
+
+}  // namespace trotlab
