@@ -796,15 +796,25 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
     for (const std::string& metric : spec.plot_metrics) {
       const fs::path png = dir / ("sweep_" + metric + ".png");
       const std::size_t mean = column_of(metric, "mean");
-      if (spec.keys.size() == 2) {
-        std::vector<std::string> xs, ys;
-        for (const auto& p : spec.points) xs.push_back(p[0]), ys.push_back(p[1]);
+      std::vector<std::string> xs, ys;
+      for (const auto& p : spec.points) {
+        xs.push_back(p[0]);
+        if (spec.keys.size() == 2) ys.push_back(p[1]);
+      }
+      const std::vector<std::string> ux = unique(xs), uy = unique(ys);
+      if (spec.keys.size() == 2 && ux.size() * uy.size() == spec.points.size()) {
+        // A full 2-D grid: a heatmap on the grid's indices (pix, piy: each point's).
+        std::string pix, piy;
+        for (std::size_t p = 0; p < spec.points.size(); ++p) {
+          pix += (p ? " " : "") + std::to_string(std::find(ux.begin(), ux.end(), xs[p]) - ux.begin());
+          piy += (p ? " " : "") + std::to_string(std::find(uy.begin(), uy.end(), ys[p]) - uy.begin());
+        }
         renderPlot("sweep_heatmap.gp",
                    {{"csv", points_csv}, {"gcol", "2"}, {"groups", joined(group_labels, " ")},
-                    {"xcol", std::to_string(7)}, {"ycol", std::to_string(8)},
-                    {"zcol", std::to_string(mean)}, {"xvals", joined(unique(xs), " ")},
-                    {"yvals", joined(unique(ys), " ")}, {"xlabel", params[0]}, {"ylabel", params[1]},
-                    {"zlabel", label_of(metric)}, {"title", "sweep: " + label_of(metric)}},
+                    {"zcol", std::to_string(mean)}, {"pix", pix}, {"piy", piy},
+                    {"xvals", joined(ux, " ")}, {"yvals", joined(uy, " ")}, {"xlabel", params[0]},
+                    {"ylabel", params[1]}, {"zlabel", label_of(metric)},
+                    {"title", "sweep: " + label_of(metric)}},
                    png);
       } else if (!spec.keys.empty()) {
         bool numeric = true, positive = true;

@@ -1,7 +1,8 @@
 # A 2-D sweep: a metric (mean over seeds) as a heatmap over the two swept keys, one panel
 # per group (scenario/robot/controller); cells on the grid's index, labelled by value.
-# Variables: csv (sweep_points.csv), gcol (group column), groups, xcol, ycol, zcol (columns),
-# xvals, yvals (the keys' values, in grid order), xlabel, ylabel, zlabel, title, out (PNG).
+# Variables: csv (sweep_points.csv, its first column the point index), gcol (group column),
+# groups, zcol (metric column), pix, piy (each point's grid indices), xvals, yvals (the
+# keys' values, in grid order: the tic labels), xlabel, ylabel, zlabel, title, out (PNG).
 set datafile separator ','
 n = words(groups)
 cols = (n > 1) ? 2 : 1
@@ -9,8 +10,8 @@ rows = int((n + cols - 1) / cols)
 set terminal pngcairo size (cols == 1 ? 800 : 1400), 140 + 480 * rows font 'Sans,10' noenhanced
 set output out
 set multiplot layout rows, cols title title
-# The index of value v in the word list w (grid order), by a recursive search.
-idx(v, w, i) = (i > words(w)) ? NaN : (abs(word(w, i) + 0 - v) <= 1e-9 * abs(v) + 1e-300 ? i - 1 : idx(v, w, i + 1))
+ix(p) = word(pix, int(p) + 1) + 0
+iy(p) = word(piy, int(p) + 1) + 0
 set xtics () ; set ytics ()
 do for [i = 1:words(xvals)] { set xtics add (word(xvals, i) i - 1) }
 do for [i = 1:words(yvals)] { set ytics add (word(yvals, i) i - 1) }
@@ -24,9 +25,9 @@ set view map
 do for [p = 1:n] {
   g = word(groups, p)
   set title g
-  plot csv skip 1 using (strcol(gcol + 0) eq g ? idx(column(xcol + 0), xvals, 1) : NaN):(idx(column(ycol + 0), yvals, 1)):(column(zcol + 0)) \
+  plot csv skip 1 using (strcol(gcol + 0) eq g ? ix(column(1)) : NaN):(iy(column(1))):(column(zcol + 0)) \
          with image notitle, \
-       '' skip 1 using (strcol(gcol + 0) eq g ? idx(column(xcol + 0), xvals, 1) : NaN):(idx(column(ycol + 0), yvals, 1)):(sprintf('%.3g', column(zcol + 0))) \
+       '' skip 1 using (strcol(gcol + 0) eq g ? ix(column(1)) : NaN):(iy(column(1))):(sprintf('%.3g', column(zcol + 0))) \
          with labels font ',8' notitle
 }
 unset multiplot

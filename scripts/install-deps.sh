@@ -8,6 +8,7 @@ PACKAGES=(
   libsimbody-dev libeigen3-dev libsundials-dev libceres-dev libnlopt-cxx-dev
   libsuitesparse-dev liburdfdom-dev libcli11-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  slurmctld slurmd slurm-client munge parallel
 )
 
 missing=()

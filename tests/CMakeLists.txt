@@ -1,6 +1,6 @@
 add_executable(trotlab_tests test_dynamics.cpp test_gait.cpp test_models.cpp test_qp.cpp
   test_plant.cpp test_rollout.cpp test_mpc.cpp test_terrain.cpp test_footholds.cpp test_sparse_qp.cpp
-  test_output_files.cpp test_input_files.cpp test_parallel.cpp test_fuzz.cpp test_batch.cpp
+  test_output_files.cpp test_input_files.cpp test_parallel.cpp test_fuzz.cpp test_batch.cpp test_sweep.cpp
   test_settings.cpp)
 target_compile_definitions(trotlab_tests PRIVATE TROTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(trotlab_tests PRIVATE trotlab_lib GTest::gtest GTest::gtest_main)
@@ -14,3 +14,10 @@ add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:trotlab>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_test_tmp ${PROJECT_SOURCE_DIR}/models)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 400)
+
+# End-to-end checks of trotlab sweep (tests/sweep_test.sh): --jobs independence, replay,
+# resume after SIGKILL/SIGTERM, shards and merge, kept runs, bad specs.
+add_test(NAME sweep_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_test_tmp)
+set_tests_properties(sweep_test PROPERTIES TIMEOUT 400)
