@@ -21,3 +21,11 @@ add_test(NAME sweep_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:trotlab>
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_test_tmp)
 set_tests_properties(sweep_test PROPERTIES TIMEOUT 400)
+
+# Scale-out (tests/scaleout_test.sh): a private single-node Slurm cluster runs the array +
+# merge jobs of examples/slurm/, and the README's GNU parallel one-liner; both equal the
+# single-process sweep. Skipped (77) without Slurm, munge, GNU parallel or root.
+add_test(NAME scaleout_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scaleout_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/scaleout_test_tmp ${PROJECT_SOURCE_DIR})
+set_tests_properties(scaleout_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
