@@ -273,11 +273,18 @@ std::string canonicalText(const SweepSpec& spec) {
   t += "seeds: [" + joined(seeds) + "]\n";
   t += "start_offset: {y: " + formatShortestNumber(spec.offset_y) +
        ", yaw: " + formatShortestNumber(spec.offset_yaw) + "}  # [m], [rad] for seeds > 0\n";
-  t += "parameters:\n  points:\n    keys: " + flowList(spec.keys) + "\n    values:\n";
+  t += "parameters:\n  points:\n    keys: " + flowList(spec.keys) + "\n";
+  t += "    axes: [";
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    std::vector<std::string> names;
+    for (std::size_t k : spec.axes[a]) names.push_back(spec.keys[k]);
+    t += (a ? ", " : "") + flowList(names);
+  }
+  t += "]\n    sampled_axis: " + std::to_string(spec.sampled_axis) + "\n    values:\n";
   for (const auto& p : spec.points) t += "      - " + flowList(p) + "\n";
   if (spec.points.empty()) t.replace(t.size() - std::string("    values:\n").size(),
                                      std::string::npos, "    values: []\n");
-  t += "plot: {metrics: " + flowList(spec.plot_metrics) + "}\n";
+  t += "plot: {metrics: " + flowList(spec.plot_metrics) + "}\n";  // axes already in plot order
   return t;
 }
 
@@ -381,6 +388,8 @@ SweepSpec loadSweepSpec(const fs::path& given) {
   // Parameters.
   Axis points;
   points.rows.push_back({});
+  std::vector<std::vector<std::string>> axes;  // keys of each axis
+  int sampled_axis = -1;                       // the axis of sampled points (-1: none)
   if (root["parameters"]) {
     const YAML::Node p = root["parameters"];
     checkKeys(p, where + ": parameters", {"grid", "zip", "random", "lhs", "points"});
@@ -396,6 +405,7 @@ SweepSpec loadSweepSpec(const fs::path& given) {
         if (!kv.second.IsSequence() || kv.second.size() == 0) throw InputError(w + ": expected a non-empty list of values");
         for (std::size_t i = 0; i < kv.second.size(); ++i) a.rows.push_back({setterText(kv.second[i], w)});
         points = product(points, a);
+        axes.push_back(a.keys);
       }
     }
     if (p["zip"]) {
@@ -424,16 +434,22 @@ SweepSpec loadSweepSpec(const fs::path& given) {
           a.rows.push_back(row);
         }
         points = product(points, a);
+        axes.push_back(a.keys);
       }
     }
     int samplers = (p["random"] ? 1 : 0) + (p["lhs"] ? 1 : 0) + (p["points"] ? 1 : 0);
     if (samplers > 1) throw InputError(where + ": parameters: give at most one of random, lhs and points");
-    if (p["random"]) points = product(points, sampled(p["random"], where + ": parameters.random", false));
-    if (p["lhs"]) points = product(points, sampled(p["lhs"], where + ": parameters.lhs", true));
+    for (const char* kind : {"random", "lhs"}) {
+      if (!p[kind]) continue;
+      const Axis a = sampled(p[kind], where + ": parameters." + kind, std::string(kind) == "lhs");
+      points = product(points, a);
+      axes.push_back(a.keys);
+      sampled_axis = static_cast<int>(axes.size()) - 1;
+    }
     if (p["points"]) {
       const YAML::Node e = p["points"];
       const std::string w = where + ": parameters.points";
-      checkKeys(e, w, {"keys", "values"});
+      checkKeys(e, w, {"keys", "values", "axes", "sampled_axis"});
       if (!e["keys"] || !e["values"]) throw InputError(w + ": needs keys and values");
       Axis a;
       if (e["keys"].IsSequence() && e["keys"].size() == 0) {
@@ -454,6 +470,26 @@ SweepSpec loadSweepSpec(const fs::path& given) {
         }
       }
       points = product(points, a);
+      if (e["axes"]) {  // how the points are laid out (a sweep's own settings.yaml)
+        if (!e["axes"].IsSequence()) throw InputError(w + ".axes: expected a list of key lists");
+        std::vector<std::string> seen;
+        for (std::size_t i = 0; i < e["axes"].size(); ++i) {
+          axes.push_back(scalarList(e["axes"][i], w + ".axes item " + std::to_string(i + 1)));
+          seen.insert(seen.end(), axes.back().begin(), axes.back().end());
+        }
+        std::sort(seen.begin(), seen.end());
+        std::vector<std::string> keys = a.keys;
+        std::sort(keys.begin(), keys.end());
+        if (seen != keys) throw InputError(w + ".axes: must hold each of the keys once");
+        if (e["sampled_axis"]) {
+          sampled_axis = parseInteger(w + ".sampled_axis",
+                                      e["sampled_axis"].IsScalar() ? e["sampled_axis"].Scalar() : "?",
+                                      -1, static_cast<int>(axes.size()) - 1);
+        }
+      } else if (!a.keys.empty()) {
+        axes.push_back(a.keys);
+        sampled_axis = static_cast<int>(axes.size()) - 1;
+      }
     }
   }
   spec.keys = points.keys;
@@ -461,6 +497,14 @@ SweepSpec loadSweepSpec(const fs::path& given) {
   if (std::set<std::string>(spec.keys.begin(), spec.keys.end()).size() != spec.keys.size()) {
     throw InputError(where + ": parameters: a key is swept twice");
   }
+  for (const auto& axis : axes) {
+    spec.axes.emplace_back();
+    for (const auto& k : axis) {
+      spec.axes.back().push_back(static_cast<std::size_t>(
+          std::find(spec.keys.begin(), spec.keys.end(), k) - spec.keys.begin()));
+    }
+  }
+  spec.sampled_axis = sampled_axis;
   for (const auto& k : spec.keys) {
     if (scenario_keys.count(k)) {
       throw InputError(where + ": '" + k + "' is both swept and set by a scenario (one place)");
@@ -478,13 +522,32 @@ SweepSpec loadSweepSpec(const fs::path& given) {
   // Plots.
   spec.plot_metrics = {"rms_verr", "rms_pitch", "rms_pred_error", "fall_rate"};
   if (root["plot"]) {
-    checkKeys(root["plot"], where + ": plot", {"metrics"});
+    checkKeys(root["plot"], where + ": plot", {"metrics", "x", "y"});
     if (root["plot"]["metrics"]) {
       spec.plot_metrics = scalarList(root["plot"]["metrics"], where + ": plot.metrics");
       std::vector<std::string> names{"fall_rate"};
       for (const auto& h : metricHeaders(true, false)) names.push_back(h.substr(0, h.find('[')));
       for (const auto& m : spec.plot_metrics) checkChoice(where + ": plot.metrics", m, names);
     }
+  }
+  // plot: {x, y}: the axes of these keys first (x, then y).
+  for (const char* which : {"y", "x"}) {
+    if (!root["plot"] || !root["plot"][which]) continue;
+    const std::string w = where + ": plot." + which;
+    if (!root["plot"][which].IsScalar()) throw InputError(w + ": expected a swept key");
+    const std::string key = root["plot"][which].Scalar();
+    const auto k = std::find(spec.keys.begin(), spec.keys.end(), key) - spec.keys.begin();
+    if (k == static_cast<long>(spec.keys.size())) {
+      throw InputError(w + ": '" + key + "' is not swept (swept: " + joined(spec.keys) + ")");
+    }
+    std::size_t a = 0;
+    while (std::find(spec.axes[a].begin(), spec.axes[a].end(), static_cast<std::size_t>(k)) ==
+           spec.axes[a].end()) {
+      ++a;
+    }
+    std::rotate(spec.axes.begin(), spec.axes.begin() + a, spec.axes.begin() + a + 1);
+    if (spec.sampled_axis == static_cast<int>(a)) spec.sampled_axis = 0;
+    else if (spec.sampled_axis >= 0 && spec.sampled_axis < static_cast<int>(a)) ++spec.sampled_axis;
   }
   const std::size_t runs = spec.points.size() * spec.scenarios.size() * spec.robots.size() *
                            spec.controllers.size() * spec.seeds.size();
@@ -608,9 +671,12 @@ std::string groupLabel(const SweepSpec& spec, const Group& g) {
          spec.controllers[g.controller];
 }
 
-std::string seriesLabel(const SweepSpec& spec, std::size_t point) {
+/// The values of a point on the axes from `first` on ("samples=20;rate=25"; a zip group by
+/// its first key), "all" if there are none: the line or panel the point belongs to.
+std::string seriesLabel(const SweepSpec& spec, std::size_t point, std::size_t first = 1) {
   std::string s;
-  for (std::size_t k = 1; k < spec.keys.size(); ++k) {
+  for (std::size_t a = first; a < spec.axes.size(); ++a) {
+    const std::size_t k = spec.axes[a].front();
     s += (s.empty() ? "" : ";") + spec.keys[k].substr(spec.keys[k].rfind('.') + 1) + "=" +
          spec.points[point][k];
   }
@@ -688,7 +754,8 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
       series_rank.emplace(seriesLabel(spec, p), series_rank.size());
     }
     auto x_of = [&](std::size_t p) {
-      return spec.keys.empty() ? 0.0 : std::strtod(spec.points[p][0].c_str(), nullptr);
+      return spec.axes.empty() ? 0.0
+                               : std::strtod(spec.points[p][spec.axes[0].front()].c_str(), nullptr);
     };
     std::stable_sort(groups.begin(), groups.end(), [&](const Group& a, const Group& b) {
       const auto ka = std::make_tuple(a.scenario, a.robot, a.controller,
@@ -796,32 +863,44 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
     for (const std::string& metric : spec.plot_metrics) {
       const fs::path png = dir / ("sweep_" + metric + ".png");
       const std::size_t mean = column_of(metric, "mean");
-      std::vector<std::string> xs, ys;
-      for (const auto& p : spec.points) {
-        xs.push_back(p[0]);
-        if (spec.keys.size() == 2) ys.push_back(p[1]);
-      }
-      const std::vector<std::string> ux = unique(xs), uy = unique(ys);
-      if (spec.keys.size() == 2 && ux.size() * uy.size() == spec.points.size()) {
-        // A full 2-D grid: a heatmap on the grid's indices (pix, piy: each point's).
-        std::string pix, piy;
+      if (spec.axes.size() >= 2 && spec.sampled_axis != 0 && spec.sampled_axis != 1) {
+        // Two grid axes: heatmaps on the grid's indices (pix, piy: each point's), one panel
+        // per group and combination of the other axes' values (pser: each point's).
+        const std::size_t kx = spec.axes[0].front(), ky = spec.axes[1].front();
+        std::vector<std::string> xs, ys, ss;
+        for (std::size_t p = 0; p < spec.points.size(); ++p) {
+          xs.push_back(spec.points[p][kx]);
+          ys.push_back(spec.points[p][ky]);
+          ss.push_back(seriesLabel(spec, p, 2));
+        }
+        const std::vector<std::string> ux = unique(xs), uy = unique(ys), us = unique(ss);
+        std::string pix, piy, pser, pgroups, pseries, ptitles;
         for (std::size_t p = 0; p < spec.points.size(); ++p) {
           pix += (p ? " " : "") + std::to_string(std::find(ux.begin(), ux.end(), xs[p]) - ux.begin());
           piy += (p ? " " : "") + std::to_string(std::find(uy.begin(), uy.end(), ys[p]) - uy.begin());
+          pser += (p ? " " : "") + std::to_string(std::find(us.begin(), us.end(), ss[p]) - us.begin());
+        }
+        for (const auto& g : group_labels) {
+          for (std::size_t k = 0; k < us.size(); ++k) {
+            pgroups += (pgroups.empty() ? "" : " ") + g;
+            pseries += (pseries.empty() ? "" : " ") + std::to_string(k);
+            ptitles += (ptitles.empty() ? "" : " ") + g + (us.size() > 1 ? ";" + us[k] : "");
+          }
         }
         renderPlot("sweep_heatmap.gp",
-                   {{"csv", points_csv}, {"gcol", "2"}, {"groups", joined(group_labels, " ")},
-                    {"zcol", std::to_string(mean)}, {"pix", pix}, {"piy", piy},
-                    {"xvals", joined(ux, " ")}, {"yvals", joined(uy, " ")}, {"xlabel", params[0]},
-                    {"ylabel", params[1]}, {"zlabel", label_of(metric)},
-                    {"title", "sweep: " + label_of(metric)}},
+                   {{"csv", points_csv}, {"gcol", "2"}, {"zcol", std::to_string(mean)},
+                    {"pix", pix}, {"piy", piy}, {"pser", pser}, {"pgroups", pgroups},
+                    {"pseries", pseries}, {"ptitles", ptitles}, {"xvals", joined(ux, " ")},
+                    {"yvals", joined(uy, " ")}, {"xlabel", params[kx]}, {"ylabel", params[ky]},
+                    {"zlabel", label_of(metric)}, {"title", "sweep: " + label_of(metric) + " (mean over seeds)"}},
                    png);
-      } else if (!spec.keys.empty()) {
+      } else if (!spec.axes.empty()) {
+        const std::size_t kx = spec.axes[0].front();
         bool numeric = true, positive = true;
         double lo = 0.0, hi = 0.0;
         for (std::size_t i = 0; i < spec.points.size(); ++i) {
           char* end = nullptr;
-          const double v = std::strtod(spec.points[i][0].c_str(), &end);
+          const double v = std::strtod(spec.points[i][kx].c_str(), &end);
           if (!end || *end != '\0') numeric = false;
           positive = positive && v > 0.0;
           lo = i ? std::min(lo, v) : v;
@@ -833,10 +912,10 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
         renderPlot("sweep_line.gp",
                    {{"csv", points_csv}, {"gcol", "2"}, {"scol", "3"},
                     {"groups", joined(group_labels, " ")}, {"series", joined(series_labels, " ")},
-                    {"xcol", "7"}, {"ycol", std::to_string(mean)},
+                    {"xcol", std::to_string(7 + kx)}, {"ycol", std::to_string(mean)},
                     {"locol", std::to_string(band ? column_of(metric, "min") : mean)},
                     {"hicol", std::to_string(band ? column_of(metric, "max") : mean)},
-                    {"logx", logx ? "1" : "0"}, {"xlabel", params[0]}, {"ylabel", label_of(metric)},
+                    {"logx", logx ? "1" : "0"}, {"xlabel", params[kx]}, {"ylabel", label_of(metric)},
                     {"title", "sweep: " + label_of(metric) + (band && spec.seeds.size() > 1
                                                                     ? " (band: min-max over seeds)"
                                                                     : "")}},

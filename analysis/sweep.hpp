@@ -18,8 +18,9 @@
 //     zip: [{mpc.rate: [25, 50], control_rate: [250, 500]}]   # keys varied together
 //     random: {count: 20, seed: 1, ranges: {mpc.weight_input: {min: 1e-9, max: 1e-5, scale: log}}}
 //     lhs: {...as random, Latin hypercube}
-//     points: {keys: [a, b], values: [[1, 2], [3, 4]]}   # an explicit list
-//   plot: {metrics: [rms_verr, rms_pitch, rms_pred_error]}
+//     points: {keys: [a, b], values: [[1, 2], [3, 4]]}   # an explicit list (optionally
+//             axes: [[a], [b]], sampled_axis: -1: how the points are laid out, for plots)
+//   plot: {metrics: [rms_verr, rms_pitch, rms_pred_error], x: KEY, y: KEY}
 // The points are the product of the grid, each zip group and the sampled (random, lhs or
 // explicit) points. Runs: point x scenario x robot x controller x seed, in that order.
 #include <filesystem>
@@ -43,6 +44,12 @@ struct SweepSpec {
   std::vector<std::string> keys;                 ///< swept keys, in column order
   std::vector<std::string> units;                ///< their units ("-" when none)
   std::vector<std::vector<std::string>> points;  ///< per point: one value text per key
+  /// The points' axes (indices into keys): a grid key, a zip group (keys that move
+  /// together) or the sampled keys (random, lhs, explicit points: axis `sampled_axis`).
+  /// The plots draw over the first one (lines) or two (heatmaps) axes; plot: {x, y} puts
+  /// the axes of those keys first.
+  std::vector<std::vector<std::size_t>> axes;
+  int sampled_axis = -1;
   std::vector<std::string> plot_metrics;
   std::string text;  ///< the canonical spec (complete base tree, expanded points)
   std::string hash;  ///< SHA-256 of text: identifies the sweep for resume and merge

@@ -1,17 +1,21 @@
-# A 2-D sweep: a metric (mean over seeds) as a heatmap over the two swept keys, one panel
-# per group (scenario/robot/controller); cells on the grid's index, labelled by value.
+# A sweep over two grid axes: a metric (mean over seeds) as heatmaps, one panel per group
+# (scenario/robot/controller) and combination of the other axes' values; cells (boxes) on
+# the grid's indices, labelled by value.
 # Variables: csv (sweep_points.csv, its first column the point index), gcol (group column),
-# groups, zcol (metric column), pix, piy (each point's grid indices), xvals, yvals (the
-# keys' values, in grid order: the tic labels), xlabel, ylabel, zlabel, title, out (PNG).
+# zcol (metric column), pix, piy, pser (each point's x index, y index and other-axes
+# combination), pgroups, pseries, ptitles (each panel's group, combination and title),
+# xvals, yvals (the axes' values in grid order: tic labels), xlabel, ylabel, zlabel, title,
+# out (PNG).
 set datafile separator ','
-n = words(groups)
-cols = (n > 1) ? 2 : 1
+n = words(pgroups)
+cols = (n > 4) ? 3 : (n > 1 ? 2 : 1)
 rows = int((n + cols - 1) / cols)
-set terminal pngcairo size (cols == 1 ? 800 : 1400), 140 + 480 * rows font 'Sans,10' noenhanced
+set terminal pngcairo size (cols == 1 ? 800 : 560 * cols), 120 + 420 * rows font 'Sans,9' noenhanced
 set output out
 set multiplot layout rows, cols title title
 ix(p) = word(pix, int(p) + 1) + 0
 iy(p) = word(piy, int(p) + 1) + 0
+is(p) = word(pser, int(p) + 1) + 0
 set xtics () ; set ytics ()
 do for [i = 1:words(xvals)] { set xtics add (word(xvals, i) i - 1) }
 do for [i = 1:words(yvals)] { set ytics add (word(yvals, i) i - 1) }
@@ -21,13 +25,16 @@ set xlabel xlabel
 set ylabel ylabel
 set cblabel zlabel
 set palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 '#d7191c')
-set view map
+# One colour scale for every panel, so that panels compare.
+stats csv skip 1 using (column(zcol + 0)) nooutput
+if (STATS_max > STATS_min) { set cbrange [STATS_min:STATS_max] } else { set cbrange [STATS_min - 0.5:STATS_max + 0.5] }
 do for [p = 1:n] {
-  g = word(groups, p)
-  set title g
-  plot csv skip 1 using (strcol(gcol + 0) eq g ? ix(column(1)) : NaN):(iy(column(1))):(column(zcol + 0)) \
-         with image notitle, \
-       '' skip 1 using (strcol(gcol + 0) eq g ? ix(column(1)) : NaN):(iy(column(1))):(sprintf('%.3g', column(zcol + 0))) \
-         with labels font ',8' notitle
+  g = word(pgroups, p)
+  s = word(pseries, p) + 0
+  set title word(ptitles, p)
+  plot csv skip 1 using (strcol(gcol + 0) eq g && is(column(1)) == s ? ix(column(1)) : NaN):(iy(column(1))):(0.5):(0.5):(column(zcol + 0)) \
+         with boxxyerror fs solid 1.0 noborder fc palette notitle, \
+       '' skip 1 using (strcol(gcol + 0) eq g && is(column(1)) == s ? ix(column(1)) : NaN):(iy(column(1))):(sprintf('%.3g', column(zcol + 0))) \
+         with labels font ',7' notitle
 }
 unset multiplot
