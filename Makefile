@@ -34,6 +34,7 @@ tsan: deps
 
 bench: build
 	$(BUILD_DIR)/bench/trotlab_bench
+	bench/sweep_scaling.sh $(BUILD_DIR)/trotlab
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -20,6 +21,14 @@ bool RolloutJob::uses_mpc() const {
          std::any_of(switches.begin(), switches.end(),
                      [](const ConfigurationSwitch& w) { return w.configuration.mpc; });
 }
+
+namespace {
+std::vector<ControlConfiguration> configurations(const RolloutJob& job) {
+  std::vector<ControlConfiguration> c{job.configuration};
+  for (const auto& w : job.switches) c.push_back(w.configuration);
+  return c;
+}
+}  // namespace
 
 std::string formatPush(const Push& p) {
   auto n = [](double v) { return formatShortestNumber(v); };
@@ -76,16 +85,21 @@ RolloutJob RolloutJobBuilder::build(const Settings& st, const std::string& label
   } else {
     job.terrain = std::make_shared<FlatTerrain>();
   }
-  // What the controller's and plant's constructors would refuse, refused here, on this
-  // thread: a controller is cheap to build once.
-  LocomotionController check(job.model, job.configuration, st.control,
-                             findGaitSequence(st.control.gait.sequence));
-  for (const auto& w : job.switches) check.checkConfiguration(w.configuration);
+  // What the controller's constructor would refuse, refused here, on this thread.
+  for (const ControlConfiguration& c : configurations(job)) {
+    const std::string error = findControllerSettingsError(st.control, c);
+    if (!error.empty()) throw InputError(error);
+  }
+  PlantSettings plant = st.plant;
+  checkSettings(plant, "plant.");
+  RolloutSettings rollout = job.rollout;
+  checkSettings(rollout, "rollout.");
   return job;
 }
 
 namespace {
 RolloutOutcome execute(const RolloutJob& job, bool show_progress) {
+  const auto t0 = std::chrono::steady_clock::now();
   const Settings& st = job.settings;
   Plant plant(job.model, job.terrain, st.plant);
   LocomotionController controller(job.model, job.configuration, st.control,
@@ -110,6 +124,7 @@ RolloutOutcome execute(const RolloutJob& job, bool show_progress) {
     m.mean_feasible_footholds =
         footholds->evaluations ? double(footholds->feasible_cells) / footholds->evaluations : 0.0;
   }
+  out.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

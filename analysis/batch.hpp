@@ -41,6 +41,7 @@ class RolloutJobBuilder {
 struct RolloutOutcome {
   RolloutResult result;
   RolloutMetrics metrics;
+  double wall_time = 0.0;  ///< [s] the whole run: plant and controller set-up, rollout, metrics
 };
 
 struct BatchOptions {

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -293,7 +294,7 @@ std::string robotLabel(const std::string& spec) { return fs::path(spec).stem().s
 
 }  // namespace
 
-SweepSpec loadSweepSpec(const fs::path& given) {
+SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& sets) {
   const std::string where = "sweep spec " + given.string();
   // Absolute paths in the canonical spec: its settings.yaml, read from another folder,
   // names the same files.
@@ -314,6 +315,16 @@ SweepSpec loadSweepSpec(const fs::path& given) {
   }
   readSettingsTree(root["settings"], where + ": settings", kRolloutSections, "trotlab sweep",
                    folder, spec.base);
+  std::vector<std::string> set_keys;
+  for (const auto& a : sets) {
+    const std::string key = a.substr(0, a.find('='));
+    findKey(key, "--set");
+    if (std::find(set_keys.begin(), set_keys.end(), key) != set_keys.end()) {
+      throw InputError("--set: " + key + " is given twice (give each key once)");
+    }
+    set_keys.push_back(key);
+    setSetting(spec.base, a, "--set");
+  }
   checkSettings(spec.base, "settings.");
   // Scenarios.
   std::set<std::string> scenario_keys;
@@ -506,6 +517,9 @@ SweepSpec loadSweepSpec(const fs::path& given) {
   }
   spec.sampled_axis = sampled_axis;
   for (const auto& k : spec.keys) {
+    if (std::find(set_keys.begin(), set_keys.end(), k) != set_keys.end()) {
+      throw InputError("--set: '" + k + "' is swept by the spec (--set cannot fix it)");
+    }
     if (scenario_keys.count(k)) {
       throw InputError(where + ": '" + k + "' is both swept and set by a scenario (one place)");
     }
@@ -781,7 +795,8 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
     CsvWriter csv(dir / "sweep_points.csv", h);
     std::vector<std::string> pareto_h{"point[-]", "group", "label"};
     pareto_h.insert(pareto_h.end(), params.begin(), params.end());
-    pareto_h.insert(pareto_h.end(), {"mpc_solve_time_p99_mean[s]", "rms_verr_mean[m/s]", "fall_rate[-]"});
+    pareto_h.insert(pareto_h.end(), {"mpc_solve_time_p99_mean[s]", "rms_verr_mean[m/s]",
+                                     "fall_rate[-]", "front[-]"});
     const auto p99_col = std::find(cmp_h.begin(), cmp_h.end(), "mpc_solve_time_p99[s]") - cmp_h.begin();
     const auto verr_col = std::find(out_h.begin(), out_h.end(), "rms_verr[m/s]") - out_h.begin();
     const auto solves_col = std::find(out_h.begin(), out_h.end(), "mpc_solves[-]") - out_h.begin();
@@ -830,6 +845,20 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
     }
     csv.commit();
     if (any_mpc) {
+      // The Pareto front of each group: points that did not fall and that no other such
+      // point of the group beats in both compute (p99) and tracking (RMS velocity error).
+      const std::size_t nr = pareto_rows.empty() ? 0 : pareto_rows.front().size();
+      for (auto& a : pareto_rows) {
+        const double ta = num(a[nr - 3]), ea = num(a[nr - 2]);
+        bool front = num(a[nr - 1]) == 0.0;
+        for (const auto& b : pareto_rows) {
+          if (!front) break;
+          if (&a == &b || b[1] != a[1] || num(b[nr - 1]) != 0.0) continue;
+          const double tb = num(b[nr - 3]), eb = num(b[nr - 2]);
+          if (tb <= ta && eb <= ea && (tb < ta || eb < ea)) front = false;
+        }
+        a.push_back(front ? "1" : "0");
+      }
       CsvWriter pareto(dir / "sweep_pareto.csv", pareto_h);
       for (const auto& r : pareto_rows) pareto.rowCells(r);
       pareto.commit();
@@ -930,8 +959,11 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
                  dir / "sweep_pareto.png");
     }
     // The best point of each group by the first plotted metric: the lowest fall rate,
-    // then the lowest mean.
+    // then the lowest mean (the highest for a metric where more is better).
     const std::string m0 = spec.plot_metrics.front();
+    const std::set<std::string> more_is_better{"crossed", "distance", "mean_feasible_footholds",
+                                               "touchdowns", "end_time"};
+    const double sign = more_is_better.count(m0) ? -1.0 : 1.0;
     const auto m0_col = std::find_if(out_h.begin(), out_h.end(), [&](const std::string& hh) {
                           return hh.substr(0, hh.find('[')) == m0;
                         }) - out_h.begin();
@@ -948,7 +980,7 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
           falls += row.outcome[static_cast<std::size_t>(status_col)] != "ok";
           if (m0 != "fall_rate") v += num(row.outcome[static_cast<std::size_t>(m0_col)]);
         }
-        const Best b{falls / g.runs.size(), v / g.runs.size(), g.point};
+        const Best b{falls / g.runs.size(), sign * v / g.runs.size(), g.point};
         const std::string label = groupLabel(spec, g);
         auto it = best.find(label);
         if (it == best.end() || b.fall < it->second.fall ||
@@ -962,7 +994,7 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
           values += (values.empty() ? "" : ", ") + spec.keys[k] + " = " + spec.points[b.point][k];
         }
         summary += "  best " + m0 + " for " + label + ": " + values +
-                   (m0 == "fall_rate" ? "" : " (" + formatNumber(b.value, 4) + ")") +
+                   (m0 == "fall_rate" ? "" : " (" + formatNumber(sign * b.value, 4) + ")") +
                    ", fall rate " + formatNumber(b.fall, 3) + "\n";
       }
     }
@@ -980,7 +1012,14 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
 
 }  // namespace
 
+namespace {
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
 std::string runSweep(const SweepSpec& spec, const fs::path& dir, const SweepOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
   const std::string started = nowUtc();
   require(o.shards >= 1 && o.shard >= 1 && o.shard <= o.shards, "--shard: expected I/N with 1 <= I <= N");
   const std::vector<SweepRun> all = expandSweep(spec);
@@ -1022,7 +1061,9 @@ std::string runSweep(const SweepSpec& spec, const fs::path& dir, const SweepOpti
   bo.keep_results = false;
   bo.progress_label = "sweep";
   bo.progress_summary = true;
+  double run_time = 0.0;  // summed over the runs: their own wall time
   bo.on_done = [&](std::size_t i, const RolloutJob& job, const RolloutOutcome& out) {
+    run_time += out.wall_time;
     const SweepRun& r = *todo[i];
     if (!rows.count(r.index)) log.append(formatRow(r, out.metrics));
     if (o.keep_runs) {
@@ -1036,12 +1077,28 @@ std::string runSweep(const SweepSpec& spec, const fs::path& dir, const SweepOpti
     }
   };
   runBatch(jobs, bo);
+  const double batch_time = secondsSince(t0);
   readJournal(dir, header, all, rows, true);
   if (rows.size() != mine) throw InputError("sweep journal incomplete after the run");
   const bool whole = o.shards == 1;
   const std::string extra = "  shard: \"" + std::to_string(o.shard) + "/" + std::to_string(o.shards) +
                             "\"\n  spec_sha256: \"" + spec.hash + "\"\n";
+  const auto t_out = std::chrono::steady_clock::now();
   std::string summary = writeOutputs(spec, all, rows, dir, started, extra, whole);
+  const double output_time = secondsSince(t_out);
+  if (!jobs.empty()) {
+    // The sweep's own cost per run: its wall time up to the last run, less the runs' own
+    // wall time shared over the threads (exact for --jobs 1).
+    const double n = static_cast<double>(jobs.size());
+    const int threads = std::max(1, std::min<int>(o.jobs, static_cast<int>(jobs.size())));
+    const double overhead = std::max(0.0, batch_time - run_time / threads) / n;
+    summary += "timing: " + std::to_string(jobs.size()) + " runs in " + formatNumber(batch_time, 4) +
+               " s on " + std::to_string(threads) + " threads (" + formatNumber(n / batch_time, 4) +
+               " runs/s), a run " + formatNumber(run_time / n, 4) + " s; sweep overhead per run " +
+               formatNumber(overhead * 1e3, 3) + " ms (" +
+               formatNumber(100.0 * overhead / (run_time / n), 3) + " % of a run); outputs and plots " +
+               formatNumber(output_time, 3) + " s\n";
+  }
   if (!whole) {
     summary += "shard " + std::to_string(o.shard) + "/" + std::to_string(o.shards) + ": " +
                std::to_string(mine) + " of " + std::to_string(all.size()) +

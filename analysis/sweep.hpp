@@ -55,8 +55,10 @@ struct SweepSpec {
   std::string hash;  ///< SHA-256 of text: identifies the sweep for resume and merge
 };
 
-/// Reads and checks a spec; InputError naming the key and what is allowed.
-SweepSpec loadSweepSpec(const std::filesystem::path& file);
+/// Reads and checks a spec; InputError naming the key and what is allowed. `sets`:
+/// KEY=VALUE assignments (--set) applied to the base tree after the spec's settings.
+SweepSpec loadSweepSpec(const std::filesystem::path& file,
+                        const std::vector<std::string>& sets = {});
 
 struct SweepRun {
   std::size_t index = 0, point = 0, scenario = 0, robot = 0, controller = 0;

@@ -47,7 +47,11 @@ void addSweepCommand(CLI::App& app) {
   auto jobs = std::make_shared<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto resume = std::make_shared<bool>(false);
   auto keep = std::make_shared<bool>(false);
+  auto sets = std::make_shared<std::vector<std::string>>();
   sub->add_option("--config", *config, "sweep spec YAML (a sweep's settings.yaml is one)");
+  sub->add_option("--set", *sets,
+                  "KEY=VALUE: set one key of the runs' base settings tree after the spec's "
+                  "settings, e.g. --set rollout.duration=4; repeatable");
   sub->add_option("--out", *out, "output directory");
   sub->add_option("--jobs", *jobs, "rollouts run in parallel (results do not depend on it)")
       ->check(CLI::Range(1, 256))
@@ -69,7 +73,7 @@ void addSweepCommand(CLI::App& app) {
     std::vector<std::filesystem::path> dirs(shard_dirs->begin(), shard_dirs->end());
     std::cout << mergeSweeps(dirs, *merge_out);
   });
-  sub->callback([sub, merge, config, out, shard, jobs, resume, keep] {
+  sub->callback([sub, merge, config, out, shard, jobs, resume, keep, sets] {
     if (merge->parsed()) return;
     if (config->empty()) throw InputError("--config: a sweep spec is required (see trotlab sweep --help)");
     if (out->empty()) throw InputError("--out: an output directory is required");
@@ -78,7 +82,7 @@ void addSweepCommand(CLI::App& app) {
     o.resume = *resume;
     o.keep_runs = *keep;
     parseShard(*shard, o.shard, o.shards);
-    const SweepSpec spec = loadSweepSpec(*config);
+    const SweepSpec spec = loadSweepSpec(*config, *sets);
     std::cout << runSweep(spec, *out, o);
     (void)sub;
   });

@@ -27,6 +27,33 @@ Vec3 orientationError(const Mat3& R_d, const Mat3& R) {
 
 }  // namespace
 
+std::string findControllerSettingsError(const ControllerSettings& s, const ControlConfiguration& c) {
+  try {
+    ControllerSettings t = s;
+    checkSettings(t.gait, "gait.");
+    checkSettings(t.trunk, "trunk.");
+    checkSettings(t.mapper, "mapper.");
+    checkSettings(t.legs, "legs.");
+    checkSettings(t.ik, "ik.");
+    checkSettings(t.mpc, "mpc.");
+    checkRange("task rate", t.task_rate, "Hz", Range::closed(1.0, 1e4));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  if (!(s.mapper.f_min < s.mapper.f_max)) return "mapper.f_min must be below mapper.f_max";
+  if (!c.mpc) return "";
+  const double ratio = s.task_rate / s.mpc.rate;
+  if (s.mpc.rate > s.task_rate + 1e-9) {
+    return "mpc.rate = " + fmt(s.mpc.rate) + " Hz is above the task rate " + fmt(s.task_rate) +
+           " Hz";
+  }
+  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+    return "mpc.rate = " + fmt(s.mpc.rate) + " Hz does not divide the task rate " +
+           fmt(s.task_rate) + " Hz";
+  }
+  return "";
+}
+
 LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
                                            ControlConfiguration config,
                                            ControllerSettings settings, GaitSequence sequence)
@@ -35,28 +62,17 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
       settings_(settings),
       gait_(std::move(sequence), settings.gait.step_frequency, settings.gait.duty_factor),
       data_(std::make_unique<Data>(*model_)) {
-  checkSettings(settings_.gait, "gait.");
-  checkSettings(settings_.trunk, "trunk.");
-  checkSettings(settings_.mapper, "mapper.");
-  checkSettings(settings_.legs, "legs.");
-  checkSettings(settings_.ik, "ik.");
-  checkSettings(settings_.mpc, "mpc.");
-  checkRange("task rate", settings_.task_rate, "Hz", Range::closed(1.0, 1e4));
+  const std::string error = findControllerSettingsError(settings_, ControlConfiguration{});
+  if (!error.empty()) throw InputError(error);
   // The MPC rate matters only to configurations that run the MPC (checkConfiguration).
+  ControlConfiguration with_mpc;
+  with_mpc.mpc = true;
+  mpc_rate_error_ = findControllerSettingsError(settings_, with_mpc);
   const double ratio = settings_.task_rate / settings_.mpc.rate;
-  if (settings_.mpc.rate > settings_.task_rate + 1e-9) {
-    mpc_rate_error_ = "mpc.rate = " + fmt(settings_.mpc.rate) + " Hz is above the task rate " +
-                      fmt(settings_.task_rate) + " Hz";
-  } else if (std::abs(ratio - std::round(ratio)) > 1e-9) {
-    mpc_rate_error_ = "mpc.rate = " + fmt(settings_.mpc.rate) + " Hz does not divide the task "
-                      "rate " + fmt(settings_.task_rate) + " Hz";
-  }
   ticks_per_solve_ = std::max(1, static_cast<int>(std::lround(ratio)));
   measured_latency_ = settings_.mpc.latency == "measured";
   fixed_latency_ = measured_latency_ ? 0.0 : std::stod(settings_.mpc.latency);  // checked above
   checkConfiguration(config_);
-  require(settings_.mapper.f_min < settings_.mapper.f_max,
-          "mapper.f_min must be below mapper.f_max");
   // Centroidal inertia and CoM height at the nominal standing pose (level trunk).
   RobotState x;
   x.p_WB.z() = model_->getNominalTrunkHeight();

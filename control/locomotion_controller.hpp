@@ -182,6 +182,11 @@ struct ControllerOutput {
   int trunk_source = 0;  ///< 0 PD, 1 MPC, 2 MPC last solution shifted, 3 PD fallback
 };
 
+/// Why settings `s` cannot run configuration `c` ("" if they can): a setting out of its
+/// range, or, for an MPC configuration, an MPC rate that does not divide the task rate.
+/// Cheap: what the controller's constructor checks, without building one.
+std::string findControllerSettingsError(const ControllerSettings& s, const ControlConfiguration& c);
+
 class LocomotionController {
  public:
   LocomotionController(std::shared_ptr<const Model> model, ControlConfiguration config,

@@ -205,6 +205,15 @@ mkdir -p "$T/dir_journal/sweep_journal.csv"
 expect_exit 2 "$TROTLAB" sweep --config "$T/ok.yaml" --out "$T/dir_journal" --resume
 check "a journal that is a directory is refused" contains "$LAST_ERR" "sweep_journal.csv"
 
+# ---- --set --------------------------------------------------------------------------------
+expect_exit 0 "$TROTLAB" sweep --config "$T/lhs.yaml" --out "$T/lhs_set" --set rollout.duration=0.2
+check "--set changes the base settings (recorded in settings.yaml)" contains "$T/lhs_set/settings.yaml" "duration: 0.2 "
+expect_rejected "$T/set_swept" "$TROTLAB" sweep --config "$S" --out "$T/set_swept" --set gait.step_frequency=1.5
+check "--set of a swept key names the conflict" contains "$LAST_ERR" "swept"
+expect_rejected "$T/set_bad" "$TROTLAB" sweep --config "$S" --out "$T/set_bad" --set mpc.samples=0
+expect_rejected "$T/set_unknown" "$TROTLAB" sweep --config "$S" --out "$T/set_unknown" --set mpc.nothing=1
+expect_rejected "$T/set_study" "$TROTLAB" sweep --config "$S" --out "$T/set_study" --set study.trials=2
+
 # ---- mpc.latency ------------------------------------------------------------------------------
 expect_exit 0 "$TROTLAB" rollout --controller C5 --duration 0.3 --set mpc.latency=measured --out "$T/lat"
 check "measured latency: settings.yaml says the run is not reproducible" contains "$T/lat/settings.yaml" "reproducible: false"
