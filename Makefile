@@ -29,7 +29,7 @@ TSAN_DIR ?= build-tsan
 tsan: deps
 	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTROTLAB_SANITIZE=thread > /dev/null
 	@cmake --build $(TSAN_DIR) -j $(JOBS) --target trotlab trotlab_tests
-	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/tests/trotlab_tests --gtest_filter='Parallel*'
+	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/tests/trotlab_tests --gtest_filter='Parallel*:Batch*'
 	TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(TSAN_DIR)/trotlab study compensation --robot all --duration 1 --segment 1 --jobs 2 --out $(TSAN_DIR)/tsan_study
 
 bench: build

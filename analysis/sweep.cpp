@@ -680,9 +680,10 @@ struct Group {
   std::vector<std::size_t> runs;  ///< run indices (over seeds)
 };
 
+/// "scenario/robot/controller" (without the scenario when the spec has only one).
 std::string groupLabel(const SweepSpec& spec, const Group& g) {
-  return spec.scenarios[g.scenario].name + "/" + robotLabel(spec.robots[g.robot]) + "/" +
-         spec.controllers[g.controller];
+  return (spec.scenarios.size() > 1 ? spec.scenarios[g.scenario].name + "/" : std::string()) +
+         robotLabel(spec.robots[g.robot]) + "/" + spec.controllers[g.controller];
 }
 
 /// The values of a point on the axes from `first` on ("samples=20;rate=25"; a zip group by
@@ -918,6 +919,7 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
         }
         renderPlot("sweep_heatmap.gp",
                    {{"csv", points_csv}, {"gcol", "2"}, {"zcol", std::to_string(mean)},
+                    {"fcol", std::to_string(column_of("fall_rate", "mean"))},
                     {"pix", pix}, {"piy", piy}, {"pser", pser}, {"pgroups", pgroups},
                     {"pseries", pseries}, {"ptitles", ptitles}, {"xvals", joined(ux, " ")},
                     {"yvals", joined(uy, " ")}, {"xlabel", params[kx]}, {"ylabel", params[ky]},
@@ -937,7 +939,7 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
         }
         if (!numeric) continue;  // a choice swept first: the CSVs say it
         const bool logx = positive && hi / lo >= 30.0;
-        const bool band = metric != "fall_rate";
+        const bool band = metric != "fall_rate" && metric != "crossed";  // rates: no band
         renderPlot("sweep_line.gp",
                    {{"csv", points_csv}, {"gcol", "2"}, {"scol", "3"},
                     {"groups", joined(group_labels, " ")}, {"series", joined(series_labels, " ")},

@@ -28,13 +28,6 @@ T=$(realpath "$SCRATCH")
 # shellcheck source=tests/test_lib.sh
 source "$SRC/tests/test_lib.sh"
 
-RESULTS=(sweep_runs.csv sweep_points.csv)
-same_results() {
-  local f
-  for f in "${RESULTS[@]}"; do cmp -s "$1/$f" "$2/$f" || return 1; done
-  return 0
-}
-
 cat >"$T/spec.yaml" <<'EOF'
 settings:
   rollout: {duration: 0.6, settle: 0.2, ramp: 0.2}

@@ -16,15 +16,6 @@ T=$SCRATCH
 # shellcheck source=tests/test_lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 
-# The deterministic results of a sweep folder (the journal and sweep_timing.csv hold this
-# machine's timings and completion order).
-RESULTS=(sweep_runs.csv sweep_points.csv)
-same_results() {  # same_results A B
-  local f
-  for f in "${RESULTS[@]}"; do cmp -s "$1/$f" "$2/$f" || return 1; done
-  return 0
-}
-
 # 2 points x 2 scenarios x 2 controllers x 2 seeds = 16 short runs.
 cat >"$T/spec.yaml" <<'EOF'
 settings:

@@ -53,3 +53,12 @@ expect_rejected() {
 }
 
 contains() { grep -q -- "$2" "$1"; }
+
+# same_results A B: two sweep folders hold the same deterministic results (the journal and
+# sweep_timing.csv hold this machine's timings and completion order).
+SWEEP_RESULTS=(sweep_runs.csv sweep_points.csv)
+same_results() {
+  local f
+  for f in "${SWEEP_RESULTS[@]}"; do cmp -s "$1/$f" "$2/$f" || return 1; done
+  return 0
+}

@@ -466,20 +466,26 @@ TEST(Mpc, BadSettingsAreInputErrors) {
 namespace trotlab {
 namespace {
 
+/// A C6 rollout standing for `settle` s with MPC latency `latency` ("0" = none).
+RolloutResult standWithLatency(const std::string& robot, const std::string& latency,
+                               double settle) {
+  const auto model = Model::load(robot);
+  ControllerSettings cs;
+  cs.mpc.latency = latency;
+  LocomotionController ctrl(model, findConfiguration("C6"), cs, findGaitSequence("trot"));
+  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.settle = settle;
+  rs.duration = 0.004;
+  return runRollout(plant, ctrl, rs);
+}
+
 // mpc.latency: a solve's plan is applied `latency` after the state it was solved from and
 // the previous plan (or, before the first, the PD fallback) holds until then. At 250 Hz and
 // 25 Hz MPC with a 12 ms latency: the first plan acts from tick 3, each later solve's plan
 // from 3 ticks after its solve, and in between the wrench is the older plan's.
 TEST(Mpc, LatencyHoldsThePreviousPlanUntilTheSolveIsDone) {
-  const auto model = Model::load("hyqreal");
-  ControllerSettings cs;
-  cs.mpc.latency = "0.012";
-  LocomotionController ctrl(model, findConfiguration("C6"), cs, findGaitSequence("trot"));
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  RolloutSettings rs;
-  rs.settle = 0.2;
-  rs.duration = 0.004;
-  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const RolloutResult r = standWithLatency("hyqreal", "0.012", 0.2);
   ASSERT_EQ(r.status, RolloutStatus::Ok) << r.reason;
   ASSERT_GE(r.samples.size(), 40u);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(r.samples[k].ctrl.trunk_source, 3) << "tick " << k;
@@ -497,10 +503,7 @@ TEST(Mpc, LatencyHoldsThePreviousPlanUntilTheSolveIsDone) {
         << "the new plan acts from tick " << k + 3;
   }
   // Without latency the first plan acts at once.
-  LocomotionController now(model, findConfiguration("C6"), ControllerSettings{},
-                           findGaitSequence("trot"));
-  Plant plant2(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  const RolloutResult r0 = runRollout(plant2, now, rs);
+  const RolloutResult r0 = standWithLatency("hyqreal", "0", 0.2);
   EXPECT_EQ(r0.samples[0].ctrl.trunk_source, 1);
   EXPECT_NE(r0.samples[10].ctrl.w_mpc.force, r0.samples[9].ctrl.w_mpc.force);
 }
@@ -508,15 +511,7 @@ TEST(Mpc, LatencyHoldsThePreviousPlanUntilTheSolveIsDone) {
 // A latency longer than the MPC period: no solve starts while a plan is pending, so solves
 // come every other period.
 TEST(Mpc, LatencyLongerThanThePeriodSkipsSolves) {
-  const auto model = Model::load("hyq");
-  ControllerSettings cs;
-  cs.mpc.latency = "0.05";  // > 40 ms
-  LocomotionController ctrl(model, findConfiguration("C6"), cs, findGaitSequence("trot"));
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  RolloutSettings rs;
-  rs.settle = 0.4;
-  rs.duration = 0.004;
-  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const RolloutResult r = standWithLatency("hyq", "0.05", 0.4);  // 50 ms > the 40 ms period
   ASSERT_GE(r.mpc_solves.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r.mpc_solves[i].t, 0.08 * i, 1e-12);
 }
