@@ -87,6 +87,7 @@ void readSettingsTree(const YAML::Node& root, const std::string& where,
   if (s.margin_inputs.touchdowns != before.margin_inputs.touchdowns) {
     resolveRelative(s.margin_inputs.touchdowns, folder);
   }
+  if (s.query.heightmap != before.query.heightmap) resolveRelative(s.query.heightmap, folder);
 }
 
 void readSettingsFile(const fs::path& path, const std::string& what,

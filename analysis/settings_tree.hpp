@@ -29,6 +29,56 @@ struct MarginInputs {
   }
 };
 
+/// Where `trotlab footholds` evaluates: a heightmap or a scenario, at a nominal foothold.
+struct FootholdLookup {
+  std::string heightmap;    ///< heightmap CSV (or scenario, at the top level)
+  std::string at;           ///< "x,y" [m]
+  double yaw = 0.0;         ///< [rad]
+  std::string ground = "terrain";  ///< [m] or "terrain": the height under --at
+  template <class V>
+  void visit(V& v) {
+    v.text("heightmap", heightmap,
+           "heightmap CSV (rows = y, columns = x, heights [m], cells of 2 cm); without "
+           "query.at it must be 15 x 15 and its centre cell is the nominal");
+    v.text("at", at, "nominal foothold x,y in World [m]");
+    v.field("yaw", yaw, "rad", Range::closed(-10.0, 10.0), "robot heading (map x axis)");
+    v.quantity("ground", ground, "m", Range::closed(-100.0, 100.0), {"terrain"},
+               "ground height under the nominal geometry; terrain: the terrain's height at "
+               "query.at");
+  }
+};
+
+/// The state `trotlab dynamics` evaluates (comma-separated numbers).
+struct StateQuery {
+  std::string base_pos = "0,0,0";   ///< [m]
+  std::string base_quat = "1,0,0,0";
+  std::string q, u, qdd;            ///< "" = nominal pose, zero speeds, no w_l
+  template <class V>
+  void visit(V& v) {
+    v.text("base_pos", base_pos, "trunk origin x,y,z in World [m]");
+    v.text("base_quat", base_quat, "trunk orientation quaternion w,x,y,z [-]");
+    v.text("q", q, "12 joint angles [rad], LF,RF,LH,RH x HAA,HFE,KFE (\"\": nominal pose)");
+    v.text("u", u,
+           "18 speeds: trunk angular velocity [rad/s] and origin velocity [m/s] in World axes, "
+           "then 12 joint speeds [rad/s] (\"\": zero)");
+    v.text("qdd", qdd, "12 joint accelerations [rad/s^2]; adds w_l to the output (\"\": none)");
+  }
+};
+
+/// What `trotlab heightmaps generate` makes.
+struct DatasetSettings {
+  int count = 1000;     ///< examples
+  double noise = 0.03;  ///< [m]
+  int seed = 1;
+  template <class V>
+  void visit(V& v) {
+    v.field("count", count, "-", Range::closed(1, 1000000), "examples (about 3.6 kB each)");
+    v.field("noise", noise, "m", Range::closed(0.0, 1.0),
+            "std of the zero-mean Gaussian noise on the written heights");
+    v.field("seed", seed, "-", Range::closed(0, 2147483647), "RNG seed of the maps and noise");
+  }
+};
+
 /// The top-level keys `trotlab rollout` takes (a study's per-run settings hold these).
 inline const std::vector<std::string> kRolloutSections{
     "robot", "controller", "scenario", "control_rate", "pushes", "switches", "command", "gait",
@@ -51,6 +101,9 @@ struct Settings {
   LegInertiaSettings leg_inertia;
   MarginStudySettings margin;
   MarginInputs margin_inputs;
+  FootholdLookup query;
+  DatasetSettings dataset;
+  StateQuery state;
 
   template <class V>
   void visit(V& v) {
@@ -80,6 +133,9 @@ struct Settings {
     v.section("leg_inertia", leg_inertia);
     v.section("margin", margin);
     v.section("margin_inputs", margin_inputs);
+    v.section("query", query);
+    v.section("dataset", dataset);
+    v.section("state", state);
   }
 };
 

@@ -92,23 +92,25 @@ void addDynamicsCommand(CLI::App& app) {
       "dynamics",
       "Full floating-base dynamics of one state: M (18x18), h, foot Jacobian J_feet (12x18), "
       "foot positions and, with --qdd, the leg-inertia wrench w_l = M_ua qdd (5.26), as JSON.");
-  auto o = std::make_shared<SettingsOptions>(*sub, Settings{}, std::vector<std::string>{"robot"});
+  auto o = std::make_shared<SettingsOptions>(*sub, Settings{},
+                                             std::vector<std::string>{"robot", "state"});
   o->shorthand("--robot", "robot", "hyq, hyqreal or a path to a URDF quadruped");
-  sub->add_option("--base-pos", args->base_pos, "trunk origin x,y,z in World [m]")
-      ->capture_default_str();
-  sub->add_option("--base-quat", args->base_quat, "trunk orientation quaternion w,x,y,z [-]")
-      ->capture_default_str();
-  sub->add_option("--q", args->q,
-                  "12 joint angles [rad], LF,RF,LH,RH x HAA,HFE,KFE (default: nominal pose)");
-  sub->add_option("--u", args->u,
-                  "18 speeds: trunk angular velocity [rad/s] and origin velocity [m/s] in "
-                  "World axes, then 12 joint speeds [rad/s] (default: zero)");
-  sub->add_option("--qdd", args->qdd, "12 joint accelerations [rad/s^2]; adds w_l to the output");
+  o->shorthand("--base-pos", "state.base_pos", "trunk origin x,y,z in World [m]");
+  o->shorthand("--base-quat", "state.base_quat", "trunk orientation quaternion w,x,y,z");
+  o->shorthand("--q", "state.q", "12 joint angles [rad] (default: nominal pose)");
+  o->shorthand("--u", "state.u", "18 speeds (default: zero)");
+  o->shorthand("--qdd", "state.qdd", "12 joint accelerations [rad/s^2]; adds w_l to the output");
   sub->add_option("--out", args->out, "write the JSON to this file instead of stdout");
   sub->callback([args, sub, o] {
     require(!(given(*sub, "--out") && args->out.empty()), "--out: empty path (give a file)");
+    const Settings st = o->resolve();
     DynamicsArgs a = *args;
-    a.robot = o->resolve().robot;
+    a.robot = st.robot;
+    a.base_pos = st.state.base_pos;
+    a.base_quat = st.state.base_quat;
+    a.q = st.state.q;
+    a.u = st.state.u;
+    a.qdd = st.state.qdd;
     runDynamics(a);
   });
 }

@@ -23,8 +23,8 @@ namespace {
 struct FootholdArgs {
   std::string robot = "hyq", leg = "LF";
   std::string scenario, heightmap, at, out;
-  double yaw = 0.0, ground = 0.0;
-  int early_outs = 0;
+  double yaw = 0.0;
+  std::string ground = "terrain";
   FootholdEvaluationSettings settings;
 };
 
@@ -36,15 +36,22 @@ char reasonLetter(std::uint8_t r) {
   return '.';
 }
 
+const std::vector<std::string> kFootholdsSections{"robot", "leg", "scenario", "gait", "footholds",
+                                                   "query"};
+const std::vector<std::string> kDatasetSections{"robot", "leg", "gait", "footholds", "dataset"};
+
 void runFootholds(const CLI::App& app, FootholdArgs a, const Settings& st) {
+  const std::string started = nowUtc();
   require(!(given(app, "--out") && a.out.empty()), "--out: empty path (give a folder)");
   a.robot = st.robot;
   a.leg = st.leg;
   a.scenario = st.scenario;
+  a.heightmap = st.query.heightmap;
+  a.at = st.query.at;
+  a.yaw = st.query.yaw;
+  a.ground = st.query.ground;
   FootholdEvaluationSettings s = st.footholds;
   s.step_height = st.control.gait.step_height;
-  s.all_reasons = a.early_outs ? 0 : 1;
-  checkRange("--yaw", a.yaw, "rad", Range::closed(-10.0, 10.0));
   const int leg = findLegIndex(a.leg);
   require(a.scenario.empty() != a.heightmap.empty(),
           "give exactly one of --scenario FILE.yaml (with --at x,y) and --heightmap FILE.csv");
@@ -73,8 +80,8 @@ void runFootholds(const CLI::App& app, FootholdArgs a, const Settings& st) {
       require(a.yaw == 0.0, "--yaw needs --at with --heightmap");
     }
   }
-  if (given(app, "--ground")) checkRange("--ground", a.ground, "m", Range::closed(-100.0, 100.0));
-  const double ground = given(app, "--ground") ? a.ground : terrain->findHeight(at.x(), at.y());
+  const double ground =
+      a.ground == "terrain" ? terrain->findHeight(at.x(), at.y()) : std::stod(a.ground);
   const FootholdMap map = footholdMapAt(*model, leg, *terrain, at, a.yaw, ground, s);
   const FootholdEvaluation e = ev.evaluate(map);
 
@@ -103,7 +110,7 @@ void runFootholds(const CLI::App& app, FootholdArgs a, const Settings& st) {
   }
   std::printf("\nfeasible %d of %d; discarded for roughness %d, kinematics %d, foot collision "
               "%d, leg collision %d%s\n", e.feasibleCount(), n * n, count[0], count[1], count[2],
-              count[3], a.early_outs ? " (early outs: collisions only on cells left)" : "");
+              count[3], s.all_reasons ? "" : " (early outs: collisions only on cells left)");
   if (e.found) {
     std::printf("optimal cell (%d, %d) at (%.4f, %.4f, %.4f) m, %.3f m from the nominal\n",
                 e.optimal_row, e.optimal_col, e.p_W_optimal.x(), e.p_W_optimal.y(),
@@ -134,6 +141,7 @@ void runFootholds(const CLI::App& app, FootholdArgs a, const Settings& st) {
                 {"title", model->name() + " " + a.leg + ", margin " + std::to_string(s.margin) +
                               ": " + std::to_string(e.feasibleCount()) + " feasible"}},
                dir / "footholds.png");
+    writeSettingsFile(dir, st, kFootholdsSections, started, {st.robot});
   }
 }
 
@@ -144,10 +152,8 @@ struct GenerateArgs {
   FootholdEvaluationSettings settings;  ///< footholds section (margin of the labels)
 };
 
-void runGenerate(const GenerateArgs& a) {
-  checkRange("--n", a.n, "-", kExamplesRange);
-  checkRange("--noise", a.noise, "m", Range::closed(0.0, 1.0));
-  checkRange("--seed", a.seed, "-", kSeedRange);
+void runGenerate(const GenerateArgs& a, const Settings& st) {
+  const std::string started = nowUtc();
   const int leg = findLegIndex(a.leg);
   FootholdEvaluationSettings s = a.settings;
   const auto model = Model::load(a.robot);
@@ -182,6 +188,7 @@ void runGenerate(const GenerateArgs& a) {
   }
   progress.finish();
   csv.commit();
+  writeSettingsFile(a.out, st, kDatasetSections, started, {st.robot});
   std::printf("heightmaps: %d examples (%s leg %s, margin %d, noise %.3g m, seed %d) -> %s; "
               "%.1f feasible cells per map, %d without a feasible foothold\n",
               a.n, model->name().c_str(), a.leg.c_str(), s.margin, a.noise, a.seed,
@@ -201,20 +208,18 @@ void addFootholdsCommand(CLI::App& app) {
       "from the lift-off point 14 cm behind (F), shin collision at stance and along the swing "
       "(L); the optimal foothold is the feasible cell nearest the nominal. Prints the grid; "
       "--out writes footholds.csv and footholds.png.");
-  sub->add_option("--heightmap", a->heightmap,
-                  "heightmap CSV (rows = y, columns = x, heights [m], cells of 2 cm); "
-                  "without --at it must be 15 x 15 and its centre cell is the nominal");
-  sub->add_option("--at", a->at, "nominal foothold x,y in World [m]");
-  addNumber(*sub, "--yaw", a->yaw, "rad", "robot heading (map x axis)");
-  addNumber(*sub, "--ground", a->ground, "m",
-            "ground height under the nominal geometry (default: terrain height at --at)");
-  sub->add_flag("--early-outs", a->early_outs,
-                "skip collision checks on cells already discarded (same feasible mask)");
   sub->add_option("--out", a->out, "directory for footholds.csv and footholds.png (optional)");
   Settings d;
   d.robot = "hyq";
-  auto o = std::make_shared<SettingsOptions>(
-      *sub, d, std::vector<std::string>{"robot", "leg", "scenario", "gait", "footholds"});
+  d.footholds.all_reasons = 1;  // a map is for reading: every reason of every cell
+  auto o = std::make_shared<SettingsOptions>(*sub, d, kFootholdsSections);
+  o->shorthand("--heightmap", "query.heightmap", "heightmap CSV");
+  o->shorthand("--at", "query.at", "nominal foothold x,y in World");
+  o->shorthand("--yaw", "query.yaw", "robot heading (map x axis)");
+  o->shorthand("--ground", "query.ground", "ground height under the nominal geometry");
+  o->switchShorthand("--early-outs", "footholds.all_reasons",
+                     "skip collision checks on cells already discarded (same feasible mask)",
+                     "0");
   o->shorthand("--robot", "robot", "hyq, hyqreal or a URDF path");
   o->shorthand("--leg", "leg", "LF, RF, LH or RH");
   o->shorthand("--scenario", "scenario", "scenario YAML; needs --at");
@@ -236,12 +241,13 @@ void addFootholdsCommand(CLI::App& app) {
       "row-major; height relative to the hip of the leg standing at its nominal geometry on "
       "ground 0, the nominal foothold at the centre cell, x forward), then f_i_j[-] the 225 "
       "feasible-mask bits in the same order.");
-  addInteger(*gen, "--n", g->n, "-", "examples (about 3.6 kB each)", kExamplesRange);
-  addNumber(*gen, "--noise", g->noise, "m", "std of the Gaussian noise on the written heights");
-  addInteger(*gen, "--seed", g->seed, "-", "RNG seed", kSeedRange);
   gen->add_option("--out", g->out, "output directory")->required();
-  auto go = std::make_shared<SettingsOptions>(
-      *gen, d, std::vector<std::string>{"robot", "leg", "gait", "footholds"});
+  Settings gd;
+  gd.robot = "hyq";
+  auto go = std::make_shared<SettingsOptions>(*gen, gd, kDatasetSections);
+  go->shorthand("--n", "dataset.count", "examples");
+  go->shorthand("--noise", "dataset.noise", "std of the Gaussian noise on the written heights");
+  go->shorthand("--seed", "dataset.seed", "RNG seed");
   go->shorthand("--robot", "robot", "hyq, hyqreal or a URDF path");
   go->shorthand("--leg", "leg", "LF, RF, LH or RH");
   go->shorthand("--margin", "footholds.margin", "uncertainty margin of the labels");
@@ -252,7 +258,10 @@ void addFootholdsCommand(CLI::App& app) {
     a.leg = st.leg;
     a.settings = st.footholds;
     a.settings.step_height = st.control.gait.step_height;
-    runGenerate(a);
+    a.n = st.dataset.count;
+    a.noise = st.dataset.noise;
+    a.seed = st.dataset.seed;
+    runGenerate(a, st);
   });
 }
 

@@ -67,7 +67,7 @@ SettingsOptions::SettingsOptions(CLI::App& sub, Settings defaults,
 
 void SettingsOptions::shorthand(const std::string& flag, const std::string& key,
                                 const std::string& doc) {
-  Shorthand s{flag, key, false, std::make_shared<std::string>(), nullptr, nullptr};
+  Shorthand s{flag, key, false, "", std::make_shared<std::string>(), nullptr, nullptr};
   sub_.add_option(flag, *s.value, doc + " (= --set " + key + "; " + defaultText(doc_, key) + ")")
       ->type_name("VALUE");
   shorthands_.push_back(s);
@@ -75,16 +75,16 @@ void SettingsOptions::shorthand(const std::string& flag, const std::string& key,
 
 void SettingsOptions::listShorthand(const std::string& flag, const std::string& key,
                                     const std::string& doc) {
-  Shorthand s{flag, key, false, nullptr, nullptr, std::make_shared<std::vector<std::string>>()};
+  Shorthand s{flag, key, false, "", nullptr, nullptr, std::make_shared<std::vector<std::string>>()};
   sub_.add_option(flag, *s.values, doc + " (repeatable; = --set " + key + "=[...])")
       ->type_name("VALUE");
   shorthands_.push_back(s);
 }
 
 void SettingsOptions::switchShorthand(const std::string& flag, const std::string& key,
-                                      const std::string& doc) {
-  Shorthand s{flag, key, true, nullptr, std::make_shared<bool>(false), nullptr};
-  sub_.add_flag(flag, *s.on, doc + " (= --set " + key + "=true)");
+                                      const std::string& doc, const std::string& value) {
+  Shorthand s{flag, key, true, value, nullptr, std::make_shared<bool>(false), nullptr};
+  sub_.add_flag(flag, *s.on, doc + " (= --set " + key + "=" + value + ")");
   shorthands_.push_back(s);
 }
 
@@ -115,7 +115,7 @@ Settings SettingsOptions::resolve() const {
   };
   for (const auto& sh : shorthands_) {
     if (sh.is_switch) {
-      if (*sh.on) apply(sh.key, "true", sh.flag);
+      if (*sh.on) apply(sh.key, sh.switch_value, sh.flag);
     } else if (sh.values) {
       if (!sh.values->empty()) {
         std::string list = "[";

@@ -28,7 +28,9 @@ class SettingsOptions {
   /// A repeatable flag whose values make the list `key`.
   void listShorthand(const std::string& flag, const std::string& key, const std::string& doc);
   /// A flag without value that sets the boolean `key` to true.
-  void switchShorthand(const std::string& flag, const std::string& key, const std::string& doc);
+  /// A flag without a value that sets `key` to `value` ("true" for a flag key).
+  void switchShorthand(const std::string& flag, const std::string& key, const std::string& doc,
+                       const std::string& value = "true");
 
   /// The effective settings: defaults, then the config file (relative paths in it resolved
   /// against its folder), then flags and --set in the order given.
@@ -43,6 +45,7 @@ class SettingsOptions {
   struct Shorthand {
     std::string flag, key;
     bool is_switch = false;
+    std::string switch_value;  ///< what a switch sets
     std::shared_ptr<std::string> value;
     std::shared_ptr<bool> on;
     std::shared_ptr<std::vector<std::string>> values;  ///< list shorthands

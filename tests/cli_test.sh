@@ -184,6 +184,18 @@ expect_exit 0 "$TROTLAB" heightmaps generate --n 20 --seed 3 --out "$T/hmA"
 expect_exit 0 "$TROTLAB" heightmaps generate --n 20 --seed 3 --out "$T/hmB"
 check "heightmaps generate is deterministic per seed" cmp -s "$T/hmA/heightmaps.csv" "$T/hmB/heightmaps.csv"
 check "heightmaps.csv has 21 lines" test "$(wc -l <"$T/hmA/heightmaps.csv")" -eq 21
+check "heightmaps generate records its settings (dataset.seed)" contains "$T/hmA/settings.yaml" "seed: 3 "
+expect_exit 0 "$TROTLAB" heightmaps generate --config "$T/hmA/settings.yaml" --out "$T/hmC"
+check "heightmaps generate replays from its settings.yaml" cmp -s "$T/hmA/heightmaps.csv" "$T/hmC/heightmaps.csv"
+check "footholds records its settings (query.heightmap)" contains "$D/settings.yaml" "heightmap: "
+expect_exit 0 "$TROTLAB" footholds --config "$D/settings.yaml" --out "$T/fh_replay"
+check "footholds replays from its settings.yaml" cmp -s "$D/footholds.csv" "$T/fh_replay/footholds.csv"
+expect_exit 0 "$TROTLAB" footholds --heightmap "$T/hm15.csv" --early-outs --out "$T/fh_early"
+check "--early-outs is footholds.all_reasons = 0" contains "$T/fh_early/settings.yaml" "all_reasons: 0"
+expect_rejected "$N" "$TROTLAB" footholds --heightmap "$T/hm15.csv" --ground high --out "$N"
+check "a bad --ground names what is allowed" contains "$LAST_ERR" "terrain"
+expect_exit 0 "$TROTLAB" dynamics --robot hyq --set state.q=0,0.7,-1.4,0,0.7,-1.4,0,-0.7,1.4,0,-0.7,1.4 --out "$T/dyn_set.json"
+check "dynamics takes the state as keys (--set state.q)" test -s "$T/dyn_set.json"
 for bad in "--n 0" "--noise -1" "--margin 8" "--leg XX"; do
   # shellcheck disable=SC2086
   expect_rejected "$N" "$TROTLAB" heightmaps generate $bad --out "$N"
