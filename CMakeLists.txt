@@ -35,6 +35,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED CONFIG)
+find_package(NLopt REQUIRED CONFIG)
 find_program(GNUPLOT_EXECUTABLE gnuplot)
 
 # Simbody's exported include directories; its config provides no namespaced target.
@@ -62,11 +63,12 @@ add_subdirectory(terrain)
 add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(tuning)
 add_subdirectory(cli)
 
 # The whole code as one library target.
 add_library(trotlab_lib INTERFACE)
-target_link_libraries(trotlab_lib INTERFACE trotlab_analysis trotlab_sim trotlab_control
+target_link_libraries(trotlab_lib INTERFACE trotlab_tuning trotlab_analysis trotlab_sim trotlab_control
   trotlab_models trotlab_qp trotlab_terrain trotlab_core)
 
 enable_testing()

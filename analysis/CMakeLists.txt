@@ -1,5 +1,5 @@
 add_library(trotlab_analysis STATIC leg_inertia.cpp plot.cpp rollout_report.cpp studies.cpp margin_study.cpp
-  settings_file.cpp rollout_metrics.cpp batch.cpp sweep.cpp)
+  settings_file.cpp rollout_metrics.cpp batch.cpp spec_reading.cpp sweep.cpp)
 target_link_libraries(trotlab_analysis PUBLIC trotlab_sim trotlab_control trotlab_models trotlab_core)
 target_compile_definitions(trotlab_analysis PRIVATE TROTLAB_PLOTS_DIR="${TROTLAB_PLOTS_DIR}")
 # Provenance: the version and the commit the build came from (refreshed at each configure,

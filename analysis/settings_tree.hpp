@@ -65,6 +65,15 @@ struct StateQuery {
   }
 };
 
+/// What `trotlab gait` lists.
+struct GaitTableSettings {
+  int cycles = 2;
+  template <class V>
+  void visit(V& v) {
+    v.field("cycles", cycles, "-", Range::closed(1, 1000), "gait cycles to list");
+  }
+};
+
 /// What `trotlab heightmaps generate` makes.
 struct DatasetSettings {
   int count = 1000;     ///< examples
@@ -104,6 +113,7 @@ struct Settings {
   FootholdLookup query;
   DatasetSettings dataset;
   StateQuery state;
+  GaitTableSettings gait_table;
 
   template <class V>
   void visit(V& v) {
@@ -136,6 +146,7 @@ struct Settings {
     v.section("query", query);
     v.section("dataset", dataset);
     v.section("state", state);
+    v.section("gait_table", gait_table);
   }
 };
 

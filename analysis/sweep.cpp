@@ -16,6 +16,7 @@
 #include "analysis/plot.hpp"
 #include "analysis/rollout_report.hpp"
 #include "analysis/settings_file.hpp"
+#include "analysis/spec_reading.hpp"
 #include "core/append_log.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv_writer.hpp"
@@ -33,124 +34,6 @@ namespace {
 
 const char* kJournal = "sweep_journal.csv";
 
-std::string joined(const std::vector<std::string>& v, const std::string& sep = ", ") {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
-}
-
-/// A YAML double-quoted string.
-std::string quoted(const std::string& v) {
-  std::string q = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') q += '\\', q += c;
-    else if (c == '\n') q += "\\n";
-    else q += c;
-  }
-  return q + "\"";
-}
-
-/// What kind of field a dotted key is (for sampling and the column's unit).
-struct KeyFinder {
-  std::string key, kind, unit;  ///< kind: double, int, flag, choice, quantity, text, list
-  double lo = 0.0, hi = 0.0;
-  SettingsPath path;
-  bool hit(const char* k) { return kind.empty() && path.name(k) == key; }
-  void field(const char* k, double&, const char* u, const Range& r, const char*) {
-    if (hit(k)) kind = "double", unit = u, lo = r.lo, hi = r.hi;
-  }
-  void field(const char* k, int&, const char* u, const Range& r, const char*) {
-    if (hit(k)) kind = "int", unit = u, lo = r.lo, hi = r.hi;
-  }
-  void flag(const char* k, bool&, const char*) {
-    if (hit(k)) kind = "flag", unit = "-";
-  }
-  void choice(const char* k, std::string&, const Choices&, const char*) {
-    if (hit(k)) kind = "choice", unit = "-";
-  }
-  void quantity(const char* k, std::string&, const char* u, const Range& r, const Choices&,
-                const char*) {
-    if (hit(k)) kind = "quantity", unit = u, lo = r.lo, hi = r.hi;
-  }
-  void text(const char* k, std::string&, const char*) {
-    if (hit(k)) kind = "text", unit = "-";
-  }
-  void list(const char* k, std::vector<std::string>&, const char*) {
-    if (hit(k)) kind = "list", unit = "-";
-  }
-  template <class S>
-  void section(const char* k, S& s) {
-    path.enter(k, s, *this);
-  }
-};
-
-KeyFinder findKey(const std::string& key, const std::string& where) {
-  KeyFinder f;
-  f.key = key;
-  Settings s;
-  s.visit(f);
-  if (f.kind.empty()) {
-    // The setter's message lists the keys of the section.
-    Settings probe;
-    setSetting(probe, key + "=0", where);
-    throw InputError(where + ": unknown key '" + key + "'");
-  }
-  const std::string top = key.substr(0, key.find('.'));
-  if (std::find(kRolloutSections.begin(), kRolloutSections.end(), top) == kRolloutSections.end()) {
-    throw InputError(where + ": '" + key + "' has no effect on a sweep's rollouts (they take: " +
-                     joined(kRolloutSections) + ")");
-  }
-  if (key == "robot" || key == "controller") {
-    throw InputError(where + ": '" + key + "' is swept by the spec's " + key + "s list, not as a "
-                     "parameter");
-  }
-  return f;
-}
-
-/// A YAML value as --set takes it: a scalar's text, a sequence as a flow list.
-std::string setterText(const YAML::Node& n, const std::string& where) {
-  if (n.IsScalar()) return n.Scalar();
-  if (n.IsSequence()) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      if (!n[i].IsScalar()) throw InputError(where + ": a list item must be a single value");
-      s += (i ? ", " : "") + quoted(n[i].Scalar());
-    }
-    return s + "]";
-  }
-  throw InputError(where + ": expected a value or a list of values, not a map");
-}
-
-void checkKeys(const YAML::Node& map, const std::string& where,
-               const std::vector<std::string>& allowed) {
-  if (!map.IsMap()) throw InputError(where + ": expected a map");
-  for (const auto& kv : map) {
-    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      throw InputError(where + ": unknown key '" + k + "' (allowed: " + joined(allowed) + ")");
-    }
-  }
-}
-
-std::vector<std::string> scalarList(const YAML::Node& n, const std::string& where) {
-  if (!n.IsSequence()) throw InputError(where + ": expected a list, e.g. [a, b]");
-  std::vector<std::string> v;
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    if (!n[i].IsScalar()) throw InputError(where + " item " + std::to_string(i + 1) +
-                                           ": expected a single value");
-    v.push_back(n[i].Scalar());
-  }
-  if (v.empty()) throw InputError(where + ": the list is empty");
-  return v;
-}
-
-double scalarNumber(const YAML::Node& n, const std::string& where) {
-  if (!n.IsScalar()) throw InputError(where + ": expected a number");
-  return parseDouble(where, n.Scalar());
-}
-
-/// A uniform number in [0, 1) from a 64-bit generator, the same on every platform.
-double unit(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
 /// Points of one axis group: keys and rows of value texts.
 struct Axis {
@@ -159,7 +42,7 @@ struct Axis {
 };
 
 Axis sampled(const YAML::Node& n, const std::string& where, bool lhs) {
-  checkKeys(n, where, {"count", "seed", "ranges"});
+  checkSpecKeys(n, where, {"count", "seed", "ranges"});
   if (!n["count"] || !n["ranges"]) throw InputError(where + ": needs count and ranges");
   const int count = parseInteger(where + ".count", n["count"].IsScalar() ? n["count"].Scalar() : "?",
                                  1, 100000);
@@ -168,7 +51,7 @@ Axis sampled(const YAML::Node& n, const std::string& where, bool lhs) {
   if (!ranges.IsMap() || ranges.size() == 0) throw InputError(where + ".ranges: expected a map of keys");
   struct R {
     std::string key;
-    KeyFinder info;
+    SpecKey info;
     double lo, hi;
     bool log;
   };
@@ -176,14 +59,14 @@ Axis sampled(const YAML::Node& n, const std::string& where, bool lhs) {
   for (const auto& kv : ranges) {
     const std::string key = kv.first.Scalar();
     const std::string w = where + ".ranges." + key;
-    KeyFinder info = findKey(key, w);
+    SpecKey info = findSpecKey(key, w);
     if (info.kind != "double" && info.kind != "int") {
       throw InputError(w + ": only numeric keys can be sampled (this one is " + info.kind + ")");
     }
-    checkKeys(kv.second, w, {"min", "max", "scale"});
+    checkSpecKeys(kv.second, w, {"min", "max", "scale"});
     if (!kv.second["min"] || !kv.second["max"]) throw InputError(w + ": needs min and max");
-    const double lo = scalarNumber(kv.second["min"], w + ".min");
-    const double hi = scalarNumber(kv.second["max"], w + ".max");
+    const double lo = readSpecNumber(kv.second["min"], w + ".min");
+    const double hi = readSpecNumber(kv.second["max"], w + ".max");
     const std::string scale = kv.second["scale"] ? kv.second["scale"].Scalar() : "linear";
     checkChoice(w + ".scale", scale, {"linear", "log"});
     if (!(lo < hi)) throw InputError(w + ": min (" + fmt(lo) + ") must be below max (" + fmt(hi) + ")");
@@ -211,7 +94,7 @@ Axis sampled(const YAML::Node& n, const std::string& where, bool lhs) {
     std::vector<std::string> row;
     for (std::size_t k = 0; k < rs.size(); ++k) {
       const R& r = rs[k];
-      const double u = lhs ? (strata[k][i] + unit(g)) / count : unit(g);
+      const double u = lhs ? (strata[k][i] + unitUniform(g)) / count : unitUniform(g);
       double x = r.log ? std::exp(std::log(r.lo) + u * (std::log(r.hi) - std::log(r.lo)))
                        : r.lo + u * (r.hi - r.lo);
       x = std::clamp(x, r.lo, r.hi);
@@ -246,11 +129,6 @@ std::string indent(const std::string& text, int n) {
   return out;
 }
 
-std::string flowList(const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quoted(v[i]);
-  return s + "]";
-}
 
 /// The canonical spec text: the complete base tree and every point spelled out, so that
 /// reading it back gives the same sweep (and the same hash).
@@ -261,9 +139,9 @@ std::string canonicalText(const SweepSpec& spec) {
   t += indent(writeSettingsYaml(base, kRolloutSections), 2);
   t += "scenarios:\n";
   for (const auto& sc : spec.scenarios) {
-    t += "  - name: " + quoted(sc.name) + "\n    set: {";
+    t += "  - name: " + yamlQuoted(sc.name) + "\n    set: {";
     for (std::size_t i = 0; i < sc.set.size(); ++i) {
-      t += (i ? ", " : "") + quoted(sc.set[i].first) + ": " + quoted(sc.set[i].second);
+      t += (i ? ", " : "") + yamlQuoted(sc.set[i].first) + ": " + yamlQuoted(sc.set[i].second);
     }
     t += "}\n";
   }
@@ -271,7 +149,7 @@ std::string canonicalText(const SweepSpec& spec) {
   t += "controllers: " + flowList(spec.controllers) + "\n";
   std::vector<std::string> seeds;
   for (int s : spec.seeds) seeds.push_back(std::to_string(s));
-  t += "seeds: [" + joined(seeds) + "]\n";
+  t += "seeds: [" + joinedText(seeds) + "]\n";
   t += "start_offset: {y: " + formatShortestNumber(spec.offset_y) +
        ", yaw: " + formatShortestNumber(spec.offset_yaw) + "}  # [m], [rad] for seeds > 0\n";
   t += "parameters:\n  points:\n    keys: " + flowList(spec.keys) + "\n";
@@ -289,8 +167,6 @@ std::string canonicalText(const SweepSpec& spec) {
   return t;
 }
 
-/// The robot's name for labels: a shipped name, or the URDF file's stem.
-std::string robotLabel(const std::string& spec) { return fs::path(spec).stem().string(); }
 
 }  // namespace
 
@@ -304,68 +180,15 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
   const std::vector<std::string> top{"provenance", "base", "settings", "scenarios", "robots",
                                      "controllers", "seeds", "trials", "start_offset",
                                      "parameters", "plot"};
-  checkKeys(root, where, top);
+  checkSpecKeys(root, where, top);
   const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   SweepSpec spec;
-  if (root["base"]) {
-    if (!root["base"].IsScalar()) throw InputError(where + ": base: expected a file name");
-    fs::path base = root["base"].Scalar();
-    if (base.is_relative()) base = folder / base;
-    readSettingsFile(base, where + ": base", kRolloutSections, "trotlab sweep", spec.base);
-  }
-  readSettingsTree(root["settings"], where + ": settings", kRolloutSections, "trotlab sweep",
-                   folder, spec.base);
-  std::vector<std::string> set_keys;
-  for (const auto& a : sets) {
-    const std::string key = a.substr(0, a.find('='));
-    findKey(key, "--set");
-    if (std::find(set_keys.begin(), set_keys.end(), key) != set_keys.end()) {
-      throw InputError("--set: " + key + " is given twice (give each key once)");
-    }
-    set_keys.push_back(key);
-    setSetting(spec.base, a, "--set");
-  }
-  checkSettings(spec.base, "settings.");
-  // Scenarios.
+  const std::vector<std::string> set_keys =
+      readSpecBase(root, where, folder, sets, "trotlab sweep", spec.base);
   std::set<std::string> scenario_keys;
-  if (root["scenarios"]) {
-    const YAML::Node sc = root["scenarios"];
-    if (!sc.IsSequence() || sc.size() == 0) throw InputError(where + ": scenarios: expected a non-empty list");
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < sc.size(); ++i) {
-      const std::string w = where + ": scenarios item " + std::to_string(i + 1);
-      checkKeys(sc[i], w, {"name", "set"});
-      if (!sc[i]["name"] || !sc[i]["name"].IsScalar()) throw InputError(w + ": needs a name");
-      SweepSpec::Scenario s;
-      s.name = sc[i]["name"].Scalar();
-      if (s.name.empty() || s.name.find_first_of(" ,/;\"") != std::string::npos) {
-        throw InputError(w + ": name '" + s.name + "' must be one word (no spaces, , / ; \")");
-      }
-      if (!names.insert(s.name).second) throw InputError(w + ": name '" + s.name + "' is used twice");
-      if (sc[i]["set"]) {
-        const YAML::Node set = sc[i]["set"];
-        if (!set.IsMap()) throw InputError(w + ".set: expected a map of dotted keys to values");
-        for (const auto& kv : set) {
-          const std::string key = kv.first.Scalar();
-          findKey(key, w + ".set");
-          std::string value = setterText(kv.second, w + ".set." + key);
-          // A path in a scenario is relative to the spec, as in a config file.
-          if (key == "scenario" && !value.empty() && fs::path(value).is_relative()) {
-            value = (folder / value).lexically_normal().string();
-          }
-          Settings probe = spec.base;
-          setSetting(probe, key + "=" + value, w + ".set");
-          s.set.emplace_back(key, value);
-          scenario_keys.insert(key);
-        }
-      }
-      spec.scenarios.push_back(s);
-    }
-  } else {
-    spec.scenarios.push_back({"default", {}});
-  }
+  spec.scenarios = readSpecScenarios(root["scenarios"], where, folder, spec.base, scenario_keys);
   // Robots, controllers, seeds.
-  spec.robots = root["robots"] ? scalarList(root["robots"], where + ": robots")
+  spec.robots = root["robots"] ? readSpecList(root["robots"], where + ": robots")
                                : std::vector<std::string>{spec.base.robot};
   for (auto& r : spec.robots) {
     const auto names = shippedRobotNames();
@@ -373,26 +196,14 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
       r = (folder / r).lexically_normal().string();
     }
   }
-  spec.controllers = root["controllers"] ? scalarList(root["controllers"], where + ": controllers")
+  spec.controllers = root["controllers"] ? readSpecList(root["controllers"], where + ": controllers")
                                          : std::vector<std::string>{spec.base.controller};
   for (const auto& c : spec.controllers) checkChoice(where + ": controllers", c, configurationNames());
-  if (root["seeds"] && root["trials"]) throw InputError(where + ": give seeds or trials, not both");
-  if (root["seeds"]) {
-    for (const auto& s : scalarList(root["seeds"], where + ": seeds"))
-      spec.seeds.push_back(parseInteger(where + ": seeds", s, 0, 2147483647));
-  } else if (root["trials"]) {
-    const int n = parseInteger(where + ": trials", root["trials"].IsScalar() ? root["trials"].Scalar() : "?", 1, 10000);
-    for (int k = 1; k <= n; ++k) spec.seeds.push_back(k);
-  } else {
-    spec.seeds.push_back(0);
-  }
-  if (std::set<int>(spec.seeds.begin(), spec.seeds.end()).size() != spec.seeds.size()) {
-    throw InputError(where + ": seeds: a seed is given twice");
-  }
+  spec.seeds = readSpecSeeds(root, where);
   if (root["start_offset"]) {
-    checkKeys(root["start_offset"], where + ": start_offset", {"y", "yaw"});
-    if (root["start_offset"]["y"]) spec.offset_y = scalarNumber(root["start_offset"]["y"], where + ": start_offset.y");
-    if (root["start_offset"]["yaw"]) spec.offset_yaw = scalarNumber(root["start_offset"]["yaw"], where + ": start_offset.yaw");
+    checkSpecKeys(root["start_offset"], where + ": start_offset", {"y", "yaw"});
+    if (root["start_offset"]["y"]) spec.offset_y = readSpecNumber(root["start_offset"]["y"], where + ": start_offset.y");
+    if (root["start_offset"]["yaw"]) spec.offset_yaw = readSpecNumber(root["start_offset"]["yaw"], where + ": start_offset.yaw");
     checkRange(where + ": start_offset.y", spec.offset_y, "m", Range::closed(0, 10));
     checkRange(where + ": start_offset.yaw", spec.offset_yaw, "rad", Range::closed(0, 3.2));
   }
@@ -403,18 +214,18 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
   int sampled_axis = -1;                       // the axis of sampled points (-1: none)
   if (root["parameters"]) {
     const YAML::Node p = root["parameters"];
-    checkKeys(p, where + ": parameters", {"grid", "zip", "random", "lhs", "points"});
+    checkSpecKeys(p, where + ": parameters", {"grid", "zip", "random", "lhs", "points"});
     if (p["grid"]) {
       const YAML::Node g = p["grid"];
       if (!g.IsMap()) throw InputError(where + ": parameters.grid: expected a map of keys to value lists");
       for (const auto& kv : g) {
         const std::string key = kv.first.Scalar();
         const std::string w = where + ": parameters.grid." + key;
-        findKey(key, w);
+        findSpecKey(key, w);
         Axis a;
         a.keys.push_back(key);
         if (!kv.second.IsSequence() || kv.second.size() == 0) throw InputError(w + ": expected a non-empty list of values");
-        for (std::size_t i = 0; i < kv.second.size(); ++i) a.rows.push_back({setterText(kv.second[i], w)});
+        for (std::size_t i = 0; i < kv.second.size(); ++i) a.rows.push_back({specValueText(kv.second[i], w)});
         points = product(points, a);
         axes.push_back(a.keys);
       }
@@ -429,7 +240,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
         std::size_t n = 0;
         for (const auto& kv : z[gi]) {
           const std::string key = kv.first.Scalar();
-          findKey(key, w + "." + key);
+          findSpecKey(key, w + "." + key);
           if (!kv.second.IsSequence() || kv.second.size() == 0) throw InputError(w + "." + key + ": expected a non-empty list");
           if (a.keys.empty()) n = kv.second.size();
           if (kv.second.size() != n) {
@@ -441,7 +252,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
         }
         for (std::size_t i = 0; i < n; ++i) {
           std::vector<std::string> row;
-          for (const auto& kv : z[gi]) row.push_back(setterText(kv.second[i], w + "." + kv.first.Scalar()));
+          for (const auto& kv : z[gi]) row.push_back(specValueText(kv.second[i], w + "." + kv.first.Scalar()));
           a.rows.push_back(row);
         }
         points = product(points, a);
@@ -460,14 +271,14 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
     if (p["points"]) {
       const YAML::Node e = p["points"];
       const std::string w = where + ": parameters.points";
-      checkKeys(e, w, {"keys", "values", "axes", "sampled_axis"});
+      checkSpecKeys(e, w, {"keys", "values", "axes", "sampled_axis"});
       if (!e["keys"] || !e["values"]) throw InputError(w + ": needs keys and values");
       Axis a;
       if (e["keys"].IsSequence() && e["keys"].size() == 0) {
         a.rows.push_back({});
       } else {
-        a.keys = scalarList(e["keys"], w + ".keys");
-        for (const auto& k : a.keys) findKey(k, w + ".keys");
+        a.keys = readSpecList(e["keys"], w + ".keys");
+        for (const auto& k : a.keys) findSpecKey(k, w + ".keys");
         if (!e["values"].IsSequence()) throw InputError(w + ".values: expected a list of points");
         for (std::size_t i = 0; i < e["values"].size(); ++i) {
           const YAML::Node row = e["values"][i];
@@ -476,7 +287,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
                              std::to_string(a.keys.size()) + " values");
           }
           std::vector<std::string> r;
-          for (std::size_t k = 0; k < row.size(); ++k) r.push_back(setterText(row[k], w));
+          for (std::size_t k = 0; k < row.size(); ++k) r.push_back(specValueText(row[k], w));
           a.rows.push_back(r);
         }
       }
@@ -485,7 +296,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
         if (!e["axes"].IsSequence()) throw InputError(w + ".axes: expected a list of key lists");
         std::vector<std::string> seen;
         for (std::size_t i = 0; i < e["axes"].size(); ++i) {
-          axes.push_back(scalarList(e["axes"][i], w + ".axes item " + std::to_string(i + 1)));
+          axes.push_back(readSpecList(e["axes"][i], w + ".axes item " + std::to_string(i + 1)));
           seen.insert(seen.end(), axes.back().begin(), axes.back().end());
         }
         std::sort(seen.begin(), seen.end());
@@ -523,7 +334,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
     if (scenario_keys.count(k)) {
       throw InputError(where + ": '" + k + "' is both swept and set by a scenario (one place)");
     }
-    spec.units.push_back(findKey(k, where).unit);
+    spec.units.push_back(findSpecKey(k, where).unit);
   }
   // Every point's values are checked now, on the base tree.
   for (std::size_t i = 0; i < spec.points.size(); ++i) {
@@ -536,9 +347,9 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
   // Plots.
   spec.plot_metrics = {"rms_verr", "rms_pitch", "rms_pred_error", "fall_rate"};
   if (root["plot"]) {
-    checkKeys(root["plot"], where + ": plot", {"metrics", "x", "y"});
+    checkSpecKeys(root["plot"], where + ": plot", {"metrics", "x", "y"});
     if (root["plot"]["metrics"]) {
-      spec.plot_metrics = scalarList(root["plot"]["metrics"], where + ": plot.metrics");
+      spec.plot_metrics = readSpecList(root["plot"]["metrics"], where + ": plot.metrics");
       std::vector<std::string> names{"fall_rate"};
       for (const auto& h : metricHeaders(true, false)) names.push_back(h.substr(0, h.find('[')));
       for (const auto& m : spec.plot_metrics) checkChoice(where + ": plot.metrics", m, names);
@@ -552,7 +363,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
     const std::string key = root["plot"][which].Scalar();
     const auto k = std::find(spec.keys.begin(), spec.keys.end(), key) - spec.keys.begin();
     if (k == static_cast<long>(spec.keys.size())) {
-      throw InputError(w + ": '" + key + "' is not swept (swept: " + joined(spec.keys) + ")");
+      throw InputError(w + ": '" + key + "' is not swept (swept: " + joinedText(spec.keys) + ")");
     }
     std::size_t a = 0;
     while (std::find(spec.axes[a].begin(), spec.axes[a].end(), static_cast<std::size_t>(k)) ==
@@ -587,17 +398,11 @@ std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
             s = spec.base;
             s.robot = spec.robots[r];
             s.controller = spec.controllers[c];
-            for (const auto& [k, v] : spec.scenarios[sc].set) setSetting(s, k + "=" + v, "scenario");
+            applyScenario(s, spec.scenarios[sc]);
             for (std::size_t k = 0; k < spec.keys.size(); ++k) {
               setSetting(s, spec.keys[k] + "=" + spec.points[p][k], "parameter");
             }
-            if (seed > 0) {  // the start pose's offset, drawn from the seed
-              std::mt19937_64 g(static_cast<std::uint64_t>(seed));
-              const double y = spec.offset_y * (2.0 * unit(g) - 1.0);
-              const double yaw = spec.offset_yaw * (2.0 * unit(g) - 1.0);
-              s.rollout.start.y() += y;
-              s.rollout.start.z() += yaw;
-            }
+            applySeedOffset(s, seed, spec.offset_y, spec.offset_yaw);
             run.key = calcSha256(writeSettingsYaml(s, kRolloutSections)).substr(0, 16);
             runs.push_back(std::move(run));
           }
@@ -838,7 +643,7 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
       csv.rowCells(c);
       if (mpc) {
         any_mpc = true;
-        std::vector<std::string> pc{std::to_string(g.point), groupLabel(spec, g), joined(spec.points[g.point], "/")};
+        std::vector<std::string> pc{std::to_string(g.point), groupLabel(spec, g), joinedText(spec.points[g.point], "/")};
         pc.insert(pc.end(), spec.points[g.point].begin(), spec.points[g.point].end());
         pc.insert(pc.end(), {formatNumber(p99 / n, 6), formatNumber(verr / n, 6), formatNumber(falls / n, 6)});
         pareto_rows.push_back(pc);
@@ -921,8 +726,8 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
                    {{"csv", points_csv}, {"gcol", "2"}, {"zcol", std::to_string(mean)},
                     {"fcol", std::to_string(column_of("fall_rate", "mean"))},
                     {"pix", pix}, {"piy", piy}, {"pser", pser}, {"pgroups", pgroups},
-                    {"pseries", pseries}, {"ptitles", ptitles}, {"xvals", joined(ux, " ")},
-                    {"yvals", joined(uy, " ")}, {"xlabel", params[kx]}, {"ylabel", params[ky]},
+                    {"pseries", pseries}, {"ptitles", ptitles}, {"xvals", joinedText(ux, " ")},
+                    {"yvals", joinedText(uy, " ")}, {"xlabel", params[kx]}, {"ylabel", params[ky]},
                     {"zlabel", label_of(metric)}, {"title", "sweep: " + label_of(metric) + " (mean over seeds)"}},
                    png);
       } else if (!spec.axes.empty()) {
@@ -942,7 +747,7 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
         const bool band = metric != "fall_rate" && metric != "crossed";  // rates: no band
         renderPlot("sweep_line.gp",
                    {{"csv", points_csv}, {"gcol", "2"}, {"scol", "3"},
-                    {"groups", joined(group_labels, " ")}, {"series", joined(series_labels, " ")},
+                    {"groups", joinedText(group_labels, " ")}, {"series", joinedText(series_labels, " ")},
                     {"xcol", std::to_string(7 + kx)}, {"ycol", std::to_string(mean)},
                     {"locol", std::to_string(band ? column_of(metric, "min") : mean)},
                     {"hicol", std::to_string(band ? column_of(metric, "max") : mean)},
@@ -955,9 +760,9 @@ std::string writeOutputs(const SweepSpec& spec, const std::vector<SweepRun>& run
     }
     if (any_mpc) {
       renderPlot("sweep_pareto.gp",
-                 {{"csv", (dir / "sweep_pareto.csv").string()}, {"groups", joined(group_labels, " ")},
+                 {{"csv", (dir / "sweep_pareto.csv").string()}, {"groups", joinedText(group_labels, " ")},
                   {"title", "compute vs tracking: MPC solve time p99 against RMS velocity error "
-                            "(labels: " + joined(spec.keys, "/") + ")"}},
+                            "(labels: " + joinedText(spec.keys, "/") + ")"}},
                  dir / "sweep_pareto.png");
     }
     // The best point of each group by the first plotted metric: the lowest fall rate,
@@ -1151,7 +956,7 @@ std::string mergeSweeps(const std::vector<fs::path>& shards, const fs::path& dir
     writeFileAtomically(dir / kJournal, text);
   }
   std::string extra = "  merged_from:\n";
-  for (const auto& s : shards) extra += "    - " + quoted(s.string()) + "\n";
+  for (const auto& s : shards) extra += "    - " + yamlQuoted(s.string()) + "\n";
   extra += "  spec_sha256: \"" + spec.hash + "\"\n";
   return writeOutputs(spec, all, rows, dir, started, extra, true);
 }

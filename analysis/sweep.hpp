@@ -28,14 +28,12 @@
 #include <vector>
 
 #include "analysis/settings_tree.hpp"
+#include "analysis/spec_reading.hpp"
 
 namespace trotlab {
 
 struct SweepSpec {
-  struct Scenario {
-    std::string name;
-    std::vector<std::pair<std::string, std::string>> set;  ///< dotted key, value (as --set)
-  };
+  using Scenario = SpecScenario;
   Settings base;  ///< base file + settings overrides, paths resolved
   std::vector<Scenario> scenarios;
   std::vector<std::string> robots, controllers;

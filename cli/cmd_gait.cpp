@@ -23,7 +23,8 @@ struct GaitArgs {
 
 std::string cell(double t) { return formatNumber(t, 6); }
 
-void runGait(const GaitArgs& a) {
+void runGait(const GaitArgs& a, const Settings& st) {
+  const std::string started = nowUtc();
   checkRange("--fs", a.gait.step_frequency, "Hz", kStepFrequencyRange);
   checkRange("--df", a.gait.duty_factor, "", kDutyFactorRange);
   checkRange("--cycles", a.cycles, "", Range::closed(1, 1000));
@@ -77,6 +78,7 @@ void runGait(const GaitArgs& a) {
     }
     e.commit();
     s.commit();
+    writeSettingsFile(a.out, st, {"gait", "gait_table"}, started, {});
   }
 }
 
@@ -87,10 +89,11 @@ void addGaitCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "gait", "Gait timings: every lift-off/touchdown per leg (Table 5.1) and the ordered "
               "stance changes k with Delta t[k] (Table 5.2). LF and RH lift off at t = 0.");
-  addInteger(*sub, "--cycles", args->cycles, "-", "gait cycles to list", Range::closed(1, 1000));
   sub->add_option("--out", args->out,
                   "directory for gait_events.csv and stance_changes.csv (optional)");
-  auto o = std::make_shared<SettingsOptions>(*sub, Settings{}, std::vector<std::string>{"gait"});
+  auto o = std::make_shared<SettingsOptions>(*sub, Settings{},
+                                             std::vector<std::string>{"gait", "gait_table"});
+  o->shorthand("--cycles", "gait_table.cycles", "gait cycles to list");
   o->shorthand("--fs", "gait.step_frequency", "step frequency f_s");
   o->shorthand("--df", "gait.duty_factor", "duty factor D_f");
   o->shorthand("--gait", "gait.sequence", "gait sequence G");
@@ -100,7 +103,8 @@ void addGaitCommand(CLI::App& app) {
     GaitArgs a = *args;
     a.gait = st.control.gait;
     a.sequence = st.control.gait.sequence;
-    runGait(a);
+    a.cycles = st.gait_table.cycles;
+    runGait(a, st);
   });
 }
 

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addRolloutCommand(app);
   trotlab::cli::addStudyCommand(app);
   trotlab::cli::addSweepCommand(app);
+  trotlab::cli::addTuneCommand(app);
   trotlab::cli::addFootholdsCommand(app);
   try {
     // A command leaves all of its output files or none: they are renamed into place here,

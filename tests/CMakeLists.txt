@@ -1,6 +1,6 @@
 add_executable(trotlab_tests test_dynamics.cpp test_gait.cpp test_models.cpp test_qp.cpp
   test_plant.cpp test_rollout.cpp test_mpc.cpp test_terrain.cpp test_footholds.cpp test_sparse_qp.cpp
-  test_output_files.cpp test_input_files.cpp test_parallel.cpp test_fuzz.cpp test_batch.cpp test_sweep.cpp
+  test_output_files.cpp test_input_files.cpp test_parallel.cpp test_fuzz.cpp test_batch.cpp test_sweep.cpp test_tune.cpp
   test_settings.cpp)
 target_compile_definitions(trotlab_tests PRIVATE TROTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(trotlab_tests PRIVATE trotlab_lib GTest::gtest GTest::gtest_main)
@@ -29,3 +29,10 @@ add_test(NAME scaleout_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scaleout_test.sh $<TARGET_FILE:trotlab>
           ${CMAKE_CURRENT_BINARY_DIR}/scaleout_test_tmp ${PROJECT_SOURCE_DIR})
 set_tests_properties(scaleout_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# End-to-end checks of trotlab tune (tests/tune_test.sh): outputs, best.yaml replay, resume
+# after SIGKILL, --max-evals, bad specs.
+add_test(NAME tune_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/tune_test_tmp)
+set_tests_properties(tune_test PROPERTIES TIMEOUT 300)
