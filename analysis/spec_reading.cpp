@@ -101,7 +101,7 @@ double findSpecValue(const Settings& s, const std::string& key) {
   return f.value;
 }
 
-SpecKey findSpecKey(const std::string& key, const std::string& where) {
+SpecKey findSpecKey(const std::string& key, const std::string& where, bool allow_robot) {
   KeyFinder f;
   f.key = key;
   Settings s;
@@ -117,7 +117,7 @@ SpecKey findSpecKey(const std::string& key, const std::string& where) {
     throw InputError(where + ": '" + key + "' has no effect on the spec's rollouts (they take: " +
                      joinedText(kRolloutSections) + ")");
   }
-  if (key == "robot" || key == "controller") {
+  if (!allow_robot && (key == "robot" || key == "controller")) {
     throw InputError(where + ": '" + key + "' is given by the spec's " + key + "s list, not as a "
                      "parameter");
   }
@@ -189,7 +189,7 @@ std::vector<std::string> readSpecBase(const YAML::Node& root, const std::string&
   std::vector<std::string> set_keys;
   for (const auto& a : sets) {
     const std::string key = a.substr(0, a.find('='));
-    findSpecKey(key, "--set");
+    findSpecKey(key, "--set", true);
     if (std::find(set_keys.begin(), set_keys.end(), key) != set_keys.end()) {
       throw InputError("--set: " + key + " is given twice (give each key once)");
     }

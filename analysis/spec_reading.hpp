@@ -25,8 +25,8 @@ struct SpecKey {
 };
 
 /// The key's kind, unit and range; InputError if it is unknown, not a rollout's key, or
-/// robot / controller (which a spec lists on their own).
-SpecKey findSpecKey(const std::string& key, const std::string& where);
+/// robot / controller (which a spec lists on their own) unless `allow_robot`.
+SpecKey findSpecKey(const std::string& key, const std::string& where, bool allow_robot = false);
 
 /// The current value of a numeric key (double or int) of `s`.
 double findSpecValue(const Settings& s, const std::string& key);

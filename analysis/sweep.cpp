@@ -188,6 +188,11 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
   std::set<std::string> scenario_keys;
   spec.scenarios = readSpecScenarios(root["scenarios"], where, folder, spec.base, scenario_keys);
   // Robots, controllers, seeds.
+  for (const char* k : {"robot", "controller"}) {
+    if (root[std::string(k) + "s"] && std::find(set_keys.begin(), set_keys.end(), k) != set_keys.end()) {
+      throw InputError(std::string("--set: ") + k + " has no effect: the spec lists its " + k + "s");
+    }
+  }
   spec.robots = root["robots"] ? readSpecList(root["robots"], where + ": robots")
                                : std::vector<std::string>{spec.base.robot};
   for (auto& r : spec.robots) {

@@ -33,6 +33,7 @@ void addTuneCommand(CLI::App& app) {
   auto max_evals = std::make_shared<int>(-1);
   auto max_time = std::make_shared<double>(-1.0);
   auto sets = std::make_shared<std::vector<std::string>>();
+  auto algorithm = std::make_shared<std::string>();
   sub->add_option("--config", *config, "tune spec YAML (a tuning's settings.yaml is one)")->required();
   sub->add_option("--out", *out, "output directory")->required();
   sub->add_option("--jobs", *jobs, "rollouts of one evaluation run in parallel")
@@ -43,9 +44,10 @@ void addTuneCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   sub->add_option("--max-time", *max_time, "[s] stop after (overrides algorithm.max_time)")
       ->check(CLI::Range(0.0, 1e7));
+  sub->add_option("--algorithm", *algorithm, "NLopt algorithm (overrides algorithm.name)");
   sub->add_option("--set", *sets, "KEY=VALUE on the runs' base settings tree; repeatable");
   sub->callback([=] {
-    const TuneSpec spec = loadTuneSpec(*config, *sets, *max_evals, *max_time);
+    const TuneSpec spec = loadTuneSpec(*config, *sets, *max_evals, *max_time, *algorithm);
     TuneOptions o;
     o.jobs = *jobs;
     o.resume = *resume;

@@ -76,6 +76,11 @@ expect_exit 0 "$TROTLAB" tune --config "$S" --out "$T/short" --max-evals 3
 check "--max-evals overrides the spec" test "$(($(wc -l <"$T/short/tune_log.csv") - 1))" -le 4
 check "settings.yaml records the overridden budget" contains "$T/short/settings.yaml" "max_evals: 3"
 
+expect_exit 0 "$TROTLAB" tune --config "$S" --out "$T/sbplx" --algorithm LN_SBPLX --max-evals 3 --set robot=hyqreal
+check "--algorithm and --set robot are recorded" contains "$T/sbplx/settings.yaml" "name: LN_SBPLX"
+check "--set robot is the tuned robot" contains "$T/sbplx/best.yaml" "robot: hyqreal"
+expect_rejected "$T/bad_alg_flag" "$TROTLAB" tune --config "$S" --out "$T/bad_alg_flag" --algorithm NOPE
+
 bad() {  # bad NAME 'spec text': refused with exit 2 and nothing written
   printf '%b' "$2" >"$T/bad_$1.yaml"
   expect_rejected "$T/bad_$1" "$TROTLAB" tune --config "$T/bad_$1.yaml" --out "$T/bad_$1"

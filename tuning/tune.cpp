@@ -133,7 +133,7 @@ double calcRunCost(const std::vector<double>& metrics, const std::vector<double>
 }
 
 TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& sets, int max_evals,
-                      double max_time) {
+                      double max_time, const std::string& algorithm) {
   const std::string where = "tune spec " + given.string();
   const fs::path file = fs::absolute(given);
   const YAML::Node root = loadYamlFile(given, "--config");
@@ -250,6 +250,10 @@ TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& set
     checkRange(w + ".max_time", t.max_time, "s", Range::closed(0, 1e7));
     checkRange(w + ".xtol_rel", t.xtol_rel, "-", Range::closed(0, 1));
     checkRange(w + ".ftol_rel", t.ftol_rel, "-", Range::closed(0, 1));
+  }
+  if (!algorithm.empty()) {
+    checkTuneAlgorithm("--algorithm", algorithm);
+    spec.tuner.algorithm = algorithm;
   }
   if (max_evals >= 0) spec.tuner.max_evals = max_evals;
   if (max_time >= 0.0) spec.tuner.max_time = max_time;

@@ -45,9 +45,10 @@ struct TuneSpec {
 };
 
 /// Reads and checks a spec. `sets`: --set on the base tree; `max_evals` / `max_time` >= 0
-/// override the spec's (the flags).
+/// and a non-empty `algorithm` override the spec's (the flags).
 TuneSpec loadTuneSpec(const std::filesystem::path& file, const std::vector<std::string>& sets,
-                      int max_evals = -1, double max_time = -1.0);
+                      int max_evals = -1, double max_time = -1.0,
+                      const std::string& algorithm = "");
 
 /// A run's cost in the objective (5 metrics, weights w, normalisers m0): a standing run
 /// costs min(sum w_k m_k / m0_k, P), a fallen one P + the fraction of the run it missed, so
