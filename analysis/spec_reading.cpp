@@ -264,6 +264,17 @@ std::vector<int> readSpecSeeds(const YAML::Node& root, const std::string& where)
   return seeds;
 }
 
+void readSpecStartOffset(const YAML::Node& root, const std::string& where, double& offset_y,
+                         double& offset_yaw) {
+  const YAML::Node o = root["start_offset"];
+  if (!o) return;
+  checkSpecKeys(o, where + ": start_offset", {"y", "yaw"});
+  if (o["y"]) offset_y = readSpecNumber(o["y"], where + ": start_offset.y");
+  if (o["yaw"]) offset_yaw = readSpecNumber(o["yaw"], where + ": start_offset.yaw");
+  checkRange(where + ": start_offset.y", offset_y, "m", Range::closed(0, 10));
+  checkRange(where + ": start_offset.yaw", offset_yaw, "rad", Range::closed(0, 3.2));
+}
+
 void applySeedOffset(Settings& s, int seed, double offset_y, double offset_yaw) {
   if (seed <= 0) return;
   std::mt19937_64 g(static_cast<std::uint64_t>(seed));

@@ -70,6 +70,10 @@ void applyScenario(Settings& s, const SpecScenario& scenario);
 /// `seeds: [..]` or `trials: N` (= seeds 1..N); absent: [0].
 std::vector<int> readSpecSeeds(const YAML::Node& root, const std::string& where);
 
+/// `start_offset: {y, yaw}` into offset_y [m] and offset_yaw [rad] (absent: unchanged).
+void readSpecStartOffset(const YAML::Node& root, const std::string& where, double& offset_y,
+                         double& offset_yaw);
+
 /// A seed's start pose: seed 0 the base one, seed s > 0 offset in y and yaw uniformly
 /// within +-offset_y [m] and +-offset_yaw [rad].
 void applySeedOffset(Settings& s, int seed, double offset_y, double offset_yaw);

@@ -205,13 +205,7 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
                                          : std::vector<std::string>{spec.base.controller};
   for (const auto& c : spec.controllers) checkChoice(where + ": controllers", c, configurationNames());
   spec.seeds = readSpecSeeds(root, where);
-  if (root["start_offset"]) {
-    checkSpecKeys(root["start_offset"], where + ": start_offset", {"y", "yaw"});
-    if (root["start_offset"]["y"]) spec.offset_y = readSpecNumber(root["start_offset"]["y"], where + ": start_offset.y");
-    if (root["start_offset"]["yaw"]) spec.offset_yaw = readSpecNumber(root["start_offset"]["yaw"], where + ": start_offset.yaw");
-    checkRange(where + ": start_offset.y", spec.offset_y, "m", Range::closed(0, 10));
-    checkRange(where + ": start_offset.yaw", spec.offset_yaw, "rad", Range::closed(0, 3.2));
-  }
+  readSpecStartOffset(root, where, spec.offset_y, spec.offset_yaw);
   // Parameters.
   Axis points;
   points.rows.push_back({});

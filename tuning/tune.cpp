@@ -148,13 +148,7 @@ TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& set
   std::set<std::string> scenario_keys;
   spec.scenarios = readSpecScenarios(root["scenarios"], where, folder, spec.base, scenario_keys);
   spec.seeds = readSpecSeeds(root, where);
-  if (root["start_offset"]) {
-    checkSpecKeys(root["start_offset"], where + ": start_offset", {"y", "yaw"});
-    if (root["start_offset"]["y"]) spec.offset_y = readSpecNumber(root["start_offset"]["y"], where + ": start_offset.y");
-    if (root["start_offset"]["yaw"]) spec.offset_yaw = readSpecNumber(root["start_offset"]["yaw"], where + ": start_offset.yaw");
-    checkRange(where + ": start_offset.y", spec.offset_y, "m", Range::closed(0, 10));
-    checkRange(where + ": start_offset.yaw", spec.offset_yaw, "rad", Range::closed(0, 3.2));
-  }
+  readSpecStartOffset(root, where, spec.offset_y, spec.offset_yaw);
   // Parameters.
   const YAML::Node ps = root["parameters"];
   if (!ps || !ps.IsSequence() || ps.size() == 0) {
