@@ -43,13 +43,23 @@ check "tune plots tune.png" test -s "$T/ref/tune.png"
 check "the initial point costs 1" test "$(sed -n 2p "$T/ref/tune_log.csv" | cut -d, -f2)" = "1"
 check "tune_log.csv: the initial point and at most 10 more" test "$(($(wc -l <"$T/ref/tune_log.csv") - 1))" -le 11
 check "the summary prints the validation" contains "$LAST_OUT" "validation"
-# best.yaml replays: a flat rollout with it gives the logged metrics of the best evaluation.
+# best.yaml replays the logged objective: each scenario's rollout with it gives the metrics
+# the objective was computed from (hence the same objective), byte for byte.
 best=$(awk -F, 'NR > 1 && $2 == $3 { e = $1 } END { print e }' "$T/ref/tune_log.csv")
-expect_exit 0 "$TROTLAB" rollout --config "$T/ref/best.yaml" --out "$T/replay"
-logged=$(awk -F, -v e="$best" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "rms_verr[m/s]") c = i }
-  NR > 1 && $1 == e && $2 == "flat" { print $c }' "$T/ref/tune_runs.csv")
-replayed=$(sed -n 's/^rms_verr: \([^ ]*\) .*/\1/p' "$T/replay/summary.yaml")
-check "best.yaml replays the best evaluation's flat run ($logged = $replayed)" test -n "$logged" -a "$logged" = "$replayed"
+logged() {  # logged SCENARIO METRIC: the best evaluation's value
+  awk -F, -v e="$best" -v s="$1" -v m="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == m) c = i }
+    NR > 1 && $1 == e && $2 == s { print $c }' "$T/ref/tune_runs.csv"
+}
+replayed() { sed -n "s/^$2: \([^ ]*\) .*/\1/p" "$1/summary.yaml"; }
+expect_exit 0 "$TROTLAB" rollout --config "$T/ref/best.yaml" --out "$T/replay_flat"
+expect_exit 0 "$TROTLAB" rollout --config "$T/ref/best.yaml" --set 'pushes=[300@0.7+0.1]' --out "$T/replay_push"
+for sc in flat push; do
+  for m in rms_verr rms_pitch; do
+    a=$(logged "$sc" "$m[$( [ $m = rms_verr ] && echo m/s || echo rad )]")
+    b=$(replayed "$T/replay_$sc" "$m")
+    check "best.yaml replays $sc $m ($a = $b)" test -n "$a" -a "$a" = "$b"
+  done
+done
 # Resume after SIGKILL: the same log and best.yaml as the uninterrupted tuning.
 D=$T/killed
 "$TROTLAB" tune --config "$S" --out "$D" --jobs 1 >/dev/null 2>&1 &
