@@ -100,6 +100,20 @@ TEST(Tuner, HonoursConstraintsAndSeeds) {
   for (std::size_t i = 0; i < a.steps.size(); ++i) EXPECT_EQ(a.steps[i].u, b.steps[i].u);
 }
 
+// G_MLSL_LDS: low-discrepancy starts, each refined by its local algorithm.
+TEST(Tuner, MultiLevelSingleLinkageWithALocalAlgorithm) {
+  const std::vector<TuneParameter> ps{param(-2.0, 3.0, false, -1.5), param(-2.0, 3.0, false, 2.5)};
+  TunerSettings s;
+  s.algorithm = "G_MLSL_LDS";
+  s.local_algorithm = "LN_BOBYQA";
+  s.max_evals = 1500;
+  const auto out = runTuner(ps, s, 0, [](const std::vector<double>& v) {
+    return TuneValue{(v[0] - 0.5) * (v[0] - 0.5) + (v[1] + 1.0) * (v[1] + 1.0), {}};
+  });
+  EXPECT_NEAR(out.steps[out.best].values[0], 0.5, 1e-3);
+  EXPECT_NEAR(out.steps[out.best].values[1], -1.0, 1e-3);
+}
+
 TEST(Tuner, RefusesUnknownAndGradientAlgorithms) {
   EXPECT_THROW(checkTuneAlgorithm("algorithm", "LN_NOSUCH"), InputError);
   EXPECT_THROW(checkTuneAlgorithm("algorithm", "LD_LBFGS"), InputError);
