@@ -107,7 +107,15 @@ Axis sampled(const YAML::Node& n, const std::string& where, bool lhs) {
 }
 
 /// The product of two axis groups (a's rows outer).
+/// At most this many points: each is checked on the settings tree when the spec is read.
+constexpr std::size_t kMaxSweepPoints = 100000;
+
 Axis product(const Axis& a, const Axis& b) {
+  if (!a.rows.empty() && b.rows.size() > kMaxSweepPoints / a.rows.size()) {
+    throw InputError("parameters: " + std::to_string(a.rows.size()) + " x " +
+                     std::to_string(b.rows.size()) + " points is more than a sweep takes (" +
+                     std::to_string(kMaxSweepPoints) + ")");
+  }
   Axis p;
   p.keys = a.keys;
   p.keys.insert(p.keys.end(), b.keys.begin(), b.keys.end());
@@ -376,7 +384,10 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
   const std::size_t runs = spec.points.size() * spec.scenarios.size() * spec.robots.size() *
                            spec.controllers.size() * spec.seeds.size();
   if (runs == 0) throw InputError(where + ": the sweep has no runs");
-  if (runs > 1000000) throw InputError(where + ": " + std::to_string(runs) + " runs (at most 1000000)");
+  if (runs > kMaxSweepPoints) {
+    throw InputError(where + ": " + std::to_string(runs) + " runs (at most " +
+                     std::to_string(kMaxSweepPoints) + ")");
+  }
   spec.text = canonicalText(spec);
   spec.hash = calcSha256(spec.text);
   return spec;

@@ -184,6 +184,7 @@ bad duplicate_key 'seeds: [1]\nseeds: [2]\n'
 bad two_docs 'seeds: [1]\n---\nseeds: [2]\n'
 bad not_a_map '[1, 2]\n'
 bad plot_metric 'plot: {metrics: [rms_nothing]}\n'
+bad too_many 'parameters:\n  grid: {mpc.samples: [5,6,7,8,9,10,11,12,13,14], mpc.rate: [1,2,5,10,25,50,125,250,500,1000], gait.step_frequency: [1,1.1,1.2,1.3,1.4,1.5,1.6,1.7,1.8,1.9], legs.stance_kp: [1,2,3,4,5,6,7,8,9,10], legs.stance_kd: [1,2,3,4,5,6,7,8,9,10,11]}\n'
 bad empty_grid 'parameters:\n  grid: {mpc.samples: []}\n'
 printf 'seeds: [1]\n' >"$T/ok.yaml"
 for s in 0/2 3/2 x 1/0 2; do
