@@ -19,7 +19,7 @@ namespace {
 std::string readLog(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return "";
-  return readInputFile(path, "sweep journal", std::size_t(1) << 30);
+  return readInputFile(path, "log file", std::size_t(1) << 30);
 }
 }  // namespace
 
