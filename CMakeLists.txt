@@ -50,10 +50,6 @@ function(trotlab_uses_simbody target)
   target_link_libraries(${target} PRIVATE trotlab_simbody)
 endfunction()
 
-# Where the shipped robot models live (found by name: --robot hyq).
-set(TROTLAB_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
-set(TROTLAB_PLOTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/plots")
-
 # One static library per layer; dependencies point one way:
 # cli -> analysis -> sim -> control -> {models, qp, terrain} -> core.
 add_subdirectory(core)
@@ -70,6 +66,16 @@ add_subdirectory(cli)
 add_library(trotlab_lib INTERFACE)
 target_link_libraries(trotlab_lib INTERFACE trotlab_tuning trotlab_analysis trotlab_sim trotlab_control
   trotlab_models trotlab_qp trotlab_terrain trotlab_core)
+
+# Installation: the tool and the files it ships, found relative to the binary
+# (<prefix>/share/trotlab, see core/data_path.hpp).
+include(GNUInstallDirs)
+install(TARGETS trotlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES models/hyq.urdf models/hyqreal.urdf models/hyq.yaml models/hyqreal.yaml
+              models/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/trotlab/models)
+install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/trotlab/plots)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/trotlab/examples
+        USE_SOURCE_PERMISSIONS)
 
 enable_testing()
 add_subdirectory(tests)

@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 OUT ?= out
 
-.PHONY: all deps configure build test demo bench tsan clean
+.PHONY: all deps configure build test demo bench tsan install clean
 
 all: build
 
@@ -35,6 +35,10 @@ tsan: deps
 bench: build
 	$(BUILD_DIR)/bench/trotlab_bench
 	bench/sweep_scaling.sh $(BUILD_DIR)/trotlab
+
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -1,7 +1,6 @@
 add_library(trotlab_analysis STATIC leg_inertia.cpp plot.cpp rollout_report.cpp studies.cpp margin_study.cpp
   settings_file.cpp rollout_metrics.cpp batch.cpp spec_reading.cpp sweep.cpp)
 target_link_libraries(trotlab_analysis PUBLIC trotlab_sim trotlab_control trotlab_models trotlab_core)
-target_compile_definitions(trotlab_analysis PRIVATE TROTLAB_PLOTS_DIR="${TROTLAB_PLOTS_DIR}")
 # Provenance: the version and the commit the build came from (refreshed at each configure,
 # which `make` runs every time).
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=40
@@ -11,4 +10,4 @@ if(NOT TROTLAB_GIT_COMMIT)
   set(TROTLAB_GIT_COMMIT "unknown")
 endif()
 set_source_files_properties(settings_file.cpp PROPERTIES COMPILE_DEFINITIONS
-  "TROTLAB_VERSION=\"${PROJECT_VERSION}\";TROTLAB_GIT_COMMIT=\"${TROTLAB_GIT_COMMIT}\";TROTLAB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  "TROTLAB_VERSION=\"${PROJECT_VERSION}\";TROTLAB_GIT_COMMIT=\"${TROTLAB_GIT_COMMIT}\"")

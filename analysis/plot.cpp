@@ -1,6 +1,7 @@
 #include "analysis/plot.hpp"
 
 #include "core/atomic_file.hpp"
+#include "core/data_path.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 fs::path plotsDirectory() {
   if (const char* env = std::getenv("TROTLAB_PLOTS_DIR")) return env;
-  return TROTLAB_PLOTS_DIR;
+  return findDataPath("plots");
 }
 
 namespace {

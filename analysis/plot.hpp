@@ -13,7 +13,7 @@ bool renderPlot(const std::string& script,
                 const std::vector<std::pair<std::string, std::string>>& variables,
                 const std::filesystem::path& png);
 
-/// The plots/ directory (TROTLAB_PLOTS_DIR env var overrides the built-in path).
+/// The plots/ directory: $TROTLAB_PLOTS_DIR, else findDataPath("plots").
 std::filesystem::path plotsDirectory();
 
 }  // namespace trotlab

@@ -38,10 +38,6 @@ void setCommandLine(int argc, char** argv) {
 
 const std::string& commandLine() { return g_command_line; }
 
-fs::path findDataPath(const std::string& relative) {
-  if (const char* env = std::getenv("TROTLAB_DATA_DIR")) return fs::path(env) / relative;
-  return fs::path(TROTLAB_SOURCE_DIR) / relative;
-}
 
 namespace {
 std::string joined(const std::vector<std::string>& v) {

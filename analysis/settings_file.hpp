@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/settings_tree.hpp"
+#include "core/data_path.hpp"
 
 namespace YAML {
 class Node;
@@ -17,9 +18,6 @@ namespace trotlab {
 void setCommandLine(int argc, char** argv);
 const std::string& commandLine();
 
-/// A file shipped with trotlab (examples/, models/, plots/): under $TROTLAB_DATA_DIR if set,
-/// else the source tree the tool was built from; never the current directory.
-std::filesystem::path findDataPath(const std::string& relative);
 
 /// Reads a settings tree from the YAML map `root` onto `s` (absent keys keep their value):
 /// only the top-level keys in `sections` are allowed (`command` names who takes them, for

@@ -13,13 +13,12 @@
 #include <set>
 #include <sstream>
 
+#include "core/data_path.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/parse.hpp"
 
-#ifndef TROTLAB_MODELS_DIR
-#error "TROTLAB_MODELS_DIR must be defined by the build"
-#endif
+
 
 namespace trotlab {
 
@@ -64,7 +63,7 @@ std::vector<std::string> shippedRobotNames() { return {"hyq", "hyqreal"}; }
 
 fs::path findRobotUrdf(const std::string& name_or_path) {
   for (const auto& n : shippedRobotNames()) {
-    if (name_or_path == n) return fs::path(TROTLAB_MODELS_DIR) / (n + ".urdf");
+    if (name_or_path == n) return findDataPath("models/" + n + ".urdf");
   }
   const fs::path p(name_or_path);
   if (p.extension() == ".urdf" || name_or_path.find('/') != std::string::npos) return p;

@@ -36,3 +36,10 @@ add_test(NAME tune_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:trotlab>
           ${CMAKE_CURRENT_BINARY_DIR}/tune_test_tmp)
 set_tests_properties(tune_test PROPERTIES TIMEOUT 300)
+
+# The installed tool (tests/install_test.sh): cmake --install into a temporary prefix; the
+# installed binary finds its models, plots and examples there.
+add_test(NAME install_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/install_test_tmp)
+set_tests_properties(install_test PROPERTIES TIMEOUT 120)
