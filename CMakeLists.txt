@@ -27,6 +27,7 @@ if(TROTLAB_SANITIZE)
   add_link_options(-fsanitize=${TROTLAB_SANITIZE})
 endif()
 
+include(GNUInstallDirs)
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED CONFIG)
@@ -68,9 +69,25 @@ target_link_libraries(trotlab_lib INTERFACE trotlab_tuning trotlab_analysis trot
   trotlab_models trotlab_qp trotlab_terrain trotlab_core)
 
 # Installation: the tool and the files it ships, found relative to the binary
-# (<prefix>/share/trotlab, see core/data_path.hpp).
-include(GNUInstallDirs)
+# (<prefix>/share/trotlab, see core/data_path.hpp), and the libraries with their headers
+# and a CMake package (find_package(trotlab): target trotlab::trotlab).
 install(TARGETS trotlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(TROTLAB_LIBRARIES trotlab_tuning trotlab_analysis trotlab_sim trotlab_control
+    trotlab_models trotlab_qp trotlab_terrain trotlab_core trotlab_simbody trotlab_lib)
+install(TARGETS ${TROTLAB_LIBRARIES} EXPORT trotlabTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(layer core qp models terrain control sim analysis tuning)
+  install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trotlab/${layer}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(EXPORT trotlabTargets NAMESPACE trotlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trotlab)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/trotlabConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/trotlabConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trotlab)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/trotlabConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/trotlabConfig.cmake ${PROJECT_BINARY_DIR}/trotlabConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trotlab)
 install(FILES models/hyq.urdf models/hyqreal.urdf models/hyq.yaml models/hyqreal.yaml
               models/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/trotlab/models)
 install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/trotlab/plots)

@@ -6,6 +6,7 @@ foreach(lib cholmod suitesparseconfig amd camd colamd ccolamd)
 endforeach()
 
 add_library(trotlab_qp STATIC dense_qp.cpp sparse_qp.cpp)
-target_include_directories(trotlab_qp PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(trotlab_qp PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/trotlab>)
 target_include_directories(trotlab_qp SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(trotlab_qp PUBLIC Eigen3::Eigen ${SUITESPARSE_LIBRARIES})

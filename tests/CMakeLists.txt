@@ -42,4 +42,4 @@ set_tests_properties(tune_test PROPERTIES TIMEOUT 300)
 add_test(NAME install_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/install_test_tmp)
-set_tests_properties(install_test PROPERTIES TIMEOUT 120)
+set_tests_properties(install_test PROPERTIES TIMEOUT 240)

@@ -2,7 +2,8 @@
 # The installed tool: `cmake --install` into a temporary prefix, then the installed binary,
 # run from / with no trotlab variable in the environment, finds its models, plots and
 # examples under the prefix (the provenance names the URDF it loaded; the terrain study's
-# default scenario is the prefix's), not in the source tree it was built from.
+# default scenario is the prefix's), not in the source tree it was built from. And a
+# project of its own (tests/consumer) builds against the installed libraries and runs.
 #
 # usage: install_test.sh BUILD_DIR SCRATCH_DIR
 set -u
@@ -32,6 +33,19 @@ expect_exit 0 run study terrain --robot hyq --set controllers=[C1] --set study.t
 check "the terrain study's default scenario is the prefix's" contains "$T/terr/settings.yaml" "$P/share/trotlab/examples/scenario_beams.yaml"
 expect_exit 0 env TROTLAB_DATA_DIR="$P/share/trotlab" "$BUILD/trotlab" rollout --robot hyq --duration 0.3 --out "$T/ro_env"
 check "TROTLAB_DATA_DIR points the build-tree binary at another data folder" contains "$T/ro_env/settings.yaml" "$P/share/trotlab/models/hyq.urdf"
+
+# Another CMake project uses the installed libraries: find_package(trotlab), trotlab::trotlab.
+SRC=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/consumer
+check "installed the CMake package" test -s "$P/lib/cmake/trotlab/trotlabConfig.cmake"
+if cmake -S "$SRC" -B "$T/consumer" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release >"$T/consumer.log" 2>&1 &&
+  cmake --build "$T/consumer" >>"$T/consumer.log" 2>&1; then
+  pass
+  expect_exit 0 env TROTLAB_DATA_DIR="$P/share/trotlab" "$T/consumer/consumer"
+  check "the consumer ran a rollout through the library" contains "$LAST_OUT" "status ok"
+else
+  fail "a project using find_package(trotlab) did not build"
+  tail -5 "$T/consumer.log" | sed 's/^/    /'
+fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
