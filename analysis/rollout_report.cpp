@@ -130,10 +130,14 @@ std::string writeRolloutOutputs(const std::filesystem::path& dir, const std::str
   writeFileAtomically(dir / (prefix + "summary.yaml"), y.str());
   std::string pushes;
   for (const Push& p : s.pushes) pushes += (pushes.empty() ? "" : " ") + num(p.start);
+  const std::string status = m.fell() ? std::string(toString(m.status)) + " at " +
+                                             formatNumber(m.end_time, 4) + " s"
+                                       : std::string(toString(m.status));
   renderPlot("rollout.gp",
              {{"csv", (dir / (prefix + "rollout.csv")).string()},
-              {"title", model.name() + " " + controller},
-              {"pushes", pushes}},
+              {"title", model.name() + " " + controller + ": " + status},
+              {"pushes", pushes},
+              {"fall", m.fell() ? formatNumber(m.end_time, 6) : ""}},
              dir / (prefix + "rollout.png"));
   return y.str();
 }
