@@ -165,6 +165,24 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
     writeRunOutputs(dir, run, started, run.job.switches.empty() ? run.config : "protocol C1-C6");
   }
   csv.commit();  // the summary after every per-run file
+  // The answer: RMS velocity error, roll and pitch per configuration and robot, as bars.
+  {
+    std::string names;
+    for (const Run& run : runs)
+      if (names.find(run.robot) == std::string::npos) names += (names.empty() ? "" : " ") + run.robot;
+    const std::vector<std::string> h = metricHeaders(true, false);
+    auto col = [&](const std::string& name) {  // 1-based, after the 4 identity columns
+      return std::to_string(5 + (std::find(h.begin(), h.end(), name) - h.begin()));
+    };
+    renderPlot("compensation_bars.gp",
+               {{"csv", (dir / "compensation_summary.csv").string()}, {"robots", names},
+                {"vcol", col("rms_verr[m/s]")}, {"rcol", col("rms_roll[rad]")},
+                {"pcol", col("rms_pitch[rad]")},
+                {"title", "leg-inertia compensation: C1-C6, separate runs (" +
+                              formatNumber(st.rollout.duration, 4) + " s at " +
+                              formatNumber(st.rollout.command.v_H.x(), 3) + " m/s)"}},
+               dir / "compensation_bars.png");
+  }
   for (const auto& robot : robots) {
     const std::string name = Model::load(robot)->name();
     const PlotInputs in = collectPlotInputs(
