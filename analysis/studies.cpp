@@ -333,6 +333,16 @@ std::string runPushStudy(const Settings& st, const std::filesystem::path& dir) {
     writeRunOutputs(dir, run, started, run.config);
   }
   csv.commit();
+  // The answer: the foothold prediction error per leg and configuration, as bars (the
+  // summary's columns 6 and 7: rms_pred_error, max_pred_error).
+  std::string names;
+  for (const Run& run : runs) names += (names.empty() ? "" : " ") + run.config;
+  renderPlot("push_bars.gp",
+             {{"csv", (dir / "push_summary.csv").string()}, {"configs", names},
+              {"title", model.name() + ": foothold prediction error under " +
+                            std::to_string(s.pushes) + " pushes of " +
+                            formatNumber(s.push_force, 6) + " N"}},
+             dir / "push_bars.png");
   const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.config; });
   renderPlot("push.gp",
              {{"csvs", in.csvs}, {"names", in.names}, {"pushes", pushes},
