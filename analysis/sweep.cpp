@@ -840,6 +840,17 @@ std::string runSweep(const SweepSpec& spec, const fs::path& dir, const SweepOpti
   const std::string started = nowUtc();
   require(o.shards >= 1 && o.shard >= 1 && o.shard <= o.shards, "--shard: expected I/N with 1 <= I <= N");
   const std::vector<SweepRun> all = expandSweep(spec);
+  if (!o.keep_runs) {
+    // What only a run's own files would show has no effect without them.
+    for (const SweepRun& r : all) {
+      if (r.settings.rollout.log_mpc || r.settings.rollout.export_qp_at >= 0.0) {
+        throw InputError(std::string(r.settings.rollout.log_mpc ? "rollout.log_mpc"
+                                                                : "rollout.export_qp_at") +
+                         " has no effect on a sweep without --keep-runs (it writes no run's "
+                         "files)");
+      }
+    }
+  }
   const std::string header = journalHeader(spec, all.size(), o.shard, o.shards);
   ensureOutputDirectory(dir);
   const fs::path journal = dir / kJournal;
@@ -867,9 +878,7 @@ std::string runSweep(const SweepSpec& spec, const fs::path& dir, const SweepOpti
   RolloutJobBuilder builder;
   std::vector<RolloutJob> jobs;
   for (const SweepRun* r : todo) {
-    Settings s = r->settings;
-    if (!o.keep_runs) s.rollout.log_mpc = false;
-    jobs.push_back(builder.build(s, "run" + std::to_string(r->index)));
+    jobs.push_back(builder.build(r->settings, "run" + std::to_string(r->index)));
   }
   AppendLog log(journal);
   if (readLogLines(journal).empty()) log.append(header);

@@ -205,6 +205,8 @@ check "--set of a swept key names the conflict" contains "$LAST_ERR" "swept"
 expect_rejected "$T/set_bad" "$TROTLAB" sweep --config "$S" --out "$T/set_bad" --set mpc.samples=0
 expect_rejected "$T/set_unknown" "$TROTLAB" sweep --config "$S" --out "$T/set_unknown" --set mpc.nothing=1
 expect_rejected "$T/set_study" "$TROTLAB" sweep --config "$S" --out "$T/set_study" --set study.trials=2
+expect_rejected "$T/set_log" "$TROTLAB" sweep --config "$S" --out "$T/set_log" --set rollout.log_mpc=true
+check "rollout.log_mpc without --keep-runs names the flag" contains "$LAST_ERR" "keep-runs"
 expect_rejected "$T/set_robot" "$TROTLAB" sweep --config "$S" --out "$T/set_robot" --set robot=hyqreal
 check "--set robot with a robots list is refused (no silent override)" contains "$LAST_ERR" "robots"
 

@@ -111,6 +111,7 @@ bad twice "parameters:\n  - {key: trunk.kp_rp, min: 100, max: 1000}\n  - {key: t
 bad constraint "parameters:\n  - {key: trunk.kp_rp, min: 100, max: 1000}\n${OBJ}constraints: [{metric: nothing, max: 1}]\n"
 bad no_objective "parameters:\n  - {key: trunk.kp_rp, min: 100, max: 1000}\n"
 bad top_key "parameterz: []\n"
+bad log_mpc "settings: {controller: C5, rollout: {log_mpc: true}}\nparameters:\n  - {key: trunk.kp_rp, min: 100, max: 1000}\n$OBJ"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -267,6 +267,18 @@ TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& set
     }
     if (v["seeds"] || v["trials"]) spec.validation_seeds = readSpecSeeds(v, where + ": validation");
   }
+  // A tuning writes no run's files: what only they would show has no effect.
+  for (const auto* list : {&spec.scenarios, &spec.validation_scenarios}) {
+    for (const auto& sc : *list) {
+      Settings probe = spec.base;
+      applyScenario(probe, sc);
+      if (probe.rollout.log_mpc || probe.rollout.export_qp_at >= 0.0) {
+        throw InputError(where + ": " +
+                         (probe.rollout.log_mpc ? "rollout.log_mpc" : "rollout.export_qp_at") +
+                         " has no effect on a tuning (it writes no run's files)");
+      }
+    }
+  }
   spec.text = canonicalText(spec);
   spec.hash = calcSha256(spec.text);
   return spec;

@@ -83,9 +83,8 @@ struct Driver {
     }
     s.objective = s.value.objective + (nlopt_constraints ? 0.0 : settings.penalty * violation(s.value));
     if (out.steps.empty() || better(s, out.steps[out.best])) out.best = out.steps.size();
-    s.best = out.steps.empty() ? s.objective : out.steps[out.best].objective;
-    if (out.best == out.steps.size()) s.best = s.objective;
     out.steps.push_back(s);
+    out.steps.back().best = out.steps[out.best].objective;
     seen[u] = out.steps.size() - 1;
     if (on_step) on_step(out.steps.back());
     return out.steps.back();
