@@ -48,6 +48,7 @@ check "GNU parallel shards, merged, equal the single-process sweep" same_results
 # ---- a private single-node Slurm cluster ----------------------------------------------------
 PIDS=()
 MUNGE_STARTED=0
+M=""
 stop_all() {
   local p
   for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null; done
@@ -55,8 +56,10 @@ stop_all() {
     for _ in $(seq 1 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$p" 2>/dev/null
   done
-  if [ "$MUNGE_STARTED" -eq 1 ] && [ -f "$T/munge/munged.pid" ]; then
-    kill "$(cat "$T/munge/munged.pid")" 2>/dev/null
+  if [ "$MUNGE_STARTED" -eq 1 ] && [ -f "$M/munged.pid" ]; then
+    kill "$(cat "$M/munged.pid")" 2>/dev/null
+    sleep 0.3
+    rm -rf "$M"
   fi
 }
 trap stop_all EXIT
@@ -64,10 +67,13 @@ trap stop_all EXIT
 # munged: as the munge user (as root it refuses), on the default socket unless one runs.
 if ! [ -S /run/munge/munge.socket.2 ] || ! pgrep -x munged >/dev/null; then
   install -d -o munge -g munge -m 0755 /run/munge
-  install -d -o munge -g munge -m 0700 "$T/munge"
-  chmod 0755 "$T"
-  runuser -u munge -- munged --pid-file="$T/munge/munged.pid" --log-file="$T/munge/munged.log" \
-    --seed-file="$T/munge/munged.seed" || { echo "FAIL: munged did not start"; exit 1; }
+  # Its files in a folder the munge user can reach: the scratch folder may sit below a
+  # private (0700) temporary folder.
+  M=$(mktemp -d /tmp/trotlab-munge.XXXXXX)
+  chown munge:munge "$M"
+  chmod 0700 "$M"
+  runuser -u munge -- munged --pid-file="$M/munged.pid" --log-file="$M/munged.log" \
+    --seed-file="$M/munged.seed" || { echo "FAIL: munged did not start"; exit 1; }
   MUNGE_STARTED=1
   # munged daemonises; its pid file (in a folder of the munge user) is how it is stopped.
   for _ in $(seq 1 50); do [ -S /run/munge/munge.socket.2 ] && break; sleep 0.1; done
