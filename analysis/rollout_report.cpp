@@ -108,13 +108,17 @@ void writeMpcLog(const std::filesystem::path& path, const RolloutResult& r) {
 
 }  // namespace
 
+bool hasMpcLog(const RolloutResult& r) {
+  return !r.mpc_solves.empty() && !r.mpc_solves.front().x_ref.empty();
+}
+
 std::string writeRolloutOutputs(const std::filesystem::path& dir, const std::string& prefix,
                                 const Model& model, const RolloutResult& r,
                                 const RolloutMetrics& m, const RolloutSettings& s,
                                 const std::string& controller) {
   writeTimeSeries(dir / (prefix + "rollout.csv"), model, r);
   writeTouchdowns(dir / (prefix + "touchdowns.csv"), r);
-  if (!r.mpc_solves.empty() && !r.mpc_solves.front().x_ref.empty()) {
+  if (hasMpcLog(r)) {
     writeMpcLog(dir / (prefix + "mpc.csv"), r);
   }
   if (!r.qp_export.empty()) writeFileAtomically(dir / (prefix + "mpc_qp.json"), r.qp_export);

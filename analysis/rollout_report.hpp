@@ -7,6 +7,9 @@
 
 namespace trotlab {
 
+/// True if writeRolloutOutputs() writes <prefix>mpc.csv for `r` (the run logged its solves).
+bool hasMpcLog(const RolloutResult& r);
+
 /// Writes DIR/<prefix>rollout.csv, <prefix>touchdowns.csv, <prefix>summary.yaml (the run's
 /// metrics `m`), <prefix>mpc.csv and <prefix>mpc_qp.json when logged, and
 /// <prefix>rollout.png. Returns the summary text.

@@ -56,6 +56,16 @@ void resolveRelative(std::string& value, const fs::path& folder) {
   if (std::find(names.begin(), names.end(), value) != names.end()) return;
   value = (folder / p).lexically_normal().string();
 }
+/// A path as the settings file records it: absolute (relative paths are the command's, from
+/// its working directory), so that the file reruns the run from any folder.
+void makeAbsolute(std::string& value) {
+  if (value.empty() || value == "all") return;
+  const auto names = shippedRobotNames();
+  if (std::find(names.begin(), names.end(), value) != names.end()) return;
+  std::error_code ec;
+  const fs::path p = fs::absolute(fs::path(value), ec);
+  if (!ec) value = p.lexically_normal().string();
+}
 }  // namespace
 
 void readSettingsTree(const YAML::Node& root, const std::string& where,
@@ -143,6 +153,10 @@ std::string formatProvenance(const std::vector<std::string>& robots,
 std::string formatSettingsFile(Settings s, const std::vector<std::string>& sections,
                                const std::string& started_utc,
                                const std::vector<std::string>& robots) {
+  makeAbsolute(s.robot);
+  makeAbsolute(s.scenario);
+  makeAbsolute(s.margin_inputs.touchdowns);
+  makeAbsolute(s.query.heightmap);
   return "# trotlab settings: the complete effective settings of this run (every key, defaults\n"
          "# filled in). Reproduce the run with: trotlab SUBCOMMAND --config settings.yaml --out DIR\n" +
          formatProvenance(robots, started_utc, s.control.mpc.latency != "measured", "") +

@@ -8,6 +8,7 @@
 
 #include "analysis/leg_inertia.hpp"
 #include "analysis/margin_study.hpp"
+#include "analysis/replay.hpp"
 #include "analysis/studies.hpp"
 #include "control/configuration.hpp"
 #include "control/foothold_evaluation.hpp"
@@ -114,6 +115,7 @@ struct Settings {
   DatasetSettings dataset;
   StateQuery state;
   GaitTableSettings gait_table;
+  ReplaySettings replay;
 
   template <class V>
   void visit(V& v) {
@@ -147,6 +149,7 @@ struct Settings {
     v.section("dataset", dataset);
     v.section("state", state);
     v.section("gait_table", gait_table);
+    v.section("replay", replay);
   }
 };
 

@@ -9,6 +9,8 @@
 
 #include "analysis/batch.hpp"
 #include "analysis/plot.hpp"
+#include "analysis/replay.hpp"
+#include "analysis/rollout_report.hpp"
 #include "analysis/settings_file.hpp"
 #include "analysis/settings_tree.hpp"
 #include "core/csv_writer.hpp"
@@ -55,13 +57,19 @@ Settings plainRollout(const Settings& st) {
   return r;
 }
 
-/// Writes a run's rollout outputs and its settings (DIR/<label>_settings.yaml).
+/// Writes a run's rollout outputs and its settings (DIR/<label>_settings.yaml), and with
+/// `replay` its 3D replay (DIR/<label>_replay.html).
 void writeRunOutputs(const std::filesystem::path& dir, const Run& run, const std::string& started,
-                     const std::string& controller_text) {
+                     const std::string& controller_text, bool replay) {
   writeRolloutOutputs(dir, run.label + "_", run.model(), run.result(), run.outcome.metrics,
                       run.job.rollout, controller_text);
   writeSettingsFile(dir, run.job.settings, kRolloutSections, started, {run.job.settings.robot},
                     run.label + "_settings.yaml");
+  if (replay) {
+    const ReplayRun r{dir, run.label + "_", hasMpcLog(run.result())};
+    writeReplay(r, run.model(), *run.job.terrain, ReplaySettings{},
+                dir / (run.label + "_replay.html"));
+  }
 }
 
 // Space-separated lists for plots/*.gp: the rollout CSV of every run that `take` accepts
@@ -105,7 +113,7 @@ std::string tableRow(const char* fmt_, ...) {
 }  // namespace
 
 std::string runCompensationStudy(const std::vector<std::string>& robots, const Settings& st,
-                                 const std::filesystem::path& dir) {
+                                 const std::filesystem::path& dir, bool replay) {
   const std::string started = nowUtc();
   const StudySettings& s = st.study;
   const std::vector<std::string> configs = configurationNames();
@@ -162,7 +170,8 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
     }
   }
   for (Run& run : runs) {
-    writeRunOutputs(dir, run, started, run.job.switches.empty() ? run.config : "protocol C1-C6");
+    writeRunOutputs(dir, run, started, run.job.switches.empty() ? run.config : "protocol C1-C6",
+                    replay);
   }
   csv.commit();  // the summary after every per-run file
   // The answer: RMS velocity error, roll and pitch per configuration and robot, as bars.
@@ -197,7 +206,7 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
 }
 
 std::string runTerrainStudy(const std::vector<std::string>& robots, const Settings& st,
-                            const std::filesystem::path& dir) {
+                            const std::filesystem::path& dir, bool replay) {
   const std::string started = nowUtc();
   const StudySettings& s = st.study;
   const std::vector<std::string>& configs = st.controllers;
@@ -268,7 +277,7 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
                      run.robot.c_str(), run.config.c_str(), trial, toString(m.status),
                      crossed ? 1 : 0, m.distance, m.mean_vx, m.rms_pitch, m.max_pitch,
                      height_std, m.prediction_all.max);
-    writeRunOutputs(dir, run, started, run.config);
+    writeRunOutputs(dir, run, started, run.config, replay);
   }
   csv.commit();
   text += tableRow("crossed: %d of %zu trials%s\n", crossed_count, runs.size(),
@@ -283,7 +292,7 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
   return text;
 }
 
-std::string runPushStudy(const Settings& st, const std::filesystem::path& dir) {
+std::string runPushStudy(const Settings& st, const std::filesystem::path& dir, bool replay) {
   const std::string started = nowUtc();
   const StudySettings& s = st.study;
   const std::vector<std::string>& configs = st.controllers;
@@ -330,7 +339,7 @@ std::string runPushStudy(const Settings& st, const std::filesystem::path& dir) {
                        name.c_str(), p.touchdowns, p.rms, p.max, m.rms_verr, m.max_verr,
                        m.max_roll, m.max_pitch);
     }
-    writeRunOutputs(dir, run, started, run.config);
+    writeRunOutputs(dir, run, started, run.config, replay);
   }
   csv.commit();
   // The answer: the foothold prediction error per leg and configuration, as bars (the

@@ -48,13 +48,14 @@ struct Settings;
 /// table; writes into dir, each run with its own <label>_settings.yaml (a rollout's
 /// settings: `trotlab rollout --config` on it replays the run).
 std::string runCompensationStudy(const std::vector<std::string>& robots, const Settings& st,
-                                 const std::filesystem::path& dir);
+                                 const std::filesystem::path& dir, bool replay = false);
 /// Terrain study: crossing st.scenario (study.trials runs per robot and configuration of
 /// st.controllers with seeded lateral/yaw start offsets); success, velocity, pitch, height
 /// variation, foothold prediction error.
 std::string runTerrainStudy(const std::vector<std::string>& robots, const Settings& st,
-                            const std::filesystem::path& dir);
+                            const std::filesystem::path& dir, bool replay = false);
 /// Push study (st.robot, st.controllers): study.pushes pushes along trunk x.
-std::string runPushStudy(const Settings& st, const std::filesystem::path& dir);
+std::string runPushStudy(const Settings& st, const std::filesystem::path& dir,
+                         bool replay = false);
 
 }  // namespace trotlab

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "analysis/batch.hpp"
+#include "analysis/replay.hpp"
 #include "analysis/rollout_report.hpp"
 #include "cli/common.hpp"
 #include "cli/settings_cli.hpp"
@@ -18,7 +19,7 @@ namespace trotlab::cli {
 namespace {
 
 void runRolloutCommand(const Settings& st, const std::map<std::string, std::string>& given,
-                       const std::string& out_dir) {
+                       const std::string& out_dir, bool replay) {
   const std::string started = nowUtc();
   RolloutJobBuilder builder;
   const RolloutJob job = builder.build(st, "rollout");
@@ -39,6 +40,11 @@ void runRolloutCommand(const Settings& st, const std::map<std::string, std::stri
   writeSettingsFile(out_dir, st, kRolloutSections, started, {st.robot});
   const std::string summary =
       writeRolloutOutputs(out_dir, "", *job.model, r.result, r.metrics, job.rollout, st.controller);
+  if (replay) {
+    const ReplayRun run{out_dir, "", hasMpcLog(r.result)};
+    writeReplay(run, *job.model, *job.terrain, ReplaySettings{},
+                std::filesystem::path(out_dir) / "replay.html");
+  }
   std::cout << summary;
 }
 
@@ -91,9 +97,13 @@ void addRolloutCommand(CLI::App& app) {
                   "write mpc_qp.json: the MPC QP solved first at or after this time");
   auto out = std::make_shared<std::string>();
   sub->add_option("--out", *out, "output directory")->required();
-  sub->callback([opts, out] {
+  auto replay = std::make_shared<bool>(false);
+  sub->add_flag("--replay", *replay,
+                "also write replay.html: the run in 3D in the browser (trotlab replay, with "
+                "its default replay.* settings)");
+  sub->callback([opts, out, replay] {
     const Settings st = opts->resolve();
-    runRolloutCommand(st, opts->givenKeys(), *out);
+    runRolloutCommand(st, opts->givenKeys(), *out, *replay);
   });
 }
 

@@ -31,6 +31,15 @@ void addStudyShorthands(SettingsOptions& o) {
   o.shorthand("--mpc-formulation", "mpc.formulation", "condensed or sparse");
 }
 
+/// --replay: each run's 3D replay, DIR/<label>_replay.html.
+std::shared_ptr<bool> addReplayFlag(CLI::App& sub) {
+  auto replay = std::make_shared<bool>(false);
+  sub.add_flag("--replay", *replay,
+               "also write each run's <label>_replay.html: the run in 3D in the browser "
+               "(trotlab replay, with its default replay.* settings)");
+  return replay;
+}
+
 void runMarginCommand(const Settings& st, const std::vector<std::string>& sections,
                       const std::string& out) {
   const std::string started = nowUtc();
@@ -79,11 +88,12 @@ void addStudyCommand(CLI::App& app) {
     addStudyShorthands(*o);
     auto out = std::make_shared<std::string>();
     comp->add_option("--out", *out, "output directory")->required();
-    comp->callback([o, out] {
+    auto replay = addReplayFlag(*comp);
+    comp->callback([o, out, replay] {
       const Settings st = o->resolve();
       const std::string started = nowUtc();
       const std::vector<std::string> robots = resolveRobots(st.robot);
-      const std::string text = runCompensationStudy(robots, st, *out);
+      const std::string text = runCompensationStudy(robots, st, *out, *replay);
       writeSettingsFile(*out, st, o->sections(), started, robots);
       std::cout << text;
     });
@@ -113,14 +123,15 @@ void addStudyCommand(CLI::App& app) {
     addStudyShorthands(*o);
     auto out = std::make_shared<std::string>();
     terr->add_option("--out", *out, "output directory")->required();
-    terr->callback([o, out] {
+    auto replay = addReplayFlag(*terr);
+    terr->callback([o, out, replay] {
       const Settings st = o->resolve();
       const std::string started = nowUtc();
       require(!st.controllers.empty(), "controllers: at least one configuration is needed");
       for (const auto& c : st.controllers) findConfigurationFor("controllers", c);
       const std::vector<std::string> robots = resolveRobots(st.robot);
       loadScenario(st.scenario);  // bad scenarios fail before any work
-      const std::string text = runTerrainStudy(robots, st, *out);
+      const std::string text = runTerrainStudy(robots, st, *out, *replay);
       writeSettingsFile(*out, st, o->sections(), started, robots);
       std::cout << text;
     });
@@ -140,13 +151,14 @@ void addStudyCommand(CLI::App& app) {
     addStudyShorthands(*o);
     auto out = std::make_shared<std::string>();
     push->add_option("--out", *out, "output directory")->required();
-    push->callback([o, out] {
+    auto replay = addReplayFlag(*push);
+    push->callback([o, out, replay] {
       const Settings st = o->resolve();
       const std::string started = nowUtc();
       require(!st.controllers.empty(), "controllers: at least one configuration is needed");
       for (const auto& c : st.controllers) findConfigurationFor("controllers", c);
       Model::load(st.robot);
-      const std::string text = runPushStudy(st, *out);
+      const std::string text = runPushStudy(st, *out, *replay);
       writeSettingsFile(*out, st, o->sections(), started, {st.robot});
       std::cout << text;
     });

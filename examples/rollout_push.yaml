@@ -1,5 +1,5 @@
 # HyQReal trotting under C1 with three 700 N, 0.1 s pushes along trunk x:
-#   trotlab rollout --config examples/rollout_push.yaml --out out/push
+#   trotlab rollout --config examples/rollout_push.yaml --out out/rollout_push_config
 robot: hyqreal
 controller: C1
 command:

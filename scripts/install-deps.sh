@@ -9,6 +9,7 @@ PACKAGES=(
   libsuitesparse-dev liburdfdom-dev libcli11-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   slurmctld slurmd slurm-client munge parallel
+  chromium libjs-three python3
 )
 
 missing=()

@@ -43,3 +43,18 @@ add_test(NAME install_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/install_test_tmp)
 set_tests_properties(install_test PROPERTIES TIMEOUT 240)
+
+# The README's commands (tests/readme_test.sh): every ```sh block of README.md runs as
+# written from a fresh clone, in order, made short with --set (or fewer runs); nothing is
+# written into the source tree. The set-up and install commands are skipped (listed).
+add_test(NAME readme_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/readme_test_tmp ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_test PROPERTIES TIMEOUT 300)
+
+# The 3D replay in a real browser (tests/replay_test.sh): headless Chromium loads the
+# self-contained page with no JavaScript error and the robot moves between two screenshots.
+add_test(NAME replay_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/replay_test_tmp ${PROJECT_SOURCE_DIR})
+set_tests_properties(replay_test PROPERTIES TIMEOUT 300)

@@ -18,6 +18,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 P=$T/prefix
 expect_exit 0 cmake --install "$BUILD" --prefix "$P"
 for f in bin/trotlab share/trotlab/models/hyq.urdf share/trotlab/plots/rollout.gp \
+  share/trotlab/plots/replay.html \
   share/trotlab/examples/scenario_beams.yaml share/trotlab/examples/slurm/submit.sh; do
   check "installed $f" test -s "$P/$f"
 done
@@ -28,6 +29,8 @@ check "the installed tool loads the prefix's model" contains "$T/ro/settings.yam
 if command -v gnuplot >/dev/null 2>&1; then
   check "the installed tool plots with the prefix's scripts" test -s "$T/ro/rollout.png"
 fi
+expect_exit 0 run replay "$T/ro"
+check "the installed tool writes a replay with the prefix's viewer" test -s "$T/ro/replay.html"
 expect_exit 0 run study terrain --robot hyq --set controllers=[C1] --set study.trials=1 \
   --set rollout.duration=0.3 --out "$T/terr"
 check "the terrain study's default scenario is the prefix's" contains "$T/terr/settings.yaml" "$P/share/trotlab/examples/scenario_beams.yaml"
