@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 OUT ?= out
 
-.PHONY: all deps configure build test demo bench tsan install clean
+.PHONY: all deps configure build test demo bench tsan install docs clean
 
 all: build
 
@@ -35,6 +35,11 @@ tsan: deps
 bench: build
 	$(BUILD_DIR)/bench/trotlab_bench
 	bench/sweep_scaling.sh $(BUILD_DIR)/trotlab
+
+# The README's figures (docs/figures/): every study rerun with its shipped config;
+# DOCS_SWEEPS=0 skips the sweeps and tunings (the longest part).
+docs: build
+	bash scripts/make-docs.sh $(BUILD_DIR)/trotlab $(OUT)/docs
 
 PREFIX ?= /usr/local
 install: build

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
 #include "analysis/settings_file.hpp"
@@ -81,17 +82,21 @@ std::string escapeScriptEnd(std::string s) {
   return s;
 }
 
-/// The equivalent box of an inertia: the solid box of the same mass and principal moments
-/// (I_xx = m (b^2 + c^2) / 12 ...), its full side lengths [m].
-Vec3 calcEquivalentBox(const MassProps& body) {
-  const Vec3 I = body.inertia_com.diagonal();
+/// The equivalent box of a body's inertia: the solid box of the same mass and principal
+/// moments (I_1 = m (b^2 + c^2) / 12, ...), along the principal axes, centred at the CoM.
+BoxShape calcEquivalentBox(const MassProps& body) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(body.inertia_com);
+  const Vec3 I = es.eigenvalues();
+  Mat3 R = es.eigenvectors();
+  if (R.determinant() < 0.0) R.col(2) *= -1.0;  // a rotation
   const double m = std::max(body.mass, 1e-9);
-  Vec3 d;
-  d.x() = 6.0 * (I.y() + I.z() - I.x()) / m;
-  d.y() = 6.0 * (I.x() + I.z() - I.y()) / m;
-  d.z() = 6.0 * (I.x() + I.y() - I.z()) / m;
-  for (int i = 0; i < 3; ++i) d[i] = std::sqrt(std::max(d[i], 1e-6));
-  return d;
+  BoxShape box;
+  box.size = Vec3(6.0 * (I.y() + I.z() - I.x()) / m, 6.0 * (I.x() + I.z() - I.y()) / m,
+                  6.0 * (I.x() + I.y() - I.z()) / m);
+  for (int i = 0; i < 3; ++i) box.size[i] = std::sqrt(std::max(box.size[i], 1e-6));
+  box.X_BG.linear() = R;
+  box.X_BG.translation() = body.com;
+  return box;
 }
 
 /// The configuration switches "C2@3.0" as [time, name] pairs.
@@ -318,9 +323,16 @@ std::string formatReplayHtml(const ReplayRun& run, const Model& model, const Ter
 
   // Shapes: the trunk as the box of its inertia, legs as capsules through the joints.
   const RobotDescription& desc = model.description();
-  NumberArray trunk_box(4), trunk_com(4), foot_radius(4);
-  trunk_box.add(calcEquivalentBox(desc.trunk));
-  trunk_com.add(desc.trunk.com);
+  std::vector<BoxShape> boxes = desc.trunk_boxes;
+  const bool from_urdf = !boxes.empty();
+  if (!from_urdf) boxes.push_back(calcEquivalentBox(desc.trunk));
+  NumberArray trunk_boxes(5), foot_radius(4);
+  for (const BoxShape& b : boxes) {
+    const Quat q(b.X_BG.linear());
+    trunk_boxes.add(b.X_BG.translation());
+    for (double c : {q.w(), q.x(), q.y(), q.z()}) trunk_boxes.add(c);
+    trunk_boxes.add(b.size);
+  }
   for (int leg = 0; leg < kNumLegs; ++leg) foot_radius.add(desc.legs[leg].foot_radius);
 
   const double margin = 1.0;  // [m] terrain shown around the path
@@ -346,7 +358,8 @@ std::string formatReplayHtml(const ReplayRun& run, const Model& model, const Ter
        stance.str() + ",\"foothold\":" + foothold.str() + ",\"push\":" + push.str();
   d += ",\"touchdowns\":" + touchdowns + ",\"mpc\":" + mpc;
   d += ",\"pushes\":" + formatPushes(st.pushes) + ",\"switches\":" + formatSwitches(st.switches);
-  d += ",\"trunk\":{\"box\":" + trunk_box.str() + ",\"com\":" + trunk_com.str() + "}";
+  d += ",\"trunk\":{\"boxes\":" + trunk_boxes.str() + ",\"from_urdf\":" +
+       (from_urdf ? "true" : "false") + "}";
   d += ",\"foot_radius\":" + foot_radius.str();
   d += ",\"terrain\":" +
        formatTerrain(terrain, x_min - margin, x_max + margin, y_min - margin, y_max + margin) + "}";

@@ -37,8 +37,10 @@ void writeTimeSeries(const std::filesystem::path& path, const Model& model,
   for (const auto& l : labels) h.push_back("qd_" + l + "[rad/s]");
   for (const auto& l : labels) h.push_back("tau_" + l + "[N*m]");
   for (const auto& l : labels) h.push_back("q_d_" + l + "[rad]");
+  for (const char* c : {"x", "y", "z"}) h.push_back(std::string("com_") + c + "[m]");
   CsvWriter csv(path, h);
   std::vector<double> row;
+  Data data(model);
   for (const RolloutSample& s : r.samples) {
     row.clear();
     row.insert(row.end(), {s.t, s.gait_time});
@@ -66,6 +68,8 @@ void writeTimeSeries(const std::filesystem::path& path, const Model& model,
     for (int j = 0; j < kNumJoints; ++j) row.push_back(s.x.u[6 + j]);
     for (int j = 0; j < kNumJoints; ++j) row.push_back(s.tau_applied[j]);
     for (int j = 0; j < kNumJoints; ++j) row.push_back(s.ctrl.q_d[j]);
+    setState(model, data, s.x);  // the robot CoM, what the MPC predicts
+    for (int i = 0; i < 3; ++i) row.push_back(data.p_WC[i]);
     csv.row(row);
   }
   csv.commit();
@@ -137,12 +141,39 @@ std::string writeRolloutOutputs(const std::filesystem::path& dir, const std::str
   const std::string status = m.fell() ? std::string(toString(m.status)) + " at " +
                                              formatNumber(m.end_time, 4) + " s"
                                        : std::string(toString(m.status));
+  // Configuration switches: where the samples' configuration changes ("T NAME" pairs).
+  std::string switches;
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    if (r.samples[i].configuration != r.samples[i - 1].configuration) {
+      switches += (switches.empty() ? "" : " ") + num(r.samples[i].t) + " " +
+                  r.samples[i].configuration;
+    }
+  }
   renderPlot("rollout.gp",
              {{"csv", (dir / (prefix + "rollout.csv")).string()},
               {"title", model.name() + " " + controller + ": " + status},
               {"pushes", pushes},
+              {"switches", switches},
               {"fall", m.fell() ? formatNumber(m.end_time, 6) : ""}},
              dir / (prefix + "rollout.png"));
+  if (hasMpcLog(r)) {
+    // One solve against what happened: the first solve at or after the middle of the
+    // metrics window (plots/mpc_prediction.gp takes any other solve time).
+    const double middle = 0.5 * (m.window_start + m.window_end);
+    double solve = r.mpc_solves.back().t;
+    for (const MpcSolveRecord& rec : r.mpc_solves) {
+      if (rec.t >= middle - 1e-9 && !rec.x_pred.empty()) {
+        solve = rec.t;
+        break;
+      }
+    }
+    renderPlot("mpc_prediction.gp",
+               {{"csv", (dir / (prefix + "mpc.csv")).string()},
+                {"rollout", (dir / (prefix + "rollout.csv")).string()},
+                {"solve", num(solve)},
+                {"title", model.name() + " " + controller}},
+               dir / (prefix + "mpc_prediction.png"));
+  }
   return y.str();
 }
 

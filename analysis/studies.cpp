@@ -1,5 +1,6 @@
 #include "analysis/studies.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <cstdarg>
@@ -284,9 +285,55 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
                    st.rollout.finish_x > 0.0 ? (" (trunk at x >= " + formatNumber(st.rollout.finish_x, 6) +
                                        " m without falling)").c_str()
                                     : " (not fallen; no finish line)");
-  const PlotInputs in = collectPlotInputs(runs, dir, [](const Run& r) { return r.label; });
+  // The course for the plot: the ground along the start line (the line the operator
+  // steers onto) and a top view of the terrain under every trial's path.
+  double x_lo = 0.0, x_hi = std::max(st.rollout.finish_x, 1.0), y_lo = 0.0, y_hi = 0.0;
+  for (const Run& run : runs) {
+    for (const RolloutSample& smp : run.result().samples) {
+      x_lo = std::min(x_lo, smp.x.p_WB.x());
+      x_hi = std::max(x_hi, smp.x.p_WB.x());
+      y_lo = std::min(y_lo, smp.x.p_WB.y());
+      y_hi = std::max(y_hi, smp.x.p_WB.y());
+    }
+  }
+  x_lo -= 0.5;
+  x_hi += 0.5;
+  const double y_line = st.rollout.start.y();
+  y_lo = std::min(y_lo, y_line) - 0.6;
+  y_hi = std::max(y_hi, y_line) + 0.6;
+  const Terrain& ground = *runs.front().job.terrain;
+  {
+    CsvWriter profile(dir / "terrain_profile.csv", {"x[m]", "y[m]", "ground_z[m]"});
+    const double h = 0.01;  // [m]
+    for (double x = x_lo; x <= x_hi + 1e-9; x += h) profile.row({x, y_line, ground.findHeight(x, y_line)});
+    CsvWriter top(dir / "terrain_map.csv", {"x[m]", "y[m]", "ground_z[m]"});
+    const double g = 0.02;  // [m]
+    for (double y = y_lo; y <= y_hi + 1e-9; y += g)
+      for (double x = x_lo; x <= x_hi + 1e-9; x += g) top.row({x, y, ground.findHeight(x, y)});
+    profile.commit();
+    top.commit();
+  }
+  // Styles: a colour per robot and configuration, a dash pattern per trial.
+  std::string colors, dashes;
+  {
+    std::vector<std::string> groups;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string g = runs[i].robot + " " + runs[i].config;
+      auto it = std::find(groups.begin(), groups.end(), g);
+      if (it == groups.end()) it = groups.insert(groups.end(), g);
+      colors += (i ? " " : "") + std::to_string(1 + (it - groups.begin()));
+      dashes += (i ? " " : "") + std::to_string(1 + trial_of[i] % 5);
+    }
+  }
+  std::size_t index = 0;
+  const PlotInputs in = collectPlotInputs(runs, dir, [&](const Run& r) {
+    return r.robot + "_" + r.config + "_" + std::to_string(trial_of[index++]);
+  });
   renderPlot("terrain.gp",
-             {{"csvs", in.csvs}, {"names", in.names},
+             {{"csvs", in.csvs}, {"names", in.names}, {"colors", colors}, {"dashes", dashes},
+              {"profile", (dir / "terrain_profile.csv").string()},
+              {"map", (dir / "terrain_map.csv").string()},
+              {"finish", st.rollout.finish_x > 0.0 ? formatNumber(st.rollout.finish_x, 6) : ""},
               {"title", "terrain crossing: " + scenario.filename().string()}},
              dir / "terrain.png");
   return text;

@@ -196,6 +196,7 @@ MassProps massPropsOf(const urdf::Link& link, const std::string& where) {
 struct Merged {
   MassProps props;
   std::vector<std::pair<Vec3, double>> spheres;  // centre in the body frame, radius
+  std::vector<BoxShape> visual_boxes, collision_boxes;  // in the body frame
   std::vector<urdf::JointConstSharedPtr> moving_children;
   std::vector<Eigen::Isometry3d> X_BP;  // pose of each moving child's parent link in body
 };
@@ -211,6 +212,23 @@ void mergeFixed(const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& X
       m.spheres.emplace_back(X_BL * toIsometry(c->origin).translation(), s->radius);
     }
   }
+  // Box primitives, for drawing (the replay); sizes checked like every length.
+  auto addBox = [&](const urdf::GeometrySharedPtr& g, const urdf::Pose& origin,
+                    std::vector<BoxShape>& boxes) {
+    if (!g || g->type != urdf::Geometry::BOX) return;
+    const auto* b = static_cast<const urdf::Box*>(g.get());
+    const Vec3 size(b->dim.x, b->dim.y, b->dim.z);
+    if (!size.allFinite() || size.minCoeff() <= 0.0 || size.maxCoeff() > kMaxLength) {
+      throw InputError(where + ": link '" + link->name + "' has a box of size " + fmt(size.x()) +
+                       " x " + fmt(size.y()) + " x " + fmt(size.z()) + " (each side in (0, " +
+                       fmt(kMaxLength) + "] m)");
+    }
+    boxes.push_back({X_BL * toIsometry(origin), size});
+  };
+  for (const auto& v : link->visual_array)
+    if (v) addBox(v->geometry, v->origin, m.visual_boxes);
+  for (const auto& c : link->collision_array)
+    if (c) addBox(c->geometry, c->origin, m.collision_boxes);
   for (const auto& j : link->child_joints) {
     const auto child = [&]() -> urdf::LinkConstSharedPtr {
       for (const auto& cl : link->child_links)
@@ -350,6 +368,7 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
   Merged trunk;
   mergeFixed(root, Eigen::Isometry3d::Identity(), trunk, where);
   desc.trunk = trunk.props;
+  desc.trunk_boxes = trunk.visual_boxes.empty() ? trunk.collision_boxes : trunk.visual_boxes;
   const std::string not_quadruped =
       ": not a 4-leg x 3-joint quadruped: ";
   if (trunk.moving_children.size() != kNumLegs) {

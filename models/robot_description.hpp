@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/types.hpp"
 
@@ -39,11 +40,20 @@ struct LegDesc {
   Vec3 q_nominal = Vec3::Zero();  ///< nominal standing pose (sidecar YAML or derived)
 };
 
+/// A box primitive of a link (visual or collision geometry), for drawing.
+struct BoxShape {
+  Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  ///< box centre frame in the body
+  Vec3 size = Vec3::Zero();                                 ///< full side lengths [m]
+};
+
 struct RobotDescription {
   std::string name;
   std::filesystem::path urdf_path;
   std::string trunk_link;
   MassProps trunk;
+  /// The trunk's box primitives (visual ones, else collision ones; links fixed to it
+  /// included); empty when the URDF has none (the replay then draws the inertia's box).
+  std::vector<BoxShape> trunk_boxes;
   std::array<LegDesc, kNumLegs> legs;  ///< LF, RF, LH, RH
   bool nominal_from_sidecar = false;
 

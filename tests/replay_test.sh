@@ -112,6 +112,22 @@ check "study push --replay writes the run's replay" [ -s "$P/hyq_push_C1_replay.
 expect_exit 0 "$TROTLAB" replay "$P" --run hyq_push_C1 --out "$T/run.html"
 check "trotlab replay --run gives the study's bytes" cmp -s "$P/hyq_push_C1_replay.html" "$T/run.html"
 
+# --- a URDF with box shapes on the trunk: those are drawn, not the inertia's box ----------
+B=$T/boxbot
+mkdir -p "$B"
+cp "$SRC/models/hyq.yaml" "$B/boxbot.yaml"
+python3 - "$SRC/models/hyq.urdf" "$B/boxbot.urdf" <<'PY'
+import sys
+text = open(sys.argv[1]).read()
+shape = ('<visual><origin xyz="0.05 0 0.02" rpy="0 0 0"/><geometry><box size="0.93 0.37 0.17"/>'
+         '</geometry></visual>')
+text = text.replace('<link name="trunk">', '<link name="trunk">' + shape, 1)
+open(sys.argv[2], "w").write(text)
+PY
+expect_exit 0 "$TROTLAB" rollout --robot "$B/boxbot.urdf" --duration 0.2 --settle 0.1 --out "$B/ro" --replay
+check "the trunk's URDF box is drawn (size and place as written)" \
+  grep -Eq '"trunk":\{"boxes":\[0.05,0,0.02,1,0,0,0,0.93,0.37,0.17\],"from_urdf":true\}' "$B/ro/replay.html"
+
 # --- bad input ------------------------------------------------------------------------------
 expect_rejected "$T/x.html" "$TROTLAB" replay "$T/nowhere" --out "$T/x.html"
 expect_rejected "$T/x.html" "$TROTLAB" replay "$P" --out "$T/x.html"

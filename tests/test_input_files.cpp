@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/csv_table.hpp"
 #include "core/input_file.hpp"
 #include "models/model.hpp"
 
@@ -115,6 +116,43 @@ TEST_F(InputFiles, YamlMustBeOneDocumentWithUniqueKeysAndBoundedNesting) {
                            "--config");
             }),
             "");
+}
+
+}  // namespace
+}  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+class CsvTables : public InputFiles {};
+
+TEST_F(CsvTables, ReadsQuotedCellsNumbersAndEmptyCells) {
+  const fs::path p = write("t.csv", "leg,x[m],note\r\nLF,0.25,\"a, b\"\nRH,,\"say \"\"hi\"\"\"\n");
+  const CsvTable t = CsvTable::read(p, "--table");
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.getColumn("x[m]"), 1);
+  EXPECT_EQ(t.findColumn("y[m]"), -1);
+  EXPECT_EQ(t.getCell(0, 2), "a, b");
+  EXPECT_EQ(t.getCell(1, 2), "say \"hi\"");
+  EXPECT_DOUBLE_EQ(t.getNumber(0, 1), 0.25);
+  EXPECT_DOUBLE_EQ(t.getNumberOr(1, 1, -7.0), -7.0);  // empty = no result
+}
+
+TEST_F(CsvTables, RejectsWhatIsNotATable) {
+  EXPECT_NE(errorOf([&] { CsvTable::read(write("e.csv", ""), "--table"); }).find("empty"),
+            std::string::npos);
+  const std::string short_row =
+      errorOf([&] { CsvTable::read(write("s.csv", "a,b\n1,2\n3\n"), "--table"); });
+  EXPECT_NE(short_row.find("line 3 has 1 cells"), std::string::npos) << short_row;
+  const CsvTable t = CsvTable::read(write("n.csv", "a,b\n1,x\n2,nan\n3,1e999\n"), "--table");
+  for (std::size_t r = 0; r < 3; ++r) {
+    const std::string msg = errorOf([&] { t.getNumber(r, 1); });
+    EXPECT_NE(msg.find("line " + std::to_string(r + 2) + ", column 'b'"), std::string::npos) << msg;
+  }
+  const std::string missing = errorOf([&] { t.getColumn("c"); });
+  EXPECT_NE(missing.find("no column 'c'"), std::string::npos) << missing;
+  EXPECT_NE(errorOf([&] { CsvTable::read(dir_ / "absent.csv", "--table"); }).find("absent.csv"),
+            std::string::npos);
 }
 
 }  // namespace
