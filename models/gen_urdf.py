@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Generate trotlab's robot models: models/{hyq,hyqreal}.urdf and .yaml.
 
-Every number comes from /work/shared/reference/robots.md and appears exactly
-once, in the ROBOTS table below; models/README.md says which row each one comes
+Every number comes from the project's robot reference (robots.md, not part of
+this repository) and appears exactly once, in the ROBOTS table below; models/README.md says which row each one comes
 from and which choices were made. Run from anywhere:
 
     python3 models/gen_urdf.py            # (re)writes the four files, prints nothing

@@ -47,7 +47,7 @@ if command -v chromium >/dev/null 2>&1; then
   chromium --headless --no-sandbox --disable-dev-shm-usage --enable-unsafe-swiftshader \
     --use-angle=swiftshader --window-size=1200,700 --hide-scrollbars --virtual-time-budget=3000 \
     --user-data-dir="$OUT/chromium-profile" --screenshot="$OUT/replay.png" \
-    "file://$OUT/rollout_mpc/replay.html#t=3.15&pause=1" >/dev/null 2>&1
+    "file://$OUT/rollout_mpc/replay.html#t=3.06&pause=1" >/dev/null 2>&1
   keep "$OUT/replay.png" replay.png
 fi
 
