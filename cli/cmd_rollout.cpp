@@ -90,7 +90,8 @@ void addRolloutCommand(CLI::App& app) {
   opts->shorthand("--mpc-dt", "mpc.sample_time",
                   "MPC sampling time dt_s; > 0 overrides --mpc-samples (N = horizon / dt_s)");
   opts->shorthand("--mpc-weight-input", "mpc.weight_input", "MPC input weight K");
-  opts->shorthand("--mpc-formulation", "mpc.formulation", "condensed (dense) or sparse");
+  opts->shorthand("--mpc-formulation", "mpc.formulation",
+                  "condensed (dense), sparse (Riccati interior point) or auto (by N)");
   opts->switchShorthand("--mpc-log", "rollout.log_mpc",
                         "write mpc.csv: each solve's CoM reference and predicted trajectory");
   opts->shorthand("--export-qp", "rollout.export_qp_at",

@@ -28,7 +28,7 @@ void addStudyShorthands(SettingsOptions& o) {
   o.shorthand("--df", "gait.duty_factor", "duty factor D_f");
   o.shorthand("--duration", "rollout.duration", "walking time of each run");
   o.shorthand("--jobs", "study.jobs", "rollouts run in parallel");
-  o.shorthand("--mpc-formulation", "mpc.formulation", "condensed or sparse");
+  o.shorthand("--mpc-formulation", "mpc.formulation", "condensed, sparse or auto");
 }
 
 /// --replay: each run's 3D replay, DIR/<label>_replay.html.

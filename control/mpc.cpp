@@ -5,17 +5,29 @@
 
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
+#include "qp/sparse_qp.hpp"
+#include "qp/stage_qp.hpp"
 
 namespace trotlab {
 
 MpcFormulation findMpcFormulation(const std::string& name) {
   if (name == "condensed") return MpcFormulation::Condensed;
   if (name == "sparse") return MpcFormulation::Sparse;
-  throw InputError("mpc.formulation: unknown '" + name + "' (allowed: condensed, sparse)");
+  if (name == "auto") return MpcFormulation::Auto;
+  throw InputError("mpc.formulation: unknown '" + name + "' (allowed: condensed, sparse, auto)");
 }
 
 std::string toString(MpcFormulation f) {
-  return f == MpcFormulation::Condensed ? "condensed" : "sparse";
+  switch (f) {
+    case MpcFormulation::Condensed: return "condensed";
+    case MpcFormulation::Sparse: return "sparse";
+    default: return "auto";
+  }
+}
+
+MpcFormulation resolveMpcFormulation(MpcFormulation f, int samples) {
+  if (f != MpcFormulation::Auto) return f;
+  return samples <= kMpcCondensedMaxSamples ? MpcFormulation::Condensed : MpcFormulation::Sparse;
 }
 
 namespace {
@@ -50,10 +62,39 @@ void writeMatrix(JsonWriter& j, const M& m) {
   j.endObject();
 }
 
+/// The stage structure (qp/stage_qp.hpp) as JSON: x0 and per stage A, B, c, Q, S, R, q, r,
+/// C, D, d (matrices as {"rows", "cols", "triplets"}; absent terms as empty matrices).
+void writeStageQp(JsonWriter& j, const StageQp& qp) {
+  j.beginObject();
+  j.key("form").value(
+      "sum_k 1/2 x_k^T Q_k x_k + u_k^T S_k x_k + 1/2 u_k^T R_k u_k + q_k^T x_k + r_k^T u_k, "
+      "x_{k+1} = A_k x_k + B_k u_k + c_k, C_k x_k + D_k u_k >= d_k, x_0 given");
+  j.key("x0").value(qp.x0);
+  j.key("stages").beginArray();
+  for (const QpStage& st : qp.stages) {
+    j.beginObject();
+    for (const auto& [name, m] : {std::pair<const char*, const Eigen::MatrixXd*>{"A", &st.A},
+                                  {"B", &st.B}, {"Q", &st.Q}, {"S", &st.S}, {"R", &st.R},
+                                  {"C", &st.C}, {"D", &st.D}}) {
+      j.key(name);
+      writeMatrix(j, *m);
+    }
+    j.key("c").value(st.c);
+    j.key("q").value(st.q);
+    j.key("r").value(st.r);
+    j.key("d").value(st.d);
+    j.endObject();
+  }
+  j.endArray();
+  j.endObject();
+}
+
 template <class MH, class MA>
 std::string qpToJson(const std::string& formulation, const MH& H, const Eigen::VectorXd& g,
                      const MA& A_eq, const Eigen::VectorXd& b_eq, const MA& A_in,
-                     const Eigen::VectorXd& b_in, const Eigen::VectorXd& x) {
+                     const Eigen::VectorXd& b_in, const Eigen::VectorXd& x,
+                     const StageQp* stages = nullptr,
+                     const std::vector<std::pair<int, int>>* var_map = nullptr) {
   JsonWriter j;
   j.beginObject();
   j.key("formulation").value(formulation);
@@ -69,8 +110,25 @@ std::string qpToJson(const std::string& formulation, const MH& H, const Eigen::V
   writeMatrix(j, A_in);
   j.key("b_in").value(b_in);
   j.key("x").value(x);
+  if (var_map) {  // condensed: variable i is component c (0..11: leg * 3 + axis) of u_j
+    j.key("var_map").beginArray();
+    for (const auto& [jj, c] : *var_map) j.beginArray().value(jj).value(c).endArray();
+    j.endArray();
+  }
+  if (stages) {
+    j.key("stage_qp");
+    writeStageQp(j, *stages);
+  }
   j.endObject();
   return j.str();
+}
+
+/// A stage QP exported as its sparse form (toSparse) with the stage structure beside it.
+std::string stageQpToJson(const std::string& formulation, const StageQp& qp,
+                          const StageQpSolution& sol) {
+  const SparseQpProblem sp = qp.toSparse();
+  const Eigen::VectorXd x = sol.u.empty() ? Eigen::VectorXd::Zero(sp.numVariables()) : sol.toSparse().x;
+  return qpToJson(formulation, sp.H, sp.g, sp.A_eq, sp.b_eq, sp.A_in, sp.b_in, x, &qp);
 }
 
 // State blocks of (5.17).
@@ -144,6 +202,7 @@ MpcController::MpcController(double mass, const Mat3& I_B, double nominal_com_he
                n, "", Range::closed(1, kMaxMpcSamples));
     s_.samples = static_cast<int>(n);
   }
+  formulation_ = resolveMpcFormulation(formulation_, s_.samples);
 }
 
 double MpcController::getSamplingTime() const {
@@ -451,7 +510,9 @@ MpcResult MpcController::solveCondensed(const MpcProblem& pb) {
     }
   }
   if (export_requested_) {
-    exported_ = qpToJson("condensed", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
+    const StageQp stages = buildStageQp(pb);
+    exported_ = qpToJson("condensed", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x,
+                         &stages, &map);
     export_requested_ = false;
   }
   MpcResult r;
@@ -478,113 +539,127 @@ MpcResult MpcController::solveCondensed(const MpcProblem& pb) {
 }  // namespace trotlab
 
 // ---------------------------------------------------------------------------------------
-// Sparse formulation: z = [u_0, x_1, u_1, x_2, ..., u_{N-1}, x_N], all 12 forces per
-// interval (swing forces pinned to zero by equality rows), dynamics as equality rows. The
-// sparsity pattern depends on N only, so CHOLMOD's symbolic analysis is done once.
+// Sparse formulation: the stage-wise QP, states kept as variables, solved by the Riccati
+// interior point (qp/riccati_qp.hpp). The gravity state g is constant and enters the
+// dynamics as their affine term, so the stages have nx = 12; each interval's inputs are the
+// forces of its stance feet only (nu = 3 per stance foot).
 
-#include "qp/sparse_qp.hpp"
+#include "qp/riccati_qp.hpp"
 
 namespace trotlab {
 
 struct MpcController::SparseImpl {
-  SparseQpSolver solver;
-  Eigen::VectorXd last_z;  // previous solution (warm start)
-  double last_dt = 0.0;
+  RiccatiQpSolver solver;
+  StageQpSolution last;  // previous solution (warm start), with its stance pattern
+  std::vector<std::array<bool, kNumLegs>> last_stance;
+  double last_gait_time = 0.0;
 };
 
 MpcController::~MpcController() = default;
 
+StageQp MpcController::buildStageQp(const MpcProblem& pb) const {
+  const int N = static_cast<int>(pb.A.size());
+  constexpr int nx = 12;
+  const auto Lw = stateWeights(s_);
+  const Eigen::Matrix<double, nx, 1> L12 = Lw.head<nx>();
+  const Vec3 g = pb.x0.segment<3>(kGrav);
+  Eigen::Matrix<double, 6, 3> Cf;
+  Eigen::Matrix<double, 6, 1> df;
+  frictionRows(s_, Cf, df);
+  StageQp qp;
+  qp.x0 = pb.x0.head<nx>();
+  qp.stages.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    QpStage& st = qp.stages[k];
+    if (k > 0) {  // (5.22) state cost on x_k against x_ref[k-1]
+      st.Q = (2.0 * L12).asDiagonal();
+      st.q = -2.0 * L12.cwiseProduct(pb.x_ref[k - 1].head<nx>());
+    }
+    std::vector<int> legs;
+    if (k < N)
+      for (int leg = 0; leg < kNumLegs; ++leg)
+        if (pb.stance[k][leg]) legs.push_back(leg);
+    const int nu = 3 * static_cast<int>(legs.size());
+    st.R = Eigen::MatrixXd::Identity(nu, nu) * (2.0 * s_.weight_input);
+    st.r = Eigen::VectorXd::Zero(nu);
+    st.C = Eigen::MatrixXd::Zero(2 * nu, 0);
+    st.D = Eigen::MatrixXd::Zero(2 * nu, nu);
+    st.d = Eigen::VectorXd::Zero(2 * nu);
+    if (k < N) {
+      st.A = pb.A[k].topLeftCorner<nx, nx>();
+      st.c = pb.A[k].block<nx, 3>(0, kGrav) * g;
+      st.B.resize(nx, nu);
+      for (std::size_t i = 0; i < legs.size(); ++i) {
+        st.B.middleCols<3>(3 * i) = pb.B[k].block<nx, 3>(0, 3 * legs[i]);
+        st.D.block<6, 3>(6 * i, 3 * i) = Cf;  // friction pyramid and normal bounds
+        st.d.segment<6>(6 * i) = df;
+      }
+    }
+  }
+  return qp;
+}
+
 MpcResult MpcController::solveSparse(const MpcProblem& pb) {
   if (!sparse_) sparse_ = std::make_unique<SparseImpl>();
   const int N = static_cast<int>(pb.A.size());
-  constexpr int nx = kMpcStates, nu = kMpcInputs, nb = nx + nu;
-  const int n = nb * N;
-  auto iu = [&](int j) { return nb * j; };       // u_j
-  auto ix = [&](int j) { return nb * (j - 1) + nu; };  // x_j, j = 1..N
-  const auto Lw = stateWeights(s_);
-  SparseQpProblem qp;
-  // Cost.
-  std::vector<Eigen::Triplet<double>> tH;
-  qp.g = Eigen::VectorXd::Zero(n);
-  for (int j = 0; j < N; ++j) {
-    for (int c = 0; c < nu; ++c) tH.emplace_back(iu(j) + c, iu(j) + c, 2.0 * s_.weight_input);
-    for (int c = 0; c < nx; ++c) {
-      tH.emplace_back(ix(j + 1) + c, ix(j + 1) + c, 2.0 * Lw[c]);
-      qp.g[ix(j + 1) + c] = -2.0 * Lw[c] * pb.x_ref[j][c];
-    }
-  }
-  qp.H.resize(n, n);
-  qp.H.setFromTriplets(tH.begin(), tH.end());
-  // Dynamics x_{j+1} - A_j x_j - B_j u_j = 0 (x_0 known), then swing forces = 0.
-  const int m_eq = nx * N + nu * N;
-  std::vector<Eigen::Triplet<double>> tE;
-  qp.b_eq = Eigen::VectorXd::Zero(m_eq);
-  for (int j = 0; j < N; ++j) {
-    const int row = nx * j;
-    for (int r = 0; r < nx; ++r) {
-      tE.emplace_back(row + r, ix(j + 1) + r, 1.0);
-      for (int c = 0; c < nu; ++c) tE.emplace_back(row + r, iu(j) + c, -pb.B[j](r, c));
-      if (j > 0) {
-        for (int c = 0; c < nx; ++c) tE.emplace_back(row + r, ix(j) + c, -pb.A[j](r, c));
+  const StageQp qp = buildStageQp(pb);
+  // Warm start: the previous solution shifted by the time elapsed, leg by leg; a foot
+  // that was not in stance there starts from its share of the weight.
+  StageQpSolution warm;
+  const StageQpSolution* warm_ptr = nullptr;
+  if (s_.warm_start && !sparse_->last.u.empty()) {
+    const int shift = static_cast<int>(std::lround((pb.gait_time - sparse_->last_gait_time) / pb.dt));
+    warm.u.resize(N);
+    warm.x.resize(N + 1);
+    for (int k = 0; k < N; ++k) {
+      const int old = std::min(k + std::max(shift, 0), static_cast<int>(sparse_->last.u.size()) - 1);
+      int n_stance = 0;
+      for (int leg = 0; leg < kNumLegs; ++leg) n_stance += pb.stance[k][leg];
+      warm.u[k].resize(qp.stages[k].nu());
+      int i = 0, i_old = 0;
+      std::array<int, kNumLegs> at_old{};
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        at_old[leg] = sparse_->last_stance[old][leg] ? i_old : -1;
+        if (sparse_->last_stance[old][leg]) i_old += 3;
+      }
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        if (!pb.stance[k][leg]) continue;
+        warm.u[k].segment<3>(i) = at_old[leg] >= 0
+                                      ? Eigen::Vector3d(sparse_->last.u[old].segment<3>(at_old[leg]))
+                                      : Eigen::Vector3d(0, 0, mass_ * kGravity / std::max(n_stance, 1));
+        i += 3;
       }
     }
-    if (j == 0) qp.b_eq.segment<nx>(0) = pb.A[0] * pb.x0;
-    for (int leg = 0; leg < kNumLegs; ++leg)
-      for (int c = 0; c < 3; ++c)
-        tE.emplace_back(nx * N + nu * j + 3 * leg + c, iu(j) + 3 * leg + c,
-                        pb.stance[j][leg] ? 0.0 : 1.0);
-  }
-  qp.A_eq.resize(m_eq, n);
-  qp.A_eq.setFromTriplets(tE.begin(), tE.end());
-  // Friction pyramids and bounds; relaxed for swing feet (their force is pinned to zero).
-  Eigen::Matrix<double, 6, 3> C;
-  Eigen::Matrix<double, 6, 1> d;
-  frictionRows(s_, C, d);
-  std::vector<Eigen::Triplet<double>> tC;
-  qp.b_in = Eigen::VectorXd::Zero(6 * kNumLegs * N);
-  for (int j = 0; j < N; ++j) {
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const int row = 6 * (kNumLegs * j + leg);
-      for (int r = 0; r < 6; ++r)
-        for (int c = 0; c < 3; ++c)
-          if (C(r, c) != 0.0) tC.emplace_back(row + r, iu(j) + 3 * leg + c, C(r, c));
-      Eigen::Matrix<double, 6, 1> rhs = d;
-      if (!pb.stance[j][leg]) rhs << -1, -1, -1, -1, -1, -s_.f_max;
-      qp.b_in.segment<6>(row) = rhs;
-    }
-  }
-  qp.A_in.resize(6 * kNumLegs * N, n);
-  qp.A_in.setFromTriplets(tC.begin(), tC.end());
-
-  // Warm start: the previous solution shifted by one sample.
-  Eigen::VectorXd warm;
-  const Eigen::VectorXd* warm_ptr = nullptr;
-  if (s_.warm_start && sparse_->last_z.size() == n) {
-    warm = Eigen::VectorXd::Zero(n);
-    warm.head(n - nb) = sparse_->last_z.tail(n - nb);
-    warm.tail(nb) = sparse_->last_z.tail(nb);
     warm_ptr = &warm;
   }
-  SparseQpSettings ss;
-  ss.max_iterations = std::min(s_.max_qp_iterations, 200);
-  const QpSolution sol = sparse_->solver.solve(qp, ss, warm_ptr);
+  RiccatiQpSettings rs;
+  rs.max_iterations = std::min(s_.max_qp_iterations, 200);
+  const StageQpSolution sol = sparse_->solver.solve(qp, rs, warm_ptr);
   if (export_requested_) {
-    exported_ = qpToJson("sparse", qp.H, qp.g, qp.A_eq, qp.b_eq, qp.A_in, qp.b_in, sol.x);
+    exported_ = stageQpToJson("sparse", qp, sol);
     export_requested_ = false;
   }
   MpcResult r;
   r.status = sol.status;
-  r.qp_variables = n;
+  r.qp_variables = qp.numVariables();
   r.qp_iterations = sol.iterations;
   r.objective = sol.objective;
   r.forces.assign(N, std::array<Vec3, kNumLegs>{});
   for (auto& f : r.forces) f.fill(Vec3::Zero());
   if (!sol.ok()) return r;
-  sparse_->last_z = sol.x;
+  sparse_->last = sol;
+  sparse_->last_stance = pb.stance;
+  sparse_->last_gait_time = pb.gait_time;
   for (int j = 0; j < N; ++j) {
-    for (int leg = 0; leg < kNumLegs; ++leg)
-      r.forces[j][leg] = pb.stance[j][leg] ? Vec3(sol.x.segment<3>(iu(j) + 3 * leg)) : Vec3::Zero();
-    r.x_pred.push_back(sol.x.segment<nx>(ix(j + 1)));
+    int i = 0;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (!pb.stance[j][leg]) continue;
+      r.forces[j][leg] = sol.u[j].segment<3>(i);
+      i += 3;
+    }
+    MpcState x;
+    x << sol.x[j + 1], pb.x0.segment<3>(kGrav);
+    r.x_pred.push_back(x);
   }
   return r;
 }

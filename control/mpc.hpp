@@ -3,8 +3,8 @@
 // reference (5.5)-(5.8), simplified centroidal model (5.9)-(5.19) linearised at the
 // reference and discretised with an exact zero-order hold (5.20), and the QP (5.22) in two
 // formulations behind one interface: condensed (5.21) solved densely (Goldfarb-Idnani) and
-// sparse (states kept as variables, banded KKT) solved by an interior-point method with
-// CHOLMOD. The first input gives w_MPC (5.23).
+// sparse (states kept as variables, stage-wise) solved by the Riccati interior point
+// (qp/riccati_qp.hpp). The first input gives w_MPC (5.23).
 #include <array>
 #include <functional>
 #include <memory>
@@ -18,6 +18,7 @@
 #include <Eigen/Sparse>
 
 #include "qp/qp.hpp"
+#include "qp/stage_qp.hpp"
 
 namespace trotlab {
 
@@ -27,9 +28,16 @@ using MpcState = Eigen::Matrix<double, kMpcStates, 1>;
 using MpcA = Eigen::Matrix<double, kMpcStates, kMpcStates>;
 using MpcB = Eigen::Matrix<double, kMpcStates, kMpcInputs>;
 
-enum class MpcFormulation { Condensed, Sparse };
-MpcFormulation findMpcFormulation(const std::string& name);  ///< "condensed" | "sparse"
+enum class MpcFormulation { Condensed, Sparse, Auto };
+/// "condensed" | "sparse" | "auto".
+MpcFormulation findMpcFormulation(const std::string& name);
 std::string toString(MpcFormulation f);
+/// Horizons up to this many samples solve faster condensed, longer ones sparse (the
+/// crossover measured by bench/trotlab_bench --benchmark_filter=QpSolvers, exported HyQReal
+/// C5 QPs); `auto` picks by it.
+inline constexpr int kMpcCondensedMaxSamples = 30;
+/// Auto resolved for a horizon of `samples`; the others as they are.
+MpcFormulation resolveMpcFormulation(MpcFormulation f, int samples);
 
 /// Longest horizon served: the condensed solve's cost grows as N^3 and the sparse one's as
 /// N, and both must finish a rollout in a time a user can wait for.
@@ -62,8 +70,10 @@ struct MpcSettings {
   std::string latency = "0";
   template <class V>
   void visit(V& v) {
-    v.choice("formulation", formulation, {"condensed", "sparse"},
-             "QP form: condensed (dense, forces only) or sparse (states and forces, CHOLMOD)");
+    v.choice("formulation", formulation, {"condensed", "sparse", "auto"},
+             "QP form: condensed (forces only, dense active set; fastest for short horizons), "
+             "sparse (states and forces, Riccati interior point; cost linear in N) or auto "
+             "(condensed up to N = 30 samples, sparse beyond)");
     v.field("horizon_cycles", horizon_cycles, "-", Range::closed(1, 10), "gait cycles H");
     v.field("samples", samples, "-", Range::closed(1, kMaxMpcSamples),
             "horizon samples N (solve cost grows as N^3 condensed, N sparse)");
@@ -163,7 +173,11 @@ class MpcController {
   /// The QP as solved by the condensed formulation (variables: stance forces only).
   QpProblem buildCondensedQp(const MpcProblem& problem,
                              std::vector<std::pair<int, int>>* var_map = nullptr) const;
+  /// The QP as solved by the sparse formulation: stages k = 0..N, nx = 12 (the constant
+  /// gravity state as the dynamics' affine term), inputs the stance feet's forces.
+  StageQp buildStageQp(const MpcProblem& problem) const;
   const MpcSettings& settings() const { return s_; }
+  /// The formulation in use (auto resolved by the horizon).
   MpcFormulation formulation() const { return formulation_; }
   /// Maps a predicted (nominal) foothold in World to the one used (terrain-aware contact
   /// sequence, 5.3); default: same xy on flat ground z = 0.

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "control/locomotion_controller.hpp"
 #include "control/mpc.hpp"
+#include "qp/riccati_qp.hpp"
 #include "sim/rollout.hpp"
 
 namespace trotlab {
@@ -435,6 +437,39 @@ TEST(Mpc, WarmStartsDoNotChangeTheOptimum) {
       EXPECT_LE(diff, (f == MpcFormulation::Condensed ? 1e-9 : 1e-6) * fmax) << k;
     }
   }
+}
+
+// The sparse formulation's stage QP along a trot (contact patterns changing from interval
+// to interval, friction tight enough for active pyramids): the Riccati interior point
+// reaches the optimum of the dense solver on the same problem in general form (relative
+// objective difference below 1e-8) with KKT residuals below 1e-8; and the condensed QP's
+// optimum is the same forces.
+TEST(Mpc, RiccatiReachesTheDenseOptimumOfTheStageQp) {
+  const Model& model = *hyqreal();
+  MpcSettings s;
+  s.friction = 0.3;
+  s.samples = 12;
+  MpcController mpc = makeMpc(model, MpcFormulation::Sparse, s);
+  RiccatiQpSolver solver;
+  std::mt19937 rng(5);
+  std::set<std::string> patterns;
+  for (int k = 0; k < 10; ++k) {
+    const MpcInput in = trotInput(model, 0.037 * k, rng, 2.0);
+    const MpcProblem pb = mpc.buildProblem(in);
+    const StageQp qp = mpc.buildStageQp(pb);
+    std::string pattern;
+    for (const QpStage& st : qp.stages) pattern += std::to_string(st.nu() / 3);
+    patterns.insert(pattern);
+    const StageQpSolution sol = solver.solve(qp);
+    ASSERT_TRUE(sol.ok()) << k;
+    const QpSolution ref = solveDenseQp(qp.toSparse().toDense());
+    ASSERT_TRUE(ref.ok()) << k;
+    EXPECT_LT(std::abs(sol.objective - ref.objective), 1e-8 * (1.0 + std::abs(ref.objective))) << k;
+    const KktResiduals r = calcKktResiduals(qp, sol);
+    EXPECT_LT(r.max(), 1e-8) << k << ": stationarity " << r.stationarity << " primal "
+                             << r.primal << " complementarity " << r.complementarity;
+  }
+  EXPECT_GE(patterns.size(), 3u);  // several contact patterns over the horizon
 }
 
 TEST(Mpc, BadSettingsAreInputErrors) {

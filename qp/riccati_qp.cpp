@@ -1,0 +1,524 @@
+#include "qp/riccati_qp.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace trotlab {
+
+namespace {
+
+using Mat = Eigen::MatrixXd;
+using Vec = Eigen::VectorXd;
+
+/// One stage's iterate, residuals and factorisation (sizes kept between solves).
+struct Work {
+  int nx = 0, nu = 0, nc = 0, nx1 = 0;  // nx1 = nx of the next stage (0 at k = N)
+  Vec x, u, lam, s, z;                  // lam: multiplier of x_{k+1} = A x + B u + c
+  Vec rd, ru, rx, rI;                   // dynamics, stationarity (u, x), inequalities
+  Vec w;                                // z / s
+  Mat Qt, St, Rt;                       // modified Hessian blocks
+  Mat P;        // the lower Cholesky factor of P_k (k >= 1)
+  Mat L11, K;  // factor of F_k, gain K_k
+  Eigen::LLT<Mat> llt;
+  Vec p, kff, qt, rt, h, Pc;            // linear terms of one right-hand side
+  Vec dx, du, dl, ds, dz;
+  Vec dx0, du0, dl0, ds0, dz0;          // a direction being refined
+  Vec bu, bx, bd, bI, bc;               // right-hand sides of the Newton equations
+  Vec ds_aff, dz_aff;
+  Vec Cx_Du;                            // C x + D u
+};
+
+double normInf(const Vec& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+/// C x (C may be empty: zero) and D u likewise, added.
+void addProducts(const QpStage& st, const Vec& x, const Vec& u, Vec& out) {
+  out.setZero(st.nc());
+  if (st.C.size()) out.noalias() += st.C * x;
+  if (st.D.size() && u.size()) out.noalias() += st.D * u;
+}
+
+}  // namespace
+
+struct RiccatiQpSolver::Impl {
+  std::vector<Work> w;
+};
+
+RiccatiQpSolver::RiccatiQpSolver() : impl_(std::make_unique<Impl>()) {}
+RiccatiQpSolver::~RiccatiQpSolver() = default;
+RiccatiQpSolver::RiccatiQpSolver(RiccatiQpSolver&&) noexcept = default;
+RiccatiQpSolver& RiccatiQpSolver::operator=(RiccatiQpSolver&&) noexcept = default;
+
+StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings& set,
+                                       const StageQpSolution* warm) {
+  p.validate();
+  const int N = p.horizon();
+  std::vector<Work>& W = impl_->w;
+  W.resize(N + 1);
+  int m = 0;  // inequalities in all
+  for (int k = 0; k <= N; ++k) {
+    Work& a = W[k];
+    const QpStage& st = p.stages[k];
+    a.nx = k == 0 ? static_cast<int>(p.x0.size()) : st.nx();
+    a.nu = st.nu();
+    a.nc = st.nc();
+    a.nx1 = k < N ? p.stages[k + 1].nx() : 0;
+    m += a.nc;
+  }
+
+  // Scales of the data, for the relative stopping tests.
+  double scale_p = normInf(p.x0), scale_d = 0.0;
+  for (const QpStage& st : p.stages) {
+    scale_p = std::max({scale_p, normInf(st.c), normInf(st.d)});
+    scale_d = std::max({scale_d, normInf(st.q), normInf(st.r)});
+  }
+
+  // Initial point: the guess (or zero inputs), states by the dynamics, slacks and
+  // multipliers in the interior.
+  for (int k = 0; k <= N; ++k) {
+    Work& a = W[k];
+    const bool use_warm = warm && static_cast<int>(warm->u.size()) == N &&
+                          static_cast<int>(warm->x.size()) == N + 1 &&
+                          (k == N || warm->u[k].size() == a.nu);
+    a.u = (k < N && use_warm) ? warm->u[k] : Vec::Zero(a.nu);
+  }
+  W[0].x = p.x0;
+  for (int k = 0; k < N; ++k) {
+    const QpStage& st = p.stages[k];
+    W[k + 1].x = st.A * W[k].x + st.c;
+    if (W[k].nu) W[k + 1].x.noalias() += st.B * W[k].u;
+  }
+  for (int k = 0; k <= N; ++k) {
+    Work& a = W[k];
+    addProducts(p.stages[k], a.x, a.u, a.Cx_Du);
+    a.s = (a.Cx_Du - p.stages[k].d).cwiseMax(1.0);
+    a.z = Vec::Ones(a.nc);
+    a.lam = Vec::Zero(a.nx1);
+  }
+
+  StageQpSolution sol;
+  sol.status = QpStatus::MaxIterations;
+  auto finish = [&](QpStatus status, int iterations) {
+    sol.status = status;
+    sol.iterations = iterations;
+    sol.x.resize(N + 1);
+    sol.u.resize(N);
+    sol.lambda.resize(N);
+    sol.z.resize(N + 1);
+    for (int k = 0; k <= N; ++k) {
+      sol.x[k] = W[k].x;
+      if (k < N) {
+        sol.u[k] = W[k].u;
+        sol.lambda[k] = W[k].lam;
+      }
+      sol.z[k] = W[k].z;
+    }
+    sol.objective = calcStageObjective(p, sol.x, sol.u);
+    return sol;
+  };
+
+  // Residuals of the current iterate; returns the max-norms (primal, dual) and mu.
+  auto residuals = [&](double& primal, double& dual, double& mu, double& max_sz) {
+    primal = dual = 0.0;
+    double sz = 0.0;
+    max_sz = 0.0;
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      if (k < N) {
+        a.rd = st.A * a.x + st.c - W[k + 1].x;
+        if (a.nu) a.rd.noalias() += st.B * a.u;
+        primal = std::max(primal, normInf(a.rd));
+      }
+      addProducts(st, a.x, a.u, a.Cx_Du);
+      a.rI = a.Cx_Du - st.d - a.s;
+      primal = std::max(primal, normInf(a.rI));
+      if (a.nu) {
+        a.ru = st.R * a.u + st.r;
+        if (st.S.size()) a.ru.noalias() += st.S * a.x;
+        if (k < N) a.ru.noalias() += st.B.transpose() * a.lam;
+        if (a.nc && st.D.size()) a.ru.noalias() -= st.D.transpose() * a.z;
+        dual = std::max(dual, normInf(a.ru));
+      }
+      if (k > 0) {
+        a.rx = st.Q * a.x + st.q - W[k - 1].lam;
+        if (a.nu && st.S.size()) a.rx.noalias() += st.S.transpose() * a.u;
+        if (k < N) a.rx.noalias() += st.A.transpose() * a.lam;
+        if (a.nc && st.C.size()) a.rx.noalias() -= st.C.transpose() * a.z;
+        dual = std::max(dual, normInf(a.rx));
+      }
+      if (a.nc) {
+        sz += a.s.dot(a.z);
+        max_sz = std::max(max_sz, a.s.cwiseProduct(a.z).maxCoeff());
+      }
+    }
+    mu = m ? sz / m : 0.0;
+  };
+
+  // Farkas: lambda, z certify that no point satisfies the constraints.
+  auto infeasible = [&](double eps) {
+    double v = 0.0, by = 0.0, scale = 0.0;
+    for (int k = 0; k <= N; ++k) {
+      const Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      if (a.nu) {
+        Vec g = Vec::Zero(a.nu);
+        if (k < N) g.noalias() -= st.B.transpose() * a.lam;
+        if (a.nc && st.D.size()) g.noalias() += st.D.transpose() * a.z;
+        v = std::max(v, normInf(g));
+      }
+      if (k > 0) {
+        Vec g = W[k - 1].lam;
+        if (k < N) g.noalias() -= st.A.transpose() * a.lam;
+        if (a.nc && st.C.size()) g.noalias() += st.C.transpose() * a.z;
+        v = std::max(v, normInf(g));
+      }
+      if (k < N) {
+        by += st.c.dot(a.lam);
+        if (k == 0) by += (st.A * p.x0).dot(a.lam);
+        scale = std::max(scale, normInf(a.lam));
+      }
+      if (a.nc) {
+        Vec d = st.d;
+        if (k == 0 && st.C.size()) d -= st.C * p.x0;
+        by += d.dot(a.z);
+        scale = std::max(scale, normInf(a.z));
+      }
+    }
+    return scale > 0.0 && by > 0.0 && v <= eps * by;
+  };
+
+  // The Riccati factorisation at W = z / s; false if some F_k is not positive definite.
+  auto factorize = [&]() {
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      a.w = a.z.cwiseQuotient(a.s);
+      if (k > 0) {
+        a.Qt = st.Q;
+        if (a.nc && st.C.size()) a.Qt.noalias() += st.C.transpose() * a.w.asDiagonal() * st.C;
+      }
+      if (a.nu) {
+        a.Rt = st.R;
+        a.St = st.S.size() ? st.S : Mat::Zero(a.nu, a.nx);
+        if (a.nc && st.D.size()) {
+          a.Rt.noalias() += st.D.transpose() * a.w.asDiagonal() * st.D;
+          if (st.C.size()) a.St.noalias() += st.D.transpose() * a.w.asDiagonal() * st.C;
+        }
+      }
+    }
+    // Square-root form: with P_{k+1} = L L^T, the stage matrix
+    //   M_k = [R~ S~; S~^T Q~] + [L^T B, L^T A]^T [L^T B, L^T A]
+    // is factorised once, M_k = [L11 0; L21 L22] [L11 0; L21 L22]^T: L11 L11^T = F_k,
+    // K_k = -L11^{-T} L21^T and L22 L22^T = P_k. P stays positive semidefinite by
+    // construction (the plain update subtracts and loses definiteness to rounding once
+    // z / s is large). A tiny diagonal shift keeps the factorisation defined where P_k is
+    // singular (unweighted states).
+    auto cholesky = [&](Mat& M, Eigen::LLT<Mat>& llt) {
+      M.diagonal().array() += set.regularization;
+      llt.compute(M);
+      if (llt.info() == Eigen::Success) return true;
+      // Rounding (z / s beyond ~1e12 near the solution): shifted relative to the diagonal.
+      const double scale = M.diagonal().cwiseAbs().maxCoeff();
+      for (double rel : {1e-14, 1e-11}) {
+        M.diagonal().array() += rel * scale;
+        llt.compute(M);
+        if (llt.info() == Eigen::Success) return true;
+      }
+      return false;
+    };
+    {
+      Work& a = W[N];
+      Mat M = a.Qt;
+      if (!cholesky(M, a.llt)) return false;
+      a.P = a.llt.matrixL();  // here: the factor L of P_N
+    }
+    for (int k = N - 1; k >= 0; --k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      const Mat& L1 = W[k + 1].P;  // factor of P_{k+1}
+      const int nu = a.nu, nx = k > 0 ? a.nx : 0;  // P_0 is not needed
+      Mat LBA(a.nx1, nu + nx);
+      if (nu) LBA.leftCols(nu).noalias() = L1.transpose() * st.B;
+      if (nx) LBA.rightCols(nx).noalias() = L1.transpose() * st.A;
+      Mat M(nu + nx, nu + nx);
+      M.noalias() = LBA.transpose() * LBA;
+      if (nu) {
+        M.topLeftCorner(nu, nu) += a.Rt;
+        if (nx) {
+          M.topRightCorner(nu, nx) += a.St;
+          M.bottomLeftCorner(nx, nu) += a.St.transpose();
+        }
+      }
+      if (nx) M.bottomRightCorner(nx, nx) += a.Qt;
+      Eigen::LLT<Mat> llt;
+      if (!cholesky(M, llt)) return false;
+      const Mat L = llt.matrixL();
+      if (nu) {
+        a.L11 = L.topLeftCorner(nu, nu);
+        if (nx) {  // K_0 is not needed: dx_0 = 0
+          a.K = -a.L11.transpose().triangularView<Eigen::Upper>().solve(
+              Mat(L.bottomLeftCorner(nx, nu).transpose()));
+        }
+      }
+      if (nx) a.P = L.bottomRightCorner(nx, nx);
+    }
+    return true;
+  };
+
+  // The Newton equations for right-hand sides b (per stage bu, bx, bd, bI, bc):
+  //   R du + S dx + B^T dl_k - D^T dz + bu = 0,
+  //   Q dx + S^T du + A^T dl_k - dl_{k-1} - C^T dz + bx = 0,
+  //   A dx + B du + bd - dx_{k+1} = 0,   C dx + D du - ds + bI = 0,   Z ds + S dz + bc = 0,
+  // solved through the Riccati factorisation; writes dx, du, dl, ds, dz.
+  auto solveNewton = [&]() {
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      Vec e;  // S^{-1} bc + W bI
+      if (a.nc) e = a.bc.cwiseQuotient(a.s) + a.w.cwiseProduct(a.bI);
+      if (a.nu) {
+        a.rt = a.bu;
+        if (a.nc && st.D.size()) a.rt.noalias() += st.D.transpose() * e;
+      }
+      if (k > 0) {
+        a.qt = a.bx;
+        if (a.nc && st.C.size()) a.qt.noalias() += st.C.transpose() * e;
+      }
+    }
+    W[N].p = W[N].qt;
+    for (int k = N - 1; k >= 0; --k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      const Mat& L1 = W[k + 1].P;
+      a.Pc = L1 * (L1.transpose() * a.bd) + W[k + 1].p;
+      if (a.nu) {
+        a.h = a.rt;
+        a.h.noalias() += st.B.transpose() * a.Pc;
+        a.kff = -a.L11.transpose().triangularView<Eigen::Upper>().solve(
+            a.L11.triangularView<Eigen::Lower>().solve(a.h));
+      }
+      if (k > 0) {
+        a.p = a.qt;
+        a.p.noalias() += st.A.transpose() * a.Pc;
+        if (a.nu) a.p.noalias() += a.K.transpose() * a.h;
+      }
+    }
+    W[0].dx = Vec::Zero(W[0].nx);
+    for (int k = 0; k < N; ++k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      if (a.nu) {
+        a.du = a.kff;
+        if (k > 0) a.du.noalias() += a.K * a.dx;
+      } else {
+        a.du.resize(0);
+      }
+      W[k + 1].dx = st.A * a.dx + a.bd;
+      if (a.nu) W[k + 1].dx.noalias() += st.B * a.du;
+      const Mat& L1 = W[k + 1].P;
+      a.dl = L1 * (L1.transpose() * W[k + 1].dx) + W[k + 1].p;
+    }
+    W[N].du.resize(0);
+    W[N].dl.resize(0);
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      if (!a.nc) {
+        a.ds.resize(0);
+        a.dz.resize(0);
+        continue;
+      }
+      addProducts(p.stages[k], a.dx, a.du, a.ds);  // C dx + D du
+      a.ds += a.bI;
+      a.dz = -(a.bc + a.z.cwiseProduct(a.ds)).cwiseQuotient(a.s);
+    }
+  };
+  // The residuals of the Newton equations at the current direction for right-hand sides
+  // (bu ... bc), written into (bu ... bc); returns their max-norm.
+  auto newtonResidual = [&]() {
+    double r = 0.0;
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      if (a.nu) {
+        a.bu.noalias() += st.R * a.du;
+        if (st.S.size() && k > 0) a.bu.noalias() += st.S * a.dx;
+        if (k < N) a.bu.noalias() += st.B.transpose() * a.dl;
+        if (a.nc && st.D.size()) a.bu.noalias() -= st.D.transpose() * a.dz;
+        r = std::max(r, normInf(a.bu));
+      }
+      if (k > 0) {
+        a.bx.noalias() += st.Q * a.dx;
+        a.bx -= W[k - 1].dl;
+        if (a.nu && st.S.size()) a.bx.noalias() += st.S.transpose() * a.du;
+        if (k < N) a.bx.noalias() += st.A.transpose() * a.dl;
+        if (a.nc && st.C.size()) a.bx.noalias() -= st.C.transpose() * a.dz;
+        r = std::max(r, normInf(a.bx));
+      }
+      if (k < N) {
+        a.bd.noalias() += st.A * a.dx;
+        if (a.nu) a.bd.noalias() += st.B * a.du;
+        a.bd -= W[k + 1].dx;
+        r = std::max(r, normInf(a.bd));
+      }
+      if (a.nc) {
+        Vec cd;
+        addProducts(st, a.dx, a.du, cd);
+        a.bI += cd - a.ds;
+        a.bc += a.z.cwiseProduct(a.ds) + a.s.cwiseProduct(a.dz);
+        r = std::max({r, normInf(a.bI), normInf(a.bc)});
+      }
+    }
+    return r;
+  };
+  // One Newton direction for the complementarity right-hand side rc[k] (s z + corrector
+  // terms - sigma mu), refined on the unreduced equations: large z / s near the solution
+  // costs the reduced (Riccati) solve accuracy in the multipliers, which the refinement
+  // gives back.
+  std::vector<Vec> rc(N + 1);
+  auto direction = [&]() {
+    auto setRhs = [&]() {
+      for (int k = 0; k <= N; ++k) {
+        Work& a = W[k];
+        a.bu = a.ru;
+        a.bx = a.rx;
+        a.bd = a.rd;
+        a.bI = a.rI;
+        a.bc = rc[k];
+      }
+    };
+    setRhs();
+    solveNewton();
+    for (int step = 0; step < 2; ++step) {
+      setRhs();
+      const double r = newtonResidual();
+      double scale = 0.0;
+      for (const Work& a : W) {
+        scale = std::max({scale, normInf(a.ru), normInf(a.rx), normInf(a.rd), normInf(a.rI)});
+      }
+      if (r <= 1e-3 * set.tolerance * (1.0 + scale)) break;
+      for (Work& a : W) {  // keep the direction, solve for its correction
+        a.dx0 = a.dx;
+        a.du0 = a.du;
+        a.dl0 = a.dl;
+        a.ds0 = a.ds;
+        a.dz0 = a.dz;
+      }
+      solveNewton();
+      for (Work& a : W) {
+        a.dx += a.dx0;
+        a.du += a.du0;
+        a.dl += a.dl0;
+        a.ds += a.ds0;
+        a.dz += a.dz0;
+      }
+    }
+  };
+
+  auto maxStep = [&]() {  // the largest step keeping s, z >= 0 (may exceed 1)
+    double alpha = std::numeric_limits<double>::infinity();
+    for (const Work& a : W) {
+      for (int i = 0; i < a.nc; ++i) {
+        if (a.ds[i] < 0.0) alpha = std::min(alpha, -a.s[i] / a.ds[i]);
+        if (a.dz[i] < 0.0) alpha = std::min(alpha, -a.z[i] / a.dz[i]);
+      }
+    }
+    return alpha;
+  };
+
+  std::vector<Work> saved;
+  int saved_at = -1, first_met = -1;
+  auto restoreSaved = [&]() {
+    if (saved_at < 0) return false;
+    W.swap(saved);
+    return true;
+  };
+  for (int it = 0; it <= set.max_iterations; ++it) {
+    double primal, dual, mu, max_sz;
+    residuals(primal, dual, mu, max_sz);
+    double objective = 0.0;
+    for (int k = 0; k <= N; ++k) {
+      const Work& a = W[k];
+      const QpStage& st = p.stages[k];
+      if (a.nu) {
+        objective += 0.5 * a.u.dot(st.R * a.u) + st.r.dot(a.u);
+        if (st.S.size()) objective += a.u.dot(st.S * a.x);
+      }
+      if (k > 0) objective += 0.5 * a.x.dot(st.Q * a.x) + st.q.dot(a.x);
+    }
+    // Every pair decided as well: min(s_i, z_i) <= tol (1 + max(s_i, z_i)), so that a
+    // weakly active constraint does not leave the inputs off by ~tol / z_i where the cost
+    // barely sees them (an MPC's input weight is tiny).
+    bool decided = true;
+    for (const Work& a : W) {
+      for (int i = 0; i < a.nc && decided; ++i) {
+        decided = std::min(a.s[i], a.z[i]) <= set.tolerance * (1.0 + std::max(a.s[i], a.z[i]));
+      }
+    }
+    const bool residuals_met = primal <= set.tolerance * (1.0 + scale_p) &&
+                               dual <= set.tolerance * (1.0 + scale_d) &&
+                               max_sz <= set.tolerance * (1.0 + std::abs(objective));
+    const bool converged = residuals_met && decided;
+    // Where rounding keeps a pair from being decided (a degenerate constraint: s_i and
+    // z_i both tend to 0), the last iterate that met the residual tests is the answer,
+    // a few iterations after the first one did.
+    if (residuals_met) {
+      saved = std::vector<Work>(W);  // the iterate (and, cheaply enough, its workspace)
+      saved_at = it;
+      if (first_met < 0) first_met = it;
+    }
+    if (!converged && first_met >= 0 && it - first_met >= 6) {
+      W.swap(saved);
+      return finish(QpStatus::Solved, saved_at);
+    }
+    if (converged) return finish(QpStatus::Solved, it);
+    if (it >= 3 && infeasible(set.infeasibility_tolerance)) return finish(QpStatus::Infeasible, it);
+    if (it == set.max_iterations) break;
+    if (!factorize()) {
+      if (restoreSaved()) return finish(QpStatus::Solved, saved_at);
+      return finish(QpStatus::NotConvex, it);
+    }
+    // Predictor (affine scaling).
+    for (int k = 0; k <= N; ++k) rc[k] = W[k].s.cwiseProduct(W[k].z);
+    direction();
+    const double alpha_aff = std::min(1.0, maxStep());
+    double mu_aff = 0.0;
+    for (Work& a : W) {
+      if (!a.nc) continue;
+      mu_aff += (a.s + alpha_aff * a.ds).dot(a.z + alpha_aff * a.dz);
+      a.ds_aff = a.ds;
+      a.dz_aff = a.dz;
+    }
+    mu_aff = m ? mu_aff / m : 0.0;
+    const double sigma = mu > 0.0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
+    // Corrector.
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      if (!a.nc) continue;
+      rc[k] = a.s.cwiseProduct(a.z) + a.ds_aff.cwiseProduct(a.dz_aff) -
+              Vec::Constant(a.nc, sigma * mu);
+    }
+    direction();
+    const double alpha = std::min(1.0, set.step_fraction * maxStep());
+    for (int k = 0; k <= N; ++k) {
+      Work& a = W[k];
+      if (k > 0) a.x += alpha * a.dx;
+      if (a.nu) a.u += alpha * a.du;
+      if (k < N) a.lam += alpha * a.dl;
+      if (a.nc) {
+        a.s += alpha * a.ds;
+        a.z += alpha * a.dz;
+      }
+    }
+    if (!(alpha > 0.0) || !std::isfinite(alpha)) break;
+  }
+  if (restoreSaved()) return finish(QpStatus::Solved, saved_at);
+  if (infeasible(std::sqrt(set.infeasibility_tolerance))) {
+    return finish(QpStatus::Infeasible, set.max_iterations);
+  }
+  return finish(QpStatus::MaxIterations, set.max_iterations);
+}
+
+}  // namespace trotlab
