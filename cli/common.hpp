@@ -41,6 +41,7 @@ void addGaitCommand(CLI::App& app);
 void addLegInertiaCommand(CLI::App& app);
 void addRolloutCommand(CLI::App& app);
 void addReplayCommand(CLI::App& app);
+void addQpCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 void addSweepCommand(CLI::App& app);
 void addTuneCommand(CLI::App& app);

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addLegInertiaCommand(app);
   trotlab::cli::addRolloutCommand(app);
   trotlab::cli::addReplayCommand(app);
+  trotlab::cli::addQpCommand(app);
   trotlab::cli::addStudyCommand(app);
   trotlab::cli::addSweepCommand(app);
   trotlab::cli::addTuneCommand(app);

@@ -157,8 +157,8 @@ void checkUniqueKeys(const YAML::Node& node, const std::string& name, int depth 
 }
 }  // namespace
 
-YAML::Node loadYamlFile(const fs::path& path, const std::string& what) {
-  const std::string text = readInputFile(path, what, kMaxConfigBytes);
+YAML::Node loadYamlFile(const fs::path& path, const std::string& what, std::size_t max_bytes) {
+  const std::string text = readInputFile(path, what, max_bytes);
   const std::string name = what + ": '" + path.string() + "'";
   checkYamlFlowNesting(text, name, kMaxNesting);
   // Documents are counted from their markers: yaml-cpp's LoadAll never returns on some

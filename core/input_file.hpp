@@ -18,6 +18,7 @@ namespace trotlab {
 inline constexpr std::size_t kMaxConfigBytes = std::size_t{4} << 20;  ///< YAML files
 inline constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;   ///< URDF files
 inline constexpr std::size_t kMaxTableBytes = std::size_t{256} << 20; ///< CSV tables
+inline constexpr std::size_t kMaxQpFileBytes = std::size_t{64} << 20; ///< exported QPs (JSON)
 /// Deepest element or flow-collection nesting accepted (URDF needs 4, configs 3).
 inline constexpr int kMaxNesting = 64;
 
@@ -31,6 +32,7 @@ void checkXmlNesting(const std::string& text, const std::string& what, int max_d
 
 /// Reads a YAML file holding one document (size capped, flow nesting bounded); InputError
 /// naming `what` on anything else: unreadable, not YAML, several documents.
-YAML::Node loadYamlFile(const std::filesystem::path& path, const std::string& what);
+YAML::Node loadYamlFile(const std::filesystem::path& path, const std::string& what,
+                        std::size_t max_bytes = kMaxConfigBytes);
 
 }  // namespace trotlab

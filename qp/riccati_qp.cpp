@@ -23,6 +23,8 @@ struct Work {
   Mat P;        // the lower Cholesky factor of P_k (k >= 1)
   Mat L11, K;  // factor of F_k, gain K_k
   Eigen::LLT<Mat> llt;
+  Mat M, LBA;                           // the stage matrix and [L^T B, L^T A]
+  Vec e;                                // scratch
   Vec p, kff, qt, rt, h, Pc;            // linear terms of one right-hand side
   Vec dx, du, dl, ds, dz;
   Vec dx0, du0, dl0, ds0, dz0;          // a direction being refined
@@ -231,8 +233,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     };
     {
       Work& a = W[N];
-      Mat M = a.Qt;
-      if (!cholesky(M, a.llt)) return false;
+      a.M = a.Qt;
+      if (!cholesky(a.M, a.llt)) return false;
       a.P = a.llt.matrixL();  // here: the factor L of P_N
     }
     for (int k = N - 1; k >= 0; --k) {
@@ -240,11 +242,15 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       const QpStage& st = p.stages[k];
       const Mat& L1 = W[k + 1].P;  // factor of P_{k+1}
       const int nu = a.nu, nx = k > 0 ? a.nx : 0;  // P_0 is not needed
-      Mat LBA(a.nx1, nu + nx);
-      if (nu) LBA.leftCols(nu).noalias() = L1.transpose() * st.B;
-      if (nx) LBA.rightCols(nx).noalias() = L1.transpose() * st.A;
-      Mat M(nu + nx, nu + nx);
-      M.noalias() = LBA.transpose() * LBA;
+      Mat& LBA = a.LBA;
+      LBA.resize(a.nx1, nu + nx);
+      // Products of stage-sized blocks (a few dozen rows): coefficient-based (lazy)
+      // products, cheaper at these sizes than the blocked kernels with their packing.
+      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().lazyProduct(st.B);
+      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().lazyProduct(st.A);
+      Mat& M = a.M;
+      M.resize(nu + nx, nu + nx);
+      M.noalias() = LBA.transpose().lazyProduct(LBA);
       if (nu) {
         M.topLeftCorner(nu, nu) += a.Rt;
         if (nx) {
@@ -253,17 +259,17 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
         }
       }
       if (nx) M.bottomRightCorner(nx, nx) += a.Qt;
-      Eigen::LLT<Mat> llt;
+      Eigen::LLT<Mat>& llt = a.llt;
       if (!cholesky(M, llt)) return false;
-      const Mat L = llt.matrixL();
+      const Mat& L = llt.matrixLLT();  // lower triangle: the factor (upper: stale)
       if (nu) {
-        a.L11 = L.topLeftCorner(nu, nu);
+        a.L11 = L.topLeftCorner(nu, nu).triangularView<Eigen::Lower>();
         if (nx) {  // K_0 is not needed: dx_0 = 0
           a.K = -a.L11.transpose().triangularView<Eigen::Upper>().solve(
               Mat(L.bottomLeftCorner(nx, nu).transpose()));
         }
       }
-      if (nx) a.P = L.bottomRightCorner(nx, nx);
+      if (nx) a.P = L.bottomRightCorner(nx, nx).triangularView<Eigen::Lower>();
     }
     return true;
   };
@@ -277,7 +283,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     for (int k = 0; k <= N; ++k) {
       Work& a = W[k];
       const QpStage& st = p.stages[k];
-      Vec e;  // S^{-1} bc + W bI
+      Vec& e = a.e;  // S^{-1} bc + W bI
       if (a.nc) e = a.bc.cwiseQuotient(a.s) + a.w.cwiseProduct(a.bI);
       if (a.nu) {
         a.rt = a.bu;
@@ -364,9 +370,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
         r = std::max(r, normInf(a.bd));
       }
       if (a.nc) {
-        Vec cd;
-        addProducts(st, a.dx, a.du, cd);
-        a.bI += cd - a.ds;
+        addProducts(st, a.dx, a.du, a.e);
+        a.bI += a.e - a.ds;
         a.bc += a.z.cwiseProduct(a.ds) + a.s.cwiseProduct(a.dz);
         r = std::max({r, normInf(a.bI), normInf(a.bc)});
       }
@@ -378,6 +383,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   // costs the reduced (Riccati) solve accuracy in the multipliers, which the refinement
   // gives back.
   std::vector<Vec> rc(N + 1);
+  double mu_now = 0.0;  // the iterate's mean complementarity (a residual scale)
   auto direction = [&]() {
     auto setRhs = [&]() {
       for (int k = 0; k <= N; ++k) {
@@ -394,11 +400,13 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     for (int step = 0; step < 2; ++step) {
       setRhs();
       const double r = newtonResidual();
-      double scale = 0.0;
+      double scale = mu_now;
       for (const Work& a : W) {
         scale = std::max({scale, normInf(a.ru), normInf(a.rx), normInf(a.rd), normInf(a.rI)});
       }
-      if (r <= 1e-3 * set.tolerance * (1.0 + scale)) break;
+      // Accurate enough: far below the iterate's own residuals (the step need not be
+      // more exact than the distance to the solution), or at the rounding floor.
+      if (r <= 1e-3 * scale || r <= 1e-3 * set.tolerance * (1.0 + scale)) break;
       for (Work& a : W) {  // keep the direction, solve for its correction
         a.dx0 = a.dx;
         a.du0 = a.du;
@@ -474,8 +482,11 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       return finish(QpStatus::Solved, saved_at);
     }
     if (converged) return finish(QpStatus::Solved, it);
-    if (it >= 3 && infeasible(set.infeasibility_tolerance)) return finish(QpStatus::Infeasible, it);
+    if (it >= 3 && it % 3 == 0 && infeasible(set.infeasibility_tolerance)) {
+      return finish(QpStatus::Infeasible, it);
+    }
     if (it == set.max_iterations) break;
+    mu_now = mu;
     if (!factorize()) {
       if (restoreSaved()) return finish(QpStatus::Solved, saved_at);
       return finish(QpStatus::NotConvex, it);
@@ -501,7 +512,10 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
               Vec::Constant(a.nc, sigma * mu);
     }
     direction();
-    const double alpha = std::min(1.0, set.step_fraction * maxStep());
+    // The fraction to the boundary tends to 1 with mu (superlinear convergence at the end).
+    const double tau = std::clamp(1.0 - 10.0 * mu / (1.0 + std::abs(objective)),
+                                  set.step_fraction, 1.0 - 1e-8);
+    const double alpha = std::min(1.0, tau * maxStep());
     for (int k = 0; k <= N; ++k) {
       Work& a = W[k];
       if (k > 0) a.x += alpha * a.dx;

@@ -58,3 +58,9 @@ add_test(NAME replay_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh $<TARGET_FILE:trotlab>
           ${CMAKE_CURRENT_BINARY_DIR}/replay_test_tmp ${PROJECT_SOURCE_DIR})
 set_tests_properties(replay_test PROPERTIES TIMEOUT 300)
+
+# trotlab qp solve on exported QPs (tests/qp_test.sh): the solvers agree, bad files refused.
+add_test(NAME qp_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/qp_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/qp_test_tmp)
+set_tests_properties(qp_test PROPERTIES TIMEOUT 200)
