@@ -246,19 +246,18 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       LBA.resize(a.nx1, nu + nx);
       // Products of stage-sized blocks (a few dozen rows): coefficient-based (lazy)
       // products, cheaper at these sizes than the blocked kernels with their packing.
-      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().lazyProduct(st.B);
-      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().lazyProduct(st.A);
+      // L^T is upper triangular (half the products); M is symmetric and the Cholesky
+      // factorisation reads its lower triangle only, so only that is formed (a rank update).
+      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().triangularView<Eigen::Upper>() * st.B;
+      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().triangularView<Eigen::Upper>() * st.A;
       Mat& M = a.M;
       M.resize(nu + nx, nu + nx);
-      M.noalias() = LBA.transpose().lazyProduct(LBA);
       if (nu) {
-        M.topLeftCorner(nu, nu) += a.Rt;
-        if (nx) {
-          M.topRightCorner(nu, nx) += a.St;
-          M.bottomLeftCorner(nx, nu) += a.St.transpose();
-        }
+        M.topLeftCorner(nu, nu) = a.Rt;
+        if (nx) M.bottomLeftCorner(nx, nu) = a.St.transpose();
       }
-      if (nx) M.bottomRightCorner(nx, nx) += a.Qt;
+      if (nx) M.bottomRightCorner(nx, nx) = a.Qt;
+      M.selfadjointView<Eigen::Lower>().rankUpdate(LBA.transpose());
       Eigen::LLT<Mat>& llt = a.llt;
       if (!cholesky(M, llt)) return false;
       const Mat& L = llt.matrixLLT();  // lower triangle: the factor (upper: stale)

@@ -88,7 +88,7 @@ config_of() {
 # its duration from below.
 has_timed_events() {
   local cfg
-  [[ $1 == *--push* || $1 == *--switch* ]] && return 0
+  [[ $1 == *--push* || $1 == *--switch* || $1 == *--export-qp* ]] && return 0
   cfg=$(config_of "$1")
   [ -n "$cfg" ] && [ -f "$W/$cfg" ] && grep -Eq '(pushes|switches):' "$W/$cfg" && return 0
   return 1
