@@ -44,22 +44,14 @@ void runQpSolve(const QpArgs& a) {
   RiccatiQpSolver riccati;
   for (int k = 0; k < a.repeat; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (a.solver == "dense") {
-      const QpSolution s = solveDenseQp(dense);
+    if (a.solver != "riccati-ipm") {
+      const QpSolution s = a.solver == "dense" ? solveDenseQp(dense) : sparse.solve(f.flat);
       times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       o.status = s.status;
       o.iterations = s.iterations;
       o.objective = s.objective;
       o.x = s.x;
-      if (k == 0) o.kkt = calcKktResiduals(dense, s);
-    } else if (a.solver == "sparse-ipm") {
-      const QpSolution s = sparse.solve(f.flat);
-      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      o.status = s.status;
-      o.iterations = s.iterations;
-      o.objective = s.objective;
-      o.x = s.x;
-      if (k == 0) o.kkt = calcKktResiduals(f.flat, s);
+      if (k == 0) o.kkt = a.solver == "dense" ? calcKktResiduals(dense, s) : calcKktResiduals(f.flat, s);
     } else {
       const StageQpSolution s = riccati.solve(f.stages);
       times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -442,8 +442,7 @@ TEST(Mpc, WarmStartsDoNotChangeTheOptimum) {
 // The sparse formulation's stage QP along a trot (contact patterns changing from interval
 // to interval, friction tight enough for active pyramids): the Riccati interior point
 // reaches the optimum of the dense solver on the same problem in general form (relative
-// objective difference below 1e-8) with KKT residuals below 1e-8; and the condensed QP's
-// optimum is the same forces.
+// objective difference below 1e-8) with KKT residuals below 1e-8.
 TEST(Mpc, RiccatiReachesTheDenseOptimumOfTheStageQp) {
   const Model& model = *hyqreal();
   MpcSettings s;

@@ -116,65 +116,63 @@ TEST(RiccatiQp, WithoutConstraintsOneNewtonStepIsTheLqrSolution) {
   EXPECT_LT(relativeDifference(s.objective, ref.objective), 1e-10);
 }
 
+/// A scalar problem x_{k+1} = x_k + u_k, k = 0..N-1, cost x^2 + u^2, no constraints yet.
+StageQp scalarChain(int N) {
+  StageQp p;
+  p.x0 = Vec::Zero(1);
+  p.stages.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    QpStage& s = p.stages[k];
+    const int nu = k < N ? 1 : 0;
+    s.Q = Mat::Identity(1, 1);
+    s.q = Vec::Zero(1);
+    s.R = Mat::Identity(nu, nu);
+    s.r = Vec::Zero(nu);
+    if (k < N) {
+      s.A = Mat::Identity(1, 1);
+      s.B = Mat::Identity(1, 1);
+      s.c = Vec::Zero(1);
+    }
+    s.C = Mat::Zero(0, 1);
+    s.D = Mat::Zero(0, nu);
+    s.d = Vec::Zero(0);
+  }
+  return p;
+}
+
 TEST(RiccatiQp, ReportsInfeasibleProblems) {
   RiccatiQpSolver solver;
-  // Per stage: u >= 1 and u <= 0.
+  // In one stage: u_1 >= 1 and u_1 <= 0.
   {
-    StageQp p;
-    p.x0 = Vec::Zero(1);
-    p.stages.resize(3);
-    for (int k = 0; k <= 2; ++k) {
-      QpStage& s = p.stages[k];
-      const int nu = k < 2 ? 1 : 0;
-      s.Q = Mat::Identity(1, 1);
-      s.q = Vec::Zero(1);
-      s.R = Mat::Identity(nu, nu);
-      s.r = Vec::Zero(nu);
-      s.S = Mat::Zero(nu, 1);
-      if (k < 2) {
-        s.A = Mat::Identity(1, 1);
-        s.B = Mat::Identity(1, 1);
-        s.c = Vec::Zero(1);
-      }
-      s.C = Mat::Zero(2 * nu, 1);
-      s.D = Mat::Zero(2 * nu, nu);
-      s.d = Vec::Zero(2 * nu);
-      if (nu) {
-        s.D << 1, -1;
-        s.d << (k == 1 ? 1.0 : -5.0), 0.0;
-      }
-    }
+    StageQp p = scalarChain(2);
+    QpStage& s = p.stages[1];
+    s.C = Mat::Zero(2, 1);
+    s.D = Mat(2, 1);
+    s.D << 1, -1;
+    s.d = Vec(2);
+    s.d << 1.0, 0.0;
     EXPECT_EQ(solver.solve(p).status, QpStatus::Infeasible);
+    EXPECT_FALSE(solveDenseQp(p.toSparse().toDense()).ok());  // the reference agrees
   }
   // Through the dynamics: x_2 = x_0 + u_0 + u_1 with |u| <= 1 cannot reach x_2 >= 5.
   {
-    StageQp p;
-    p.x0 = Vec::Zero(1);
-    p.stages.resize(3);
-    for (int k = 0; k <= 2; ++k) {
+    StageQp p = scalarChain(2);
+    for (int k = 0; k < 2; ++k) {
       QpStage& s = p.stages[k];
-      const int nu = k < 2 ? 1 : 0;
-      s.Q = Mat::Identity(1, 1);
-      s.q = Vec::Zero(1);
-      s.R = Mat::Identity(nu, nu);
-      s.r = Vec::Zero(nu);
-      if (k < 2) {
-        s.A = Mat::Identity(1, 1);
-        s.B = Mat::Identity(1, 1);
-        s.c = Vec::Zero(1);
-        s.C = Mat::Zero(2, 1);
-        s.D = Mat(2, 1);
-        s.D << 1, -1;
-        s.d = Vec::Constant(2, -1.0);
-      } else {
-        s.C = Mat::Identity(1, 1);
-        s.D = Mat::Zero(1, 0);
-        s.d = Vec::Constant(1, 5.0);
-      }
+      s.C = Mat::Zero(2, 1);
+      s.D = Mat(2, 1);
+      s.D << 1, -1;
+      s.d = Vec::Constant(2, -1.0);
     }
+    p.stages[2].C = Mat::Identity(1, 1);
+    p.stages[2].D = Mat::Zero(1, 0);
+    p.stages[2].d = Vec::Constant(1, 5.0);
+    EXPECT_EQ(solver.solve(p).status, QpStatus::Infeasible);
+    EXPECT_FALSE(solveDenseQp(p.toSparse().toDense()).ok());
+    p.stages[2].d[0] = 1.5;  // reachable: solved, on the bound
     const StageQpSolution s = solver.solve(p);
-    EXPECT_EQ(s.status, QpStatus::Infeasible);
-    EXPECT_FALSE(solveDenseQp(p.toSparse().toDense()).ok());  // the reference agrees
+    ASSERT_TRUE(s.ok());
+    EXPECT_NEAR(s.x[2][0], 1.5, 1e-8);
   }
 }
 
