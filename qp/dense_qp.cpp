@@ -56,7 +56,8 @@ namespace {
 // Goldfarb-Idnani dual active-set method with the factor updates of the original paper:
 // with H = L L^T and the active normals N, L^-1 N = Q [R; 0] and J = L^-T Q. Adding a
 // constraint rotates d = J^T n (Givens) and appends a column to R; dropping one removes a
-// column of R and restores its triangular form by Givens rotations, applied to J as well.
+// column of R and restores its triangular form by Givens rotations, applied to Q as well
+// (J itself is never formed: its products are a triangular solve with L and one with Q).
 // Each active-set change costs O(n^2). J is formed only once a constraint is violated at the
 // unconstrained minimum (the common case in the MPC needs just one Cholesky solve).
 class GoldfarbIdnani {
@@ -132,22 +133,14 @@ class GoldfarbIdnani {
     return false;
   }
 
-  void formJ() {
-    if (have_J_) return;
-    // J = L^-T, by column-wise forward substitution for L^-1 (lower triangular).
-    const Eigen::MatrixXd& LLT = llt_.matrixLLT();  // lower triangle holds L
-    Eigen::MatrixXd Li = Eigen::MatrixXd::Zero(n_, n_);
-    for (int j = 0; j < n_; ++j) {
-      Li(j, j) = 1.0 / LLT(j, j);
-      for (int i = j + 1; i < n_; ++i) {
-        double acc = 0.0;
-        for (int k = j; k < i; ++k) acc += LLT(i, k) * Li(k, j);
-        Li(i, j) = -acc / LLT(i, i);
-      }
-    }
-    J_ = Li.transpose();
+  void formQ() {
+    if (have_Q_) return;
+    // J = L^-T Q is kept as its orthogonal factor Q (here: Q = I): products with J are
+    // a triangular solve with L and a product with Q, so L^-T (an n^3 / 3 solve, most of a
+    // condensed MPC solve's time) is never formed.
+    Q_ = Eigen::MatrixXd::Identity(n_, n_);
     R_ = Eigen::MatrixXd::Zero(n_, n_);
-    have_J_ = true;
+    have_Q_ = true;
   }
 
   // Appends normal `d = J^T n` to the factors; false if n depends on the active normals.
@@ -161,9 +154,9 @@ class GoldfarbIdnani {
       d[j - 1] = h;
       d[j] = 0.0;
       for (int k = 0; k < n_; ++k) {
-        const double u = J_(k, j - 1), v = J_(k, j);
-        J_(k, j - 1) = c * u + s * v;
-        J_(k, j) = -s * u + c * v;
+        const double u = Q_(k, j - 1), v = Q_(k, j);
+        Q_(k, j - 1) = c * u + s * v;
+        Q_(k, j) = -s * u + c * v;
       }
     }
     if (std::abs(d[q]) <= 1e-12 * std::max(1.0, d.norm())) return false;
@@ -187,9 +180,9 @@ class GoldfarbIdnani {
         R_(i + 1, col) = -s * u + c * v;
       }
       for (int r = 0; r < n_; ++r) {
-        const double u = J_(r, i), v = J_(r, i + 1);
-        J_(r, i) = c * u + s * v;
-        J_(r, i + 1) = -s * u + c * v;
+        const double u = Q_(r, i), v = Q_(r, i + 1);
+        Q_(r, i) = c * u + s * v;
+        Q_(r, i + 1) = -s * u + c * v;
       }
     }
     ids_.erase(ids_.begin() + k);
@@ -202,15 +195,16 @@ class GoldfarbIdnani {
   // One constraint into the active set, dropping others as needed (Goldfarb-Idnani step 2).
   // Returns false when the problem is infeasible.
   bool addConstraint(int p, int& iter) {
-    formJ();
+    formQ();
     const Eigen::VectorXd np = normal(p);
     const double inf = std::numeric_limits<double>::infinity();
     double u_p = 0.0;
     while (true) {
       ++iter;
       const int q = static_cast<int>(ids_.size());
-      Eigen::VectorXd d = J_.transpose() * np;
-      const Eigen::VectorXd z = J_.rightCols(n_ - q) * d.tail(n_ - q);  // primal direction
+      // d = J^T n = Q^T L^-1 n; primal direction z = J2 d2 = L^-T Q2 d2.
+      Eigen::VectorXd d = Q_.transpose() * llt_.matrixL().solve(np);
+      const Eigen::VectorXd z = llt_.matrixU().solve(Q_.rightCols(n_ - q) * d.tail(n_ - q));
       Eigen::VectorXd r(q);
       if (q > 0) {
         r = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solve(d.head(q));
@@ -285,8 +279,8 @@ class GoldfarbIdnani {
   int n_ = 0;
   const std::vector<int>* guess_ = nullptr;
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  bool have_J_ = false;
-  Eigen::MatrixXd J_, R_;
+  bool have_Q_ = false;
+  Eigen::MatrixXd Q_, R_;  // J = L^-T Q_; the active normals L^-1 N = Q_ [R_; 0]
   Eigen::VectorXd x_;
   std::vector<int> ids_;  // active constraints (equality e as -e-1)
   Eigen::VectorXd u_;     // their multipliers

@@ -193,11 +193,14 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   };
 
   // The Riccati factorisation at W = z / s; false if some F_k is not positive definite.
+  double w_max = 0.0;  // the largest z_i / s_i of the last factorisation
   auto factorize = [&]() {
+    w_max = 0.0;
     for (int k = 0; k <= N; ++k) {
       Work& a = W[k];
       const QpStage& st = p.stages[k];
       a.w = a.z.cwiseQuotient(a.s);
+      if (a.nc) w_max = std::max(w_max, a.w.maxCoeff());
       if (k > 0) {
         a.Qt = st.Q;
         if (a.nc && st.C.size()) a.Qt.noalias() += st.C.transpose() * a.w.asDiagonal() * st.C;
@@ -396,6 +399,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     };
     setRhs();
     solveNewton();
+    // While z / s stays moderate the reduced solve is accurate: no refinement needed.
+    if (w_max < 1e6) return;
     for (int step = 0; step < 2; ++step) {
       setRhs();
       const double r = newtonResidual();
@@ -435,11 +440,24 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     return alpha;
   };
 
-  std::vector<Work> saved;
+  // The last iterate that met the residual tests: x, u, lambda, s, z per stage.
+  struct Iterate {
+    Vec x, u, lam, s, z;
+  };
+  std::vector<Iterate> saved(N + 1);
   int saved_at = -1, first_met = -1;
+  auto save = [&]() {
+    for (int k = 0; k <= N; ++k) saved[k] = {W[k].x, W[k].u, W[k].lam, W[k].s, W[k].z};
+  };
   auto restoreSaved = [&]() {
     if (saved_at < 0) return false;
-    W.swap(saved);
+    for (int k = 0; k <= N; ++k) {
+      W[k].x = saved[k].x;
+      W[k].u = saved[k].u;
+      W[k].lam = saved[k].lam;
+      W[k].s = saved[k].s;
+      W[k].z = saved[k].z;
+    }
     return true;
   };
   for (int it = 0; it <= set.max_iterations; ++it) {
@@ -472,12 +490,12 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     // z_i both tend to 0), the last iterate that met the residual tests is the answer,
     // a few iterations after the first one did.
     if (residuals_met) {
-      saved = std::vector<Work>(W);  // the iterate (and, cheaply enough, its workspace)
+      save();
       saved_at = it;
       if (first_met < 0) first_met = it;
     }
     if (!converged && first_met >= 0 && it - first_met >= 6) {
-      W.swap(saved);
+      restoreSaved();
       return finish(QpStatus::Solved, saved_at);
     }
     if (converged) return finish(QpStatus::Solved, it);
