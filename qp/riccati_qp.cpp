@@ -10,42 +10,105 @@ namespace trotlab {
 
 namespace {
 
-using Mat = Eigen::MatrixXd;
-using Vec = Eigen::VectorXd;
+// Stage-sized blocks: dynamic, or bounded (stack storage, no heap, the sizes of an MPC's
+// stages: nx <= 12, nu <= 12, nc <= 24) where every stage fits.
+struct DynamicSizes {
+  using VecX = Eigen::VectorXd;
+  using VecU = Eigen::VectorXd;
+  using VecC = Eigen::VectorXd;
+  using MatXX = Eigen::MatrixXd;
+  using MatXU = Eigen::MatrixXd;
+  using MatUX = Eigen::MatrixXd;
+  using MatUU = Eigen::MatrixXd;
+  using MatCX = Eigen::MatrixXd;
+  using MatCU = Eigen::MatrixXd;
+  using MatMM = Eigen::MatrixXd;
+  using MatXM = Eigen::MatrixXd;
+};
+template <int NX, int NU, int NC>
+struct BoundedSizes {
+  static constexpr int kNx = NX, kNu = NU, kNc = NC;
+  template <int R, int C>
+  using M = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, R, C>;
+  template <int R>
+  using V = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, R, 1>;
+  using VecX = V<NX>;
+  using VecU = V<NU>;
+  using VecC = V<NC>;
+  using MatXX = M<NX, NX>;
+  using MatXU = M<NX, NU>;
+  using MatUX = M<NU, NX>;
+  using MatUU = M<NU, NU>;
+  using MatCX = M<NC, NX>;
+  using MatCU = M<NC, NU>;
+  using MatMM = M<NU + NX, NU + NX>;
+  using MatXM = M<NX, NU + NX>;
+};
+using MpcSizes = BoundedSizes<12, 12, 24>;
 
-/// One stage's iterate, residuals and factorisation (sizes kept between solves).
+/// One stage's data (copied), iterate, residuals and factorisation (kept between solves).
+template <class T>
 struct Work {
+  using VecX = typename T::VecX;
+  using VecU = typename T::VecU;
+  using VecC = typename T::VecC;
   int nx = 0, nu = 0, nc = 0, nx1 = 0;  // nx1 = nx of the next stage (0 at k = N)
-  Vec x, u, lam, s, z;                  // lam: multiplier of x_{k+1} = A x + B u + c
-  Vec rd, ru, rx, rI;                   // dynamics, stationarity (u, x), inequalities
-  Vec w;                                // z / s
-  Mat Qt, St, Rt;                       // modified Hessian blocks
-  Mat P;        // the lower Cholesky factor of P_k (k >= 1)
-  Mat L11, K;  // factor of F_k, gain K_k
-  Eigen::LLT<Mat> llt;
-  Mat M, LBA;                           // the stage matrix and [L^T B, L^T A]
-  Vec e;                                // scratch
-  Vec p, kff, qt, rt, h, Pc;            // linear terms of one right-hand side
-  Vec dx, du, dl, ds, dz;
-  Vec dx0, du0, dl0, ds0, dz0;          // a direction being refined
-  Vec bu, bx, bd, bI, bc;               // right-hand sides of the Newton equations
-  Vec ds_aff, dz_aff;
-  Vec Cx_Du;                            // C x + D u
+  typename T::MatXX A, Q;               // the stage's data
+  typename T::MatXU B;
+  typename T::MatUX S;
+  typename T::MatUU R;
+  typename T::MatCX C;
+  typename T::MatCU D;
+  VecX c, q;
+  VecU r;
+  VecC d;
+  VecX x, lam;                          // lam: multiplier of x_{k+1} = A x + B u + c
+  VecU u;
+  VecC s, z;
+  VecX rd, rx;                          // dynamics, stationarity in x
+  VecU ru;                              // stationarity in u
+  VecC rI, w;                           // inequalities, z / s
+  typename T::MatXX Qt, P;              // modified Q; the lower Cholesky factor of P_k
+  typename T::MatUX St, K;              // modified S; gain K_k
+  typename T::MatUU Rt, L11;            // modified R; factor of F_k
+  Eigen::LLT<typename T::MatMM> llt;
+  typename T::MatMM M;                  // the stage matrix
+  typename T::MatXM LBA;                // [L^T B, L^T A]
+  VecC e;                               // scratch
+  VecX p, qt, Pc;                       // linear terms of one right-hand side
+  VecU kff, rt, h;
+  VecX dx, dl, dx0, dl0;
+  VecU du, du0;
+  VecC ds, dz, ds0, dz0;
+  VecU bu;                              // right-hand sides of the Newton equations
+  VecX bx, bd;
+  VecC bI, bc;
+  VecC ds_aff, dz_aff;
+  VecC Cx_Du;                           // C x + D u
 };
 
-double normInf(const Vec& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+template <class V>
+double normInf(const V& v) {
+  return v.size() ? v.cwiseAbs().maxCoeff() : 0.0;
+}
 
 /// C x (C may be empty: zero) and D u likewise, added.
-void addProducts(const QpStage& st, const Vec& x, const Vec& u, Vec& out) {
-  out.setZero(st.nc());
+template <class W, class VX, class VU, class VC>
+void addProducts(const W& st, const VX& x, const VU& u, VC& out) {
+  out.setZero(st.nc);
   if (st.C.size()) out.noalias() += st.C * x;
   if (st.D.size() && u.size()) out.noalias() += st.D * u;
 }
 
+template <class T>
+StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
+                            const StageQpSolution* warm, std::vector<Work<T>>& W);
+
 }  // namespace
 
 struct RiccatiQpSolver::Impl {
-  std::vector<Work> w;
+  std::vector<Work<MpcSizes>> bounded;
+  std::vector<Work<DynamicSizes>> dynamic;
 };
 
 RiccatiQpSolver::RiccatiQpSolver() : impl_(std::make_unique<Impl>()) {}
@@ -56,18 +119,46 @@ RiccatiQpSolver& RiccatiQpSolver::operator=(RiccatiQpSolver&&) noexcept = defaul
 StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings& set,
                                        const StageQpSolution* warm) {
   p.validate();
+  bool fits = p.x0.size() <= MpcSizes::kNx;
+  for (const QpStage& st : p.stages) {
+    fits = fits && st.nx() <= MpcSizes::kNx && st.nu() <= MpcSizes::kNu &&
+           st.nc() <= MpcSizes::kNc;
+  }
+  return fits ? solveStages(p, set, warm, impl_->bounded)
+              : solveStages(p, set, warm, impl_->dynamic);
+}
+
+namespace {
+
+template <class T>
+StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
+                            const StageQpSolution* warm, std::vector<Work<T>>& W) {
+  using VecX = typename T::VecX;
+  using VecU = typename T::VecU;
+  using VecC = typename T::VecC;
+  using MatUX = typename T::MatUX;
   const int N = p.horizon();
-  std::vector<Work>& W = impl_->w;
   W.resize(N + 1);
   int m = 0;  // inequalities in all
   for (int k = 0; k <= N; ++k) {
-    Work& a = W[k];
+    Work<T>& a = W[k];
     const QpStage& st = p.stages[k];
     a.nx = k == 0 ? static_cast<int>(p.x0.size()) : st.nx();
     a.nu = st.nu();
     a.nc = st.nc();
     a.nx1 = k < N ? p.stages[k + 1].nx() : 0;
     m += a.nc;
+    a.A = st.A;
+    a.B = st.B;
+    a.c = st.c;
+    a.Q = st.Q;
+    a.S = st.S;
+    a.R = st.R;
+    a.q = st.q;
+    a.r = st.r;
+    a.C = st.C;
+    a.D = st.D;
+    a.d = st.d;
   }
 
   // Scales of the data, for the relative stopping tests.
@@ -80,24 +171,25 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   // Initial point: the guess (or zero inputs), states by the dynamics, slacks and
   // multipliers in the interior.
   for (int k = 0; k <= N; ++k) {
-    Work& a = W[k];
+    Work<T>& a = W[k];
     const bool use_warm = warm && static_cast<int>(warm->u.size()) == N &&
                           static_cast<int>(warm->x.size()) == N + 1 &&
                           (k == N || warm->u[k].size() == a.nu);
-    a.u = (k < N && use_warm) ? warm->u[k] : Vec::Zero(a.nu);
+    if (k < N && use_warm) a.u = warm->u[k];
+    else a.u = VecU::Zero(a.nu);
   }
   W[0].x = p.x0;
   for (int k = 0; k < N; ++k) {
-    const QpStage& st = p.stages[k];
+    const Work<T>& st = W[k];
     W[k + 1].x = st.A * W[k].x + st.c;
     if (W[k].nu) W[k + 1].x.noalias() += st.B * W[k].u;
   }
   for (int k = 0; k <= N; ++k) {
-    Work& a = W[k];
-    addProducts(p.stages[k], a.x, a.u, a.Cx_Du);
-    a.s = (a.Cx_Du - p.stages[k].d).cwiseMax(1.0);
-    a.z = Vec::Ones(a.nc);
-    a.lam = Vec::Zero(a.nx1);
+    Work<T>& a = W[k];
+    addProducts(W[k], a.x, a.u, a.Cx_Du);
+    a.s = (a.Cx_Du - a.d).cwiseMax(1.0);
+    a.z = VecC::Ones(a.nc);
+    a.lam = VecX::Zero(a.nx1);
   }
 
   StageQpSolution sol;
@@ -127,8 +219,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     double sz = 0.0;
     max_sz = 0.0;
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
       if (k < N) {
         a.rd = st.A * a.x + st.c - W[k + 1].x;
         if (a.nu) a.rd.noalias() += st.B * a.u;
@@ -163,16 +255,16 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   auto infeasible = [&](double eps) {
     double v = 0.0, by = 0.0, scale = 0.0;
     for (int k = 0; k <= N; ++k) {
-      const Work& a = W[k];
-      const QpStage& st = p.stages[k];
+      const Work<T>& a = W[k];
+      const Work<T>& st = W[k];
       if (a.nu) {
-        Vec g = Vec::Zero(a.nu);
+        VecU g = VecU::Zero(a.nu);
         if (k < N) g.noalias() -= st.B.transpose() * a.lam;
         if (a.nc && st.D.size()) g.noalias() += st.D.transpose() * a.z;
         v = std::max(v, normInf(g));
       }
       if (k > 0) {
-        Vec g = W[k - 1].lam;
+        VecX g = W[k - 1].lam;
         if (k < N) g.noalias() -= st.A.transpose() * a.lam;
         if (a.nc && st.C.size()) g.noalias() += st.C.transpose() * a.z;
         v = std::max(v, normInf(g));
@@ -183,7 +275,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
         scale = std::max(scale, normInf(a.lam));
       }
       if (a.nc) {
-        Vec d = st.d;
+        VecC d = st.d;
         if (k == 0 && st.C.size()) d -= st.C * p.x0;
         by += d.dot(a.z);
         scale = std::max(scale, normInf(a.z));
@@ -197,8 +289,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   auto factorize = [&]() {
     w_max = 0.0;
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
       a.w = a.z.cwiseQuotient(a.s);
       if (a.nc) w_max = std::max(w_max, a.w.maxCoeff());
       if (k > 0) {
@@ -207,7 +299,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       }
       if (a.nu) {
         a.Rt = st.R;
-        a.St = st.S.size() ? st.S : Mat::Zero(a.nu, a.nx);
+        if (st.S.size()) a.St = st.S;
+        else a.St.setZero(a.nu, a.nx);
         if (a.nc && st.D.size()) {
           a.Rt.noalias() += st.D.transpose() * a.w.asDiagonal() * st.D;
           if (st.C.size()) a.St.noalias() += st.D.transpose() * a.w.asDiagonal() * st.C;
@@ -221,7 +314,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     // construction (the plain update subtracts and loses definiteness to rounding once
     // z / s is large). A tiny diagonal shift keeps the factorisation defined where P_k is
     // singular (unweighted states).
-    auto cholesky = [&](Mat& M, Eigen::LLT<Mat>& llt) {
+    auto cholesky = [&](typename T::MatMM& M, Eigen::LLT<typename T::MatMM>& llt) {
       M.diagonal().array() += set.regularization;
       llt.compute(M);
       if (llt.info() == Eigen::Success) return true;
@@ -235,43 +328,41 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       return false;
     };
     {
-      Work& a = W[N];
+      Work<T>& a = W[N];
       a.M = a.Qt;
       if (!cholesky(a.M, a.llt)) return false;
       a.P = a.llt.matrixL();  // here: the factor L of P_N
     }
     for (int k = N - 1; k >= 0; --k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
-      const Mat& L1 = W[k + 1].P;  // factor of P_{k+1}
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
+      const auto& L1 = W[k + 1].P;  // factor of P_{k+1}
       const int nu = a.nu, nx = k > 0 ? a.nx : 0;  // P_0 is not needed
-      Mat& LBA = a.LBA;
+      auto& LBA = a.LBA;
       LBA.resize(a.nx1, nu + nx);
-      // Products of stage-sized blocks (a few dozen rows): coefficient-based (lazy)
-      // products, cheaper at these sizes than the blocked kernels with their packing.
       // L^T is upper triangular (half the products); M is symmetric and the Cholesky
       // factorisation reads its lower triangle only, so only that is formed (a rank update).
-      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().triangularView<Eigen::Upper>() * st.B;
-      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().triangularView<Eigen::Upper>() * st.A;
-      Mat& M = a.M;
+      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * st.B;
+      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * st.A;
+      auto& M = a.M;
       M.resize(nu + nx, nu + nx);
       if (nu) {
         M.topLeftCorner(nu, nu) = a.Rt;
         if (nx) M.bottomLeftCorner(nx, nu) = a.St.transpose();
       }
       if (nx) M.bottomRightCorner(nx, nx) = a.Qt;
-      M.selfadjointView<Eigen::Lower>().rankUpdate(LBA.transpose());
-      Eigen::LLT<Mat>& llt = a.llt;
+      M.template selfadjointView<Eigen::Lower>().rankUpdate(LBA.transpose());
+      auto& llt = a.llt;
       if (!cholesky(M, llt)) return false;
-      const Mat& L = llt.matrixLLT();  // lower triangle: the factor (upper: stale)
+      const auto& L = llt.matrixLLT();  // lower triangle: the factor (upper: stale)
       if (nu) {
-        a.L11 = L.topLeftCorner(nu, nu).triangularView<Eigen::Lower>();
+        a.L11 = L.topLeftCorner(nu, nu).template triangularView<Eigen::Lower>();
         if (nx) {  // K_0 is not needed: dx_0 = 0
-          a.K = -a.L11.transpose().triangularView<Eigen::Upper>().solve(
-              Mat(L.bottomLeftCorner(nx, nu).transpose()));
+          a.K = -a.L11.transpose().template triangularView<Eigen::Upper>().solve(
+              MatUX(L.bottomLeftCorner(nx, nu).transpose()));
         }
       }
-      if (nx) a.P = L.bottomRightCorner(nx, nx).triangularView<Eigen::Lower>();
+      if (nx) a.P = L.bottomRightCorner(nx, nx).template triangularView<Eigen::Lower>();
     }
     return true;
   };
@@ -283,9 +374,9 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   // solved through the Riccati factorisation; writes dx, du, dl, ds, dz.
   auto solveNewton = [&]() {
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
-      Vec& e = a.e;  // S^{-1} bc + W bI
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
+      VecC& e = a.e;  // S^{-1} bc + W bI
       if (a.nc) e = a.bc.cwiseQuotient(a.s) + a.w.cwiseProduct(a.bI);
       if (a.nu) {
         a.rt = a.bu;
@@ -298,15 +389,15 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     }
     W[N].p = W[N].qt;
     for (int k = N - 1; k >= 0; --k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
-      const Mat& L1 = W[k + 1].P;
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
+      const auto& L1 = W[k + 1].P;
       a.Pc = L1 * (L1.transpose() * a.bd) + W[k + 1].p;
       if (a.nu) {
         a.h = a.rt;
         a.h.noalias() += st.B.transpose() * a.Pc;
-        a.kff = -a.L11.transpose().triangularView<Eigen::Upper>().solve(
-            a.L11.triangularView<Eigen::Lower>().solve(a.h));
+        a.kff = -a.L11.transpose().template triangularView<Eigen::Upper>().solve(
+            a.L11.template triangularView<Eigen::Lower>().solve(a.h));
       }
       if (k > 0) {
         a.p = a.qt;
@@ -314,10 +405,10 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
         if (a.nu) a.p.noalias() += a.K.transpose() * a.h;
       }
     }
-    W[0].dx = Vec::Zero(W[0].nx);
+    W[0].dx = VecX::Zero(W[0].nx);
     for (int k = 0; k < N; ++k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
       if (a.nu) {
         a.du = a.kff;
         if (k > 0) a.du.noalias() += a.K * a.dx;
@@ -326,19 +417,19 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       }
       W[k + 1].dx = st.A * a.dx + a.bd;
       if (a.nu) W[k + 1].dx.noalias() += st.B * a.du;
-      const Mat& L1 = W[k + 1].P;
+      const auto& L1 = W[k + 1].P;
       a.dl = L1 * (L1.transpose() * W[k + 1].dx) + W[k + 1].p;
     }
     W[N].du.resize(0);
     W[N].dl.resize(0);
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
+      Work<T>& a = W[k];
       if (!a.nc) {
         a.ds.resize(0);
         a.dz.resize(0);
         continue;
       }
-      addProducts(p.stages[k], a.dx, a.du, a.ds);  // C dx + D du
+      addProducts(W[k], a.dx, a.du, a.ds);  // C dx + D du
       a.ds += a.bI;
       a.dz = -(a.bc + a.z.cwiseProduct(a.ds)).cwiseQuotient(a.s);
     }
@@ -348,8 +439,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   auto newtonResidual = [&]() {
     double r = 0.0;
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
-      const QpStage& st = p.stages[k];
+      Work<T>& a = W[k];
+      const Work<T>& st = W[k];
       if (a.nu) {
         a.bu.noalias() += st.R * a.du;
         if (st.S.size() && k > 0) a.bu.noalias() += st.S * a.dx;
@@ -384,12 +475,12 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   // terms - sigma mu), refined on the unreduced equations: large z / s near the solution
   // costs the reduced (Riccati) solve accuracy in the multipliers, which the refinement
   // gives back.
-  std::vector<Vec> rc(N + 1);
+  std::vector<VecC> rc(N + 1);
   double mu_now = 0.0;  // the iterate's mean complementarity (a residual scale)
   auto direction = [&]() {
     auto setRhs = [&]() {
       for (int k = 0; k <= N; ++k) {
-        Work& a = W[k];
+        Work<T>& a = W[k];
         a.bu = a.ru;
         a.bx = a.rx;
         a.bd = a.rd;
@@ -405,13 +496,13 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
       setRhs();
       const double r = newtonResidual();
       double scale = mu_now;
-      for (const Work& a : W) {
+      for (const Work<T>& a : W) {
         scale = std::max({scale, normInf(a.ru), normInf(a.rx), normInf(a.rd), normInf(a.rI)});
       }
       // Accurate enough: far below the iterate's own residuals (the step need not be
       // more exact than the distance to the solution), or at the rounding floor.
       if (r <= 1e-3 * scale || r <= 1e-3 * set.tolerance * (1.0 + scale)) break;
-      for (Work& a : W) {  // keep the direction, solve for its correction
+      for (Work<T>& a : W) {  // keep the direction, solve for its correction
         a.dx0 = a.dx;
         a.du0 = a.du;
         a.dl0 = a.dl;
@@ -419,7 +510,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
         a.dz0 = a.dz;
       }
       solveNewton();
-      for (Work& a : W) {
+      for (Work<T>& a : W) {
         a.dx += a.dx0;
         a.du += a.du0;
         a.dl += a.dl0;
@@ -431,7 +522,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
 
   auto maxStep = [&]() {  // the largest step keeping s, z >= 0 (may exceed 1)
     double alpha = std::numeric_limits<double>::infinity();
-    for (const Work& a : W) {
+    for (const Work<T>& a : W) {
       for (int i = 0; i < a.nc; ++i) {
         if (a.ds[i] < 0.0) alpha = std::min(alpha, -a.s[i] / a.ds[i]);
         if (a.dz[i] < 0.0) alpha = std::min(alpha, -a.z[i] / a.dz[i]);
@@ -442,12 +533,14 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
 
   // The last iterate that met the residual tests: x, u, lambda, s, z per stage.
   struct Iterate {
-    Vec x, u, lam, s, z;
+    VecX x, lam;
+    VecU u;
+    VecC s, z;
   };
   std::vector<Iterate> saved(N + 1);
   int saved_at = -1, first_met = -1;
   auto save = [&]() {
-    for (int k = 0; k <= N; ++k) saved[k] = {W[k].x, W[k].u, W[k].lam, W[k].s, W[k].z};
+    for (int k = 0; k <= N; ++k) saved[k] = {W[k].x, W[k].lam, W[k].u, W[k].s, W[k].z};
   };
   auto restoreSaved = [&]() {
     if (saved_at < 0) return false;
@@ -465,8 +558,8 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     residuals(primal, dual, mu, max_sz);
     double objective = 0.0;
     for (int k = 0; k <= N; ++k) {
-      const Work& a = W[k];
-      const QpStage& st = p.stages[k];
+      const Work<T>& a = W[k];
+      const Work<T>& st = W[k];
       if (a.nu) {
         objective += 0.5 * a.u.dot(st.R * a.u) + st.r.dot(a.u);
         if (st.S.size()) objective += a.u.dot(st.S * a.x);
@@ -477,7 +570,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     // weakly active constraint does not leave the inputs off by ~tol / z_i where the cost
     // barely sees them (an MPC's input weight is tiny).
     bool decided = true;
-    for (const Work& a : W) {
+    for (const Work<T>& a : W) {
       for (int i = 0; i < a.nc && decided; ++i) {
         decided = std::min(a.s[i], a.z[i]) <= set.tolerance * (1.0 + std::max(a.s[i], a.z[i]));
       }
@@ -513,7 +606,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     direction();
     const double alpha_aff = std::min(1.0, maxStep());
     double mu_aff = 0.0;
-    for (Work& a : W) {
+    for (Work<T>& a : W) {
       if (!a.nc) continue;
       mu_aff += (a.s + alpha_aff * a.ds).dot(a.z + alpha_aff * a.dz);
       a.ds_aff = a.ds;
@@ -523,10 +616,10 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
     const double sigma = mu > 0.0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
     // Corrector.
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
+      Work<T>& a = W[k];
       if (!a.nc) continue;
       rc[k] = a.s.cwiseProduct(a.z) + a.ds_aff.cwiseProduct(a.dz_aff) -
-              Vec::Constant(a.nc, sigma * mu);
+              VecC::Constant(a.nc, sigma * mu);
     }
     direction();
     // The fraction to the boundary tends to 1 with mu (superlinear convergence at the end).
@@ -534,7 +627,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
                                   set.step_fraction, 1.0 - 1e-8);
     const double alpha = std::min(1.0, tau * maxStep());
     for (int k = 0; k <= N; ++k) {
-      Work& a = W[k];
+      Work<T>& a = W[k];
       if (k > 0) a.x += alpha * a.dx;
       if (a.nu) a.u += alpha * a.du;
       if (k < N) a.lam += alpha * a.dl;
@@ -551,5 +644,7 @@ StageQpSolution RiccatiQpSolver::solve(const StageQp& p, const RiccatiQpSettings
   }
   return finish(QpStatus::MaxIterations, set.max_iterations);
 }
+
+}  // namespace
 
 }  // namespace trotlab
