@@ -227,6 +227,23 @@ std::string formatReplayHtml(const ReplayRun& run, const Model& model, const Ter
   for (int i = 0; i < 3; ++i)
     c_push[i] = ro.getColumn(std::string("push_f") + "xyz"[i] + "[N]");
 
+  // Every row is checked, not only the frames kept: times increase, the columns read hold
+  // numbers (a predicted foothold may be empty: none).
+  for (std::size_t r = 0; r < ro.rows(); ++r) {
+    if (r > 0 && !(ro.getNumber(r, c_t) > ro.getNumber(r - 1, c_t))) {
+      throw InputError("replay: '" + runFile(run, "rollout.csv").string() + "' line " +
+                       std::to_string(r + 2) + ": t[s] does not increase");
+    }
+    for (int c : c_base) ro.getNumber(r, c);
+    for (int c : c_q) ro.getNumber(r, c);
+    for (const LegColumns& l : c_leg) {
+      for (int c : l.grf) ro.getNumber(r, c);
+      ro.getNumber(r, l.contact);
+      ro.getNumber(r, l.stance);
+      for (int c : l.foothold) ro.getNumberOr(r, c, 0.0);
+    }
+    for (int c : c_push) ro.getNumber(r, c);
+  }
   Data data(model);
   NumberArray t(4), base(4), quat(5), legs(4), com(4), grf(1), contact(0), stance(0),
       foothold(4), push(1);

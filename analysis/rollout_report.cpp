@@ -142,12 +142,16 @@ std::string writeRolloutOutputs(const std::filesystem::path& dir, const std::str
                                              formatNumber(m.end_time, 4) + " s"
                                        : std::string(toString(m.status));
   // Configuration switches: where the samples' configuration changes ("T NAME" pairs).
+  // With switches, the first configuration is labelled at the start as well.
   std::string switches;
   for (std::size_t i = 1; i < r.samples.size(); ++i) {
     if (r.samples[i].configuration != r.samples[i - 1].configuration) {
       switches += (switches.empty() ? "" : " ") + num(r.samples[i].t) + " " +
                   r.samples[i].configuration;
     }
+  }
+  if (!switches.empty()) {
+    switches = num(r.samples.front().t) + " " + r.samples.front().configuration + " " + switches;
   }
   renderPlot("rollout.gp",
              {{"csv", (dir / (prefix + "rollout.csv")).string()},

@@ -22,12 +22,19 @@ CsvTable CsvTable::read(const std::filesystem::path& path, const std::string& wh
     return true;
   };
   if (!next() || line.empty()) throw InputError(t.where_ + " is empty (no header row)");
-  t.header_ = parseCsvLine(line);
   std::size_t number = 1;
+  auto parse = [&]() {
+    try {
+      return parseCsvLine(line);
+    } catch (const InputError& e) {
+      throw InputError(t.where_ + " line " + std::to_string(number) + ": " + e.what());
+    }
+  };
+  t.header_ = parse();
   while (next()) {
     ++number;
     if (line.empty()) continue;
-    std::vector<std::string> cells = parseCsvLine(line);
+    std::vector<std::string> cells = parse();
     if (cells.size() != t.header_.size()) {
       throw InputError(t.where_ + " line " + std::to_string(number) + " has " +
                        std::to_string(cells.size()) + " cells, its header " +

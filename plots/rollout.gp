@@ -24,7 +24,9 @@ if (exists("fall") && strlen(fall) > 0) {
 }
 # One x range for every panel, and margins that do not move with the tic labels.
 stats csv using 1 nooutput
-set xrange [STATS_min:STATS_max]
+# A fall is drawn at the end of the data: a little room after it keeps it off the border.
+xpad = (exists("fall") && strlen(fall) > 0) ? 0.03 * (STATS_max - STATS_min) : 0
+set xrange [STATS_min:STATS_max + xpad]
 set lmargin 12
 set rmargin 18
 set format x ''

@@ -6,9 +6,10 @@
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 TROTLAB=$(realpath "${1:?usage: make-docs.sh TROTLAB [OUT_DIR]}")
-OUT=$(realpath -m "${2:-$ROOT/out/docs}")
-FIG=$ROOT/docs/figures
 cd "$ROOT"
+OUT=${2:-out/docs}  # relative to the repository (the replay's panel shows the run's path)
+OUT_ABS=$(realpath -m "$OUT")
+FIG=$ROOT/docs/figures
 mkdir -p "$OUT" "$FIG"
 step() { echo "docs: $*" >&2; }
 keep() { cp "$1" "$FIG/$2"; echo "  docs/figures/$2" >&2; }
@@ -37,29 +38,30 @@ step "margin study"
 "$TROTLAB" study margin --config examples/study_margin.yaml --out "$OUT/margin" >/dev/null
 keep "$OUT/margin/margin.png" margin.png
 
-step "rollouts: pushes, and the MPC's prediction with the 3D replay"
+step "rollouts: pushes, one MPC solve against what happened, the 3D replay"
 "$TROTLAB" rollout --config examples/rollout_push.yaml --out "$OUT/rollout_push" >/dev/null
 keep "$OUT/rollout_push/rollout.png" rollout.png
-"$TROTLAB" rollout --config examples/rollout_mpc.yaml --mpc-log --push 700@3.0+0.1 --switch C1@6.0 \
-  --out "$OUT/rollout_mpc" --replay >/dev/null
+"$TROTLAB" rollout --config examples/rollout_mpc.yaml --mpc-log --out "$OUT/rollout_mpc" >/dev/null
 keep "$OUT/rollout_mpc/mpc_prediction.png" mpc_prediction.png
+"$TROTLAB" rollout --robot hyqreal --controller C1 --vf 0.5 --duration 6 --push 700@3.0+0.1 \
+  --switch C5@4.0 --mpc-log --out "$OUT/rollout_replay" --replay >/dev/null
 if command -v chromium >/dev/null 2>&1; then
   chromium --headless --no-sandbox --disable-dev-shm-usage --enable-unsafe-swiftshader \
     --use-angle=swiftshader --window-size=1200,700 --hide-scrollbars --virtual-time-budget=3000 \
-    --user-data-dir="$OUT/chromium-profile" --screenshot="$OUT/replay.png" \
-    "file://$OUT/rollout_mpc/replay.html#t=3.06&pause=1" >/dev/null 2>&1
+    --user-data-dir="$OUT/chromium-profile" --screenshot="$OUT_ABS/replay.png" \
+    "file://$OUT_ABS/rollout_replay/replay.html#t=3.06&pause=1" >/dev/null 2>&1
   keep "$OUT/replay.png" replay.png
 fi
 
 if [ "${DOCS_SWEEPS:-1}" != 0 ]; then
   step "sweeps (the longest part; DOCS_SWEEPS=0 skips them)"
-  "$TROTLAB" sweep --spec examples/sweep_mpc_horizon.yaml --jobs 2 --out "$OUT/sweep_horizon" >/dev/null
+  "$TROTLAB" sweep --config examples/sweep_mpc_horizon.yaml --jobs 2 --out "$OUT/sweep_horizon" >/dev/null
   keep "$OUT/sweep_horizon/sweep_pareto.png" sweep_horizon_pareto.png
   keep "$OUT/sweep_horizon/sweep_rms_verr.png" sweep_horizon_rms_verr.png
-  "$TROTLAB" sweep --spec examples/sweep_mpc_weights.yaml --jobs 2 --out "$OUT/sweep_weights" >/dev/null
+  "$TROTLAB" sweep --config examples/sweep_mpc_weights.yaml --jobs 2 --out "$OUT/sweep_weights" >/dev/null
   keep "$OUT/sweep_weights/sweep_rms_verr.png" sweep_weights_rms_verr.png
   keep "$OUT/sweep_weights/sweep_rms_pitch.png" sweep_weights_rms_pitch.png
-  "$TROTLAB" sweep --spec examples/sweep_margin.yaml --jobs 2 --out "$OUT/sweep_margin" >/dev/null
+  "$TROTLAB" sweep --config examples/sweep_margin.yaml --jobs 2 --out "$OUT/sweep_margin" >/dev/null
   keep "$OUT/sweep_margin/sweep_crossed.png" sweep_margin_crossed.png
   keep "$OUT/sweep_margin/sweep_mean_feasible_footholds.png" sweep_margin_feasible.png
   step "tunings"

@@ -150,14 +150,15 @@ shorten() {
 
 # ---- the README's blocks ----------------------------------------------------------------
 # One record per line: CMD<TAB>LINE<TAB>COMMAND (a ```sh block's command, continuations
-# joined) or FENCE<TAB>LINE<TAB> (an opening fence without a language).
+# joined) or FENCE<TAB>LINE<TAB>LANG (an opening fence whose language is not sh, text or
+# yaml: a bash or console block would otherwise go unrun).
 extract() {
   awk '
     function trim(s) { sub(/^[[:space:]]+/, "", s); sub(/[[:space:]]+$/, "", s); return s }
     /^[[:space:]]*```/ {
       if (!inside) {
         lang = trim($0); sub(/^```/, "", lang); lang = trim(lang); inside = 1
-        if (lang == "") printf "FENCE\t%d\t\n", NR
+        if (lang != "sh" && lang != "text" && lang != "yaml") printf "FENCE\t%d\t%s\n", NR, lang
       } else {
         inside = 0
         if (cont != "") printf "CMD\t%d\t%s\n", first, cont
@@ -179,7 +180,7 @@ LINES=()
 CMDS=()
 while IFS=$'\t' read -r kind line text; do
   case $kind in
-    FENCE) fail "README.md:$line: a fence without a language (\`\`\`sh for commands, \`\`\`text or \`\`\`yaml for others)" ;;
+    FENCE) fail "README.md:$line: a fence marked '${text}' (\`\`\`sh for commands, run by this test; \`\`\`text or \`\`\`yaml for others)" ;;
     CMD) LINES+=("$line"); CMDS+=("$text") ;;
   esac
 done < <(extract)

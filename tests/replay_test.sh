@@ -143,6 +143,16 @@ head -c 20000 "$R/rollout.csv" >"$T/broken/rollout.csv"  # cut inside a row
 expect_rejected "$T/x.html" "$TROTLAB" replay "$T/broken" --out "$T/x.html"
 sed 's/^\([^,]*\),/\1,abc,/' "$R/rollout.csv" | head -n 50 | sed '1s/,abc,/,/' >"$T/broken/rollout.csv"
 expect_rejected "$T/x.html" "$TROTLAB" replay "$T/broken" --out "$T/x.html"
+# A bad value on a row the frames skip, and times that go back, are refused as well.
+awk -F, 'BEGIN{OFS=","} NR==8 {$3="abc"} {print}' "$R/rollout.csv" >"$T/broken/rollout.csv"
+expect_rejected "$T/x.html" "$TROTLAB" replay "$T/broken" --out "$T/x.html"
+check "the bad cell is named with its line" contains "$LAST_ERR" "line 8"
+awk -F, 'BEGIN{OFS=","} NR==9 {$1="0"} {print}' "$R/rollout.csv" >"$T/broken/rollout.csv"
+expect_rejected "$T/x.html" "$TROTLAB" replay "$T/broken" --out "$T/x.html"
+cp "$R/rollout.csv" "$T/broken/rollout.csv"
+printf 'leg,t_liftoff[s]\n"LF,1\n' >"$T/broken/touchdowns.csv"
+expect_rejected "$T/x.html" "$TROTLAB" replay "$T/broken" --out "$T/x.html"
+check "a malformed touchdowns.csv is named" contains "$LAST_ERR" "touchdowns.csv"
 expect_exit 2 "$TROTLAB" replay "$R" --out "$T"  # a folder where the file must go
 
 echo "replay_test: $passed passed, $failed failed"
