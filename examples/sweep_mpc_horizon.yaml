@@ -4,14 +4,15 @@
 # applied only after its own measured compute time (mpc.latency: measured; the previous
 # plan holds meanwhile, and no new solve starts before the last one is done), so a horizon
 # too long for its rate costs tracking, as on a robot. Timings are this machine's: the
-# results are not reproducible byte for byte (settings.yaml says so).
+# results are not reproducible byte for byte (settings.yaml says so). Each N is solved by
+# the faster formulation for it (mpc.formulation: auto).
 #   trotlab sweep --config examples/sweep_mpc_horizon.yaml --out out/sweep_horizon
 # Figures: sweep_pareto.png (p99 solve time against RMS velocity error, the Pareto front of
 # each robot and scenario labelled N/H/rate), sweep_rms_verr.png, sweep_fall_rate.png, ...
 settings:
   command: {vf: 0.5}
   rollout: {duration: 6.0}
-  mpc: {latency: measured}
+  mpc: {latency: measured, formulation: auto}  # condensed up to N = 30, Riccati sparse beyond
 scenarios:
   - name: flat
   - name: push
