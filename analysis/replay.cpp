@@ -122,8 +122,6 @@ std::string formatPushes(const std::vector<std::string>& pushes) {
   for (const std::string& text : pushes) {
     const Push p = parsePush(text);
     if (out.size() > 1) out += ',';
-    NumberArray dir(4);
-    dir.add(p.direction);
     out += "{\"start\":" + formatShortestNumber(p.start) +
            ",\"duration\":" + formatShortestNumber(p.duration) +
            ",\"force\":" + formatShortestNumber(p.magnitude) + ",\"text\":" + jsonText(text) +

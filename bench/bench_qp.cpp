@@ -4,7 +4,8 @@
 // the CHOLMOD interior point and the Riccati interior point on the stage QP (its general
 // sparse form and its stage form). Counters: median and p99 solve time, iterations, and the
 // objective's relative difference to the Riccati solution (in the stage form's measure).
-// The condensed QP of N = 160 (a dense 100 MB export) is not generated: dense is not run there.
+// The condensed QP of N = 160 is not generated (its dense export is beyond the QP file
+// reader's size cap): dense is not run there.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -54,7 +55,7 @@ void BM_QpSolvers(benchmark::State& st) {
   const int N = static_cast<int>(st.range(0));
   const auto solver = static_cast<Solver>(st.range(1));
   if (solver == kDense && N > 80) {
-    st.SkipWithError("no condensed export at N = 160 (dense 100 MB)");
+    st.SkipWithError("no condensed export at N = 160 (beyond the QP file size cap)");
     for (auto _ : st) {
     }
     return;

@@ -7,16 +7,19 @@
 // Sec. 16.6) with slacks s = C x + D u - d >= 0 and multipliers z >= 0. Eliminating s and z
 // from the Newton equations leaves an equality-constrained LQ problem in (dx, du) with the
 // stage Hessians [Q + C^T W C, (S + D^T W C)^T; S + D^T W C, R + D^T W D], W = diag(z / s),
-// and the dynamics' residuals as affine terms. It is solved by the Riccati recursion
-// (backward, k = N-1..0, P_N = Q~_N):
-//   F_k = R~_k + B_k^T P_{k+1} B_k,   G_k = S~_k + B_k^T P_{k+1} A_k,   K_k = -F_k^{-1} G_k,
-//   P_k = Q~_k + A_k^T P_{k+1} A_k + G_k^T K_k,
-// and for each right-hand side (predictor, corrector) the linear terms
+// and the dynamics' residuals as affine terms. It is solved by the Riccati recursion in
+// square-root form (backward, k = N-1..0, with P_{k+1} = L L^T, P_N = Q~_N):
+//   M_k = [R~_k S~_k; S~_k^T Q~_k] + [L^T B_k, L^T A_k]^T [L^T B_k, L^T A_k]
+//       = [L11 0; L21 L22] [L11 0; L21 L22]^T    (one Cholesky factorisation),
+// F_k = L11 L11^T = R~_k + B_k^T P_{k+1} B_k, K_k = -F_k^{-1} G_k = -L11^{-T} L21^T and
+// P_k = L22 L22^T (positive semidefinite by construction); for each right-hand side
+// (predictor, corrector) the linear terms
 //   h_k = r~_k + B_k^T (P_{k+1} c_k + p_{k+1}),  k_k = -F_k^{-1} h_k,
 //   p_k = q~_k + A_k^T (P_{k+1} c_k + p_{k+1}) + K_k^T h_k,
 // then forward du_k = K_k dx_k + k_k, dx_{k+1} = A_k dx_k + B_k du_k + c_k, and the
 // dynamics' multiplier steps dlambda_k = P_{k+1} dx_{k+1} + p_{k+1}. One factorisation
-// (N Cholesky factorisations of nu_k x nu_k) per iteration.
+// (N Cholesky factorisations of (nu_k + nx) x (nu_k + nx)) per iteration; near the
+// solution the steps are refined on the unreduced Newton equations.
 #include <memory>
 
 #include "qp/stage_qp.hpp"
@@ -29,10 +32,12 @@ struct RiccatiQpSettings {
   /// <= tol (1 + data scale), stationarity <= tol (1 + gradient scale), and every
   /// complementarity product z_i s_i <= tol (1 + |objective|).
   double tolerance = 1e-10;
-  /// Fraction of the step to the boundary of s, z >= 0 that is taken.
+  /// Least fraction of the step to the boundary of s, z >= 0 that is taken (it tends to
+  /// 1 as the complementarity vanishes).
   double step_fraction = 0.995;
-  /// Added to the diagonal of F_k (absolute): keeps the Cholesky factorisation defined
-  /// for a positive semidefinite R_k with an input the cost does not see.
+  /// Added to the diagonal of each stage matrix M_k (absolute): keeps its Cholesky
+  /// factorisation defined for positive semidefinite stage costs (an input or state the
+  /// cost does not see); on failure it is raised relative to the diagonal, twice.
   double regularization = 1e-12;
   /// Relative tolerance of the (Farkas) infeasibility certificate on the multipliers:
   /// |A_eq^T lambda + A_in^T z| <= eps (b^T (lambda, z)) with b^T (lambda, z) > 0.

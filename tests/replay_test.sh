@@ -84,8 +84,7 @@ else
     python3 -c "import sys; sys.exit(0 if float('$SHARE') > 0.05 else 1)"
   SAME=$($DIFF "$T/a.png" "$T/a.png" "$BOX_A" 2>&1)
   check "the comparison finds no change between a screenshot and itself ($SAME)" [ "$SAME" = 0.0000 ]
-  # The robot is drawn: its region differs from the same view with nothing loaded there
-  # (the page at a time before... the empty background: a region far from the robot).
+  # What changes is the robot: a corner of the view far from it (background) stays.
   SKY=$($DIFF "$T/a.png" "$T/b.png" 0,0,60,40 2>&1)
   check "a corner far from the robot does not change ($SKY < 0.01)" \
     python3 -c "import sys; sys.exit(0 if float('$SKY') < 0.01 else 1)"
