@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-# C is enabled because SUNDIALS' CMake config looks for OpenMP (stack-notes.md).
+# C is enabled because SUNDIALS' CMake config looks for OpenMP (find_dependency).
 project(trotlab VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -11,8 +11,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 # Debian's libSimTKcommon is built WITHOUT NDEBUG and Simbody's class layout depends on
-# it (stack-notes.md, pitfall 1). So NDEBUG is never defined in this project; Eigen's own
-# run-time checks are switched off with EIGEN_NO_DEBUG instead in optimised builds.
+# it (StateImpl.h: code compiled with NDEBUG crashes in realizeTopology). So NDEBUG is
+# never defined in this project; Eigen's own run-time checks are switched off with EIGEN_NO_DEBUG instead in optimised builds.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-declarations -UNDEBUG)
@@ -37,6 +37,7 @@ find_package(yaml-cpp REQUIRED CONFIG)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED CONFIG)
 find_package(NLopt REQUIRED CONFIG)
+find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS cvode nvecserial)
 find_program(GNUPLOT_EXECUTABLE gnuplot)
 
 # Simbody's exported include directories; its config provides no namespaced target.

@@ -101,7 +101,8 @@ namespace {
 RolloutOutcome execute(const RolloutJob& job, bool show_progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const Settings& st = job.settings;
-  Plant plant(job.model, job.terrain, st.plant);
+  const std::unique_ptr<Plant> plant_ptr = makePlant(job.model, job.terrain, st.plant);
+  Plant& plant = *plant_ptr;
   LocomotionController controller(job.model, job.configuration, st.control,
                                   findGaitSequence(st.control.gait.sequence));
   std::shared_ptr<const FootholdAdjusterStats> footholds;

@@ -8,6 +8,7 @@
 
 #include "control/locomotion_controller.hpp"
 #include "sim/rollout.hpp"
+#include "sim/simbody_plant.hpp"
 
 namespace {
 
@@ -100,7 +101,7 @@ void BM_MpcSolveDistribution(benchmark::State& st) {
 // One whole control tick with the MPC solving (every 10th tick at 25 Hz solves).
 void BM_ControlTickC5(benchmark::State& st) {
   const auto model = Model::load("hyqreal");
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   ControllerSettings cs;
   LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
   RolloutSettings rs;

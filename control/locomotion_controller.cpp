@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "models/composite_inertia.hpp"
 
 namespace trotlab {
 
@@ -12,12 +13,6 @@ namespace {
 Mat3 rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
 
 double yawOf(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
-Mat3 skew(const Vec3& v) {
-  Mat3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 // [R_d R^T]x^-1 of (2.16), taken as the exact rotation vector of R_d R^T.
 Vec3 orientationError(const Mat3& R_d, const Mat3& R) {
@@ -79,11 +74,7 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
   x.q = model_->getNominalJointAngles();
   setState(*model_, *data_, x);
   com_height_ = data_->p_WC.z();
-  I_B_.setZero();
-  for (const BodyKinematics& b : calcBodyKinematics(*model_, *data_)) {
-    const Mat3 S = skew(b.p_WBcm - data_->p_WC);
-    I_B_ += b.I_Bcm_W + b.mass * S.transpose() * S;
-  }
+  I_B_ = calcCompositeInertia(*model_, *data_).I_C_W;
   const Vec12 effort = model_->getJointEffortLimits();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     auto reachOf = [&](const FootLoad* load) {

@@ -1,4 +1,5 @@
-add_library(trotlab_models STATIC robot_description.cpp kinematics.cpp model.cpp)
+add_library(trotlab_models STATIC robot_description.cpp kinematics.cpp model.cpp
+  composite_inertia.cpp)
 target_link_libraries(trotlab_models PUBLIC trotlab_core Ceres::ceres
   PRIVATE urdfdom::urdfdom_model yaml-cpp)
 trotlab_uses_simbody(trotlab_models)

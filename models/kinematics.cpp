@@ -5,17 +5,11 @@
 
 namespace trotlab {
 
-namespace {
-Eigen::Isometry3d rotationAbout(const Vec3& axis, double angle) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-  return X;
-}
-}  // namespace
-
 LegKinematics::LegKinematics(const LegDesc& leg) {
   for (int k = 0; k < 3; ++k) {
     X_PJ_[k] = leg.joints[k].X_PJ;
+    R_PJ_[k] = X_PJ_[k].linear();
+    p_PJ_[k] = X_PJ_[k].translation();
     axis_[k] = leg.joints[k].axis_J;
     lower_[k] = leg.joints[k].lower;
     upper_[k] = leg.joints[k].upper;
@@ -25,14 +19,18 @@ LegKinematics::LegKinematics(const LegDesc& leg) {
 
 void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
                                     std::array<Vec3, 3>& a_B, Vec3& p_BF) const {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  // The chain X_B = X_PJ0 Rot(a0, q0) X_PJ1 Rot(a1, q1) X_PJ2 Rot(a2, q2), as rotation and
+  // translation (3x3 products, no 4x4 transforms).
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
   for (int k = 0; k < 3; ++k) {
-    X = X * X_PJ_[k];
-    o_B[k] = X.translation();
-    a_B[k] = X.linear() * axis_[k];
-    X = X * rotationAbout(axis_[k], q[k]);
+    p = p + R * p_PJ_[k];
+    R = R * R_PJ_[k];
+    o_B[k] = p;
+    a_B[k] = R * axis_[k];
+    R = R * Eigen::AngleAxisd(q[k], axis_[k]).toRotationMatrix();
   }
-  p_BF = X * p_LF_;
+  p_BF = R * p_LF_ + p;
 }
 
 Vec3 LegKinematics::calcFootPosition(const Vec3& q) const {

@@ -31,6 +31,8 @@ class LegKinematics {
 
  private:
   std::array<Eigen::Isometry3d, 3> X_PJ_;
+  std::array<Mat3, 3> R_PJ_;  ///< X_PJ_ split into rotation and translation
+  std::array<Vec3, 3> p_PJ_;
   std::array<Vec3, 3> axis_;
   Vec3 p_LF_ = Vec3::Zero();
   Vec3 lower_ = Vec3::Zero(), upper_ = Vec3::Zero();

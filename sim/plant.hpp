@@ -1,52 +1,53 @@
 #pragma once
-// The simulation plant: the robot's full floating-base dynamics (Simbody) with foot-ground
-// contact on a Terrain, integrated with fixed time steps (see ARCHITECTURE.md for the choice).
-//
-// Contact model, per foot sphere (centre c, radius r) against the terrain below it:
-//   penetration d = r - n.(c - p_g) (p_g ground point under c, n its normal),
-//   normal force  f_n = max(0, k_n d - d_n v_n)   (v_n = n.v, spring-damper, never pulling),
-//   tangential    f_t = -k_t (p_t - a) - d_t v_t  with a stiction anchor a set at touchdown
-//                 (p_t, v_t: ground point under the centre and the centre's tangential speed);
-//   sliding: the anchor follows so that k_t |p_t - a| <= mu f_n, and f_t is capped at mu f_n.
-// The force acts at the sphere centre (a freely rolling ball foot), so the contact stores or
-// dissipates all the work it does: it creates no energy (drop-test in tests/test_plant.cpp).
-// The anchor spring gives true sticking without a small friction regularisation velocity,
-// which is what makes fixed steps of 0.5 ms accurate (stack-notes: regularised Coulomb
-// friction forces tiny steps).
+// The simulation plant interface: what the rollout loop needs of a plant (state, foot contacts,
+// the controller's output applied, advance by dt, the terrain), implemented by
+//   SimbodyPlant (sim/simbody_plant.hpp): the robot's full floating-base dynamics (Simbody),
+//     joint torques in, foot-terrain contact forces from the spring-damper law of
+//     sim/contact_law.hpp, fixed time steps (see ARCHITECTURE.md for the choice);
+//   SrbPlant (sim/srb_plant.hpp): the MPC's own model (5.4.2), one rigid body with the
+//     composite inertia at the nominal pose and massless legs, integrated with CVODE.
+// `plant.model` picks one (makePlant); the controller does not know which it runs on.
 #include <array>
 #include <memory>
+#include <string>
 
+#include "control/locomotion_controller.hpp"
 #include "core/settings.hpp"
 #include "models/model.hpp"
+#include "sim/contact_law.hpp"
 #include "terrain/terrain.hpp"
 
 namespace trotlab {
 
-struct ContactSettings {
-  double friction = 0.8;             ///< mu [-]
-  double stiffness = 2.0e5;          ///< k_n [N/m]
-  double damping = 4.0e2;            ///< d_n [N s/m]
-  double tangential_stiffness = 5.0e4;  ///< k_t [N/m]
-  double tangential_damping = 2.0e2;    ///< d_t [N s/m]
-  template <class V>
-  void visit(V& v) {
-    v.field("friction", friction, "-", Range::closed(0.0, 3.0), "Coulomb friction mu");
-    v.field("stiffness", stiffness, "N/m", Range::closed(1e3, 1e8), "normal stiffness k_n");
-    v.field("damping", damping, "N*s/m", Range::closed(0.0, 1e6), "normal damping d_n");
-    v.field("tangential_stiffness", tangential_stiffness, "N/m", Range::closed(1e2, 1e8),
-            "stiction spring k_t");
-    v.field("tangential_damping", tangential_damping, "N*s/m", Range::closed(0.0, 1e6),
-            "stiction damping d_t");
-  }
-};
-
 struct PlantSettings {
-  double time_step = 1.0e-3;  ///< [s] fixed integration step (see ARCHITECTURE.md)
+  std::string model = "simbody";  ///< simbody (full multibody) | srb (single rigid body)
+  double time_step = 1.0e-3;  ///< [s] fixed integration step of the Simbody plant
   ContactSettings contact;
+  std::string cvode_method = "adams";  ///< srb plant: CVODE's Adams (the body is not stiff) or BDF
+  double cvode_rel_tol = 1e-5;       ///< [-]
+  double cvode_abs_tol = 1e-7;       ///< [m, rad, m/s, rad/s]
+  int cvode_max_steps = 20000;       ///< [-] internal steps per control tick
   template <class V>
   void visit(V& v) {
-    v.field("time_step", time_step, "s", Range::closed(1e-5, 2e-3), "integration step");
+    v.choice("model", model, {"simbody", "srb"},
+             "plant: simbody = full floating-base multibody (fixed steps of time_step); srb = "
+             "the MPC's single rigid body (composite inertia at the nominal pose, massless "
+             "legs: swing feet follow their references, stance feet apply the commanded "
+             "forces within the contact law), integrated by CVODE");
+    v.field("time_step", time_step, "s", Range::closed(1e-5, 2e-3),
+            "integration step of the simbody plant");
     contact.visit(v);
+    v.choice("cvode_method", cvode_method, {"adams", "bdf"},
+             "srb plant: CVODE's linear multistep method (adams: Adams-Moulton with "
+             "fixed-point iteration, for the non-stiff rigid body; bdf: BDF with Newton "
+             "iteration and a dense direct solver)");
+    v.field("cvode_rel_tol", cvode_rel_tol, "-", Range::closed(1e-12, 1e-2),
+            "srb plant: CVODE relative tolerance");
+    v.field("cvode_abs_tol", cvode_abs_tol, "SI", Range::closed(1e-14, 1e-2),
+            "srb plant: CVODE absolute tolerance (every state component, SI units)");
+    v.field("cvode_max_steps", cvode_max_steps, "-", Range::closed(1, 10000000),
+            "srb plant: CVODE internal steps allowed per control tick (more: diverged, "
+            "CV_TOO_MUCH_WORK)");
   }
 };
 
@@ -58,57 +59,55 @@ struct FootContact {
   bool sliding = false;
 };
 
+/// A plant failure inside advance() (the integrator refused): the rollout's `diverged`.
+struct PlantError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class Plant {
  public:
-  Plant(std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain,
-        PlantSettings settings);
-  ~Plant();
+  Plant(std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain)
+      : model_(std::move(model)), terrain_(std::move(terrain)) {}
+  virtual ~Plant();
   Plant(const Plant&) = delete;
   Plant& operator=(const Plant&) = delete;
 
-  /// Sets time 0 and the state; contacts and anchors are reset.
-  void reset(const RobotState& x0);
-  /// Joint torques held (zero-order hold) until the next call [N m]; clipped to the URDF
-  /// effort limits. Returns how many were clipped.
-  int setJointTorques(const Vec12& tau);
+  /// Sets time 0 and the state; contacts are reset (feet touching the ground are in contact).
+  virtual void reset(const RobotState& x0) = 0;
+  /// The controller's output, held (zero-order hold) until the next call: the Simbody plant
+  /// applies its joint torques (clipped to the URDF effort limits), the reduced plant its
+  /// stance forces and swing-foot references. Returns how many torques were clipped.
+  virtual int applyControl(const ControllerOutput& out) = 0;
   /// External force on the trunk CoM in World axes [N], held until changed.
-  void setExternalForce(const Vec3& f_W);
-  /// Integrates over `duration` with fixed steps (duration / time_step rounded up).
-  void advance(double duration);
+  virtual void setExternalForce(const Vec3& f_W) = 0;
+  /// Advances the plant by `duration` [s]; PlantError if the integrator fails.
+  virtual void advance(double duration) = 0;
+  /// Whether gravity acts (on by default; tests switch it off).
+  virtual void setGravity(bool on) = 0;
 
-  double getTime() const { return time_; }
-  RobotState getState() const;
-  const std::array<FootContact, kNumLegs>& getContacts() const { return contacts_; }
-  const Vec12& getAppliedTorques() const { return tau_; }
+  virtual double getTime() const = 0;
+  virtual RobotState getState() const = 0;
+  virtual const std::array<FootContact, kNumLegs>& getContacts() const = 0;
+  /// The joint torques in effect [N m] (the reduced plant: those that would realise its
+  /// contact forces through massless legs, tau = -J^T F).
+  virtual const Vec12& getAppliedTorques() const = 0;
+  /// Total linear momentum and angular momentum about the CoM, World axes.
+  virtual Vec6 calcMomentum() const = 0;
+  virtual Vec3 calcCenterOfMass() const = 0;
+  virtual bool isFinite() const = 0;
+
   const Model& model() const { return *model_; }
   const Terrain& terrain() const { return *terrain_; }
   std::shared_ptr<const Terrain> terrainPtr() const { return terrain_; }
-  const PlantSettings& settings() const { return settings_; }
-  /// Kinetic + gravitational potential energy [J] (contact springs excluded).
-  double calcMechanicalEnergy() const;
-  /// Energy stored in the contact springs [J].
-  double calcContactEnergy() const;
-  /// Total linear momentum and angular momentum about the CoM, World axes.
-  Vec6 calcMomentum() const;
-  Vec3 calcCenterOfMass() const;
-  /// Whether gravity acts (on by default; tests switch it off).
-  void setGravity(bool on);
-  bool isFinite() const;
 
-  struct Impl;
-
- private:
-  void step(double h);
+ protected:
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const Terrain> terrain_;
-  PlantSettings settings_;
-  std::unique_ptr<Impl> impl_;
-  double time_ = 0.0;
-  Vec12 tau_ = Vec12::Zero();
-  Vec3 f_ext_ = Vec3::Zero();
-  double gravity_ = kGravity;
-  std::array<FootContact, kNumLegs> contacts_;
-  std::array<Vec3, kNumLegs> anchor_;
 };
+
+/// The plant that `settings.model` names (settings checked: InputError).
+std::unique_ptr<Plant> makePlant(std::shared_ptr<const Model> model,
+                                 std::shared_ptr<const Terrain> terrain,
+                                 const PlantSettings& settings);
 
 }  // namespace trotlab

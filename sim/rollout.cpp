@@ -215,7 +215,7 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       res.samples.push_back(smp);
       break;
     }
-    res.torque_clips += plant.setJointTorques(out.tau);
+    res.torque_clips += plant.applyControl(out);
     smp.tau_applied = plant.getAppliedTorques();
     Vec3 f = Vec3::Zero();
     for (const Push& p : s.pushes) {
@@ -227,7 +227,10 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     plant.setExternalForce(f);
     res.samples.push_back(smp);
     try {
+      const auto p0 = std::chrono::steady_clock::now();
       plant.advance(dt);
+      res.plant_time +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <random>
 
+#include "models/composite_inertia.hpp"
 #include "models/kinematics.hpp"
 #include "models/model.hpp"
 #include "models/multibody.hpp"  // Simbody, for the reference forward dynamics
@@ -133,6 +134,37 @@ TEST_P(Dynamics, KineticEnergyMatchesBodySum) {
     const test::Momentum mom = test::sumMomentum(calcBodyKinematics(model(), data()));
     EXPECT_LE((data().p_WC - mom.c).norm(), 1e-12) << "state " << k;
     EXPECT_NEAR(mom.mass, model().getTotalMass(), 1e-9);
+  }
+}
+
+// The composite (centroidal) inertia of models/composite_inertia.hpp against Simbody's own
+// system central inertia and mass centre, on random poses (the reduced plant's rigid body and
+// the MPC's model at the nominal pose). Both sum ~13 bodies' inertias shifted by O(1 m):
+// rounding ~1e-15 relative; 1e-10 relative catches any wrong axis, point or sign.
+TEST_P(Dynamics, CompositeInertiaMatchesSimbodysSystemInertia) {
+  std::mt19937 rng(909);
+  const Model::Impl& mi = model().impl();
+  for (int k = 0; k < kStates; ++k) {
+    const RobotState x = test::randomState(model(), rng, false);
+    setState(model(), data(), x);
+    const CompositeInertia ci = calcCompositeInertia(model(), data());
+    const SimTK::Inertia I = mi.matter.calcSystemCentralInertiaInGround(data().impl->state);
+    const SimTK::Mat33 I33 = I.toMat33();
+    Mat3 I_ref;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) I_ref(r, c) = I33(r, c);
+    const SimTK::Vec3 c_ref = mi.matter.calcSystemMassCenterLocationInGround(data().impl->state);
+    EXPECT_LE((ci.I_C_W - I_ref).norm(), 1e-10 * I_ref.norm()) << "state " << k;
+    EXPECT_LE((ci.p_WC - Vec3(c_ref[0], c_ref[1], c_ref[2])).norm(), 1e-12) << "state " << k;
+    EXPECT_NEAR(ci.mass, model().getTotalMass(), 1e-9 * model().getTotalMass());
+    // A rigid rotation of the whole robot rotates the inertia: I(R x) = R I(x) R^T.
+    RobotState y = x;
+    const Quat dq(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+    y.quat_WB = dq * x.quat_WB;
+    setState(model(), data(), y);
+    const Mat3 R = dq.toRotationMatrix();
+    const Mat3 I_rot = calcCompositeInertia(model(), data()).I_C_W;
+    EXPECT_LE((I_rot - R * ci.I_C_W * R.transpose()).norm(), 1e-10 * I_ref.norm());
   }
 }
 

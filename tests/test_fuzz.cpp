@@ -21,7 +21,7 @@
 #include "core/input_file.hpp"
 #include "models/model.hpp"
 #include "models/robot_description.hpp"
-#include "sim/plant.hpp"
+#include "sim/simbody_plant.hpp"
 #include "sim/rollout.hpp"
 #include "terrain/scenario.hpp"
 

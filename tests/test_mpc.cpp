@@ -8,6 +8,7 @@
 #include "control/mpc.hpp"
 #include "qp/riccati_qp.hpp"
 #include "sim/rollout.hpp"
+#include "sim/simbody_plant.hpp"
 
 namespace trotlab {
 namespace {
@@ -333,7 +334,7 @@ TEST(Mpc, DefaultWeightsHoldTheRobotStanding) {
   const auto model = hyqreal();
   LocomotionController ctrl(model, findConfiguration("C6"), ControllerSettings{},
                             findGaitSequence("trot"));
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   RolloutSettings rs;
   rs.settle = 3.0;
   rs.duration = 0.004;  // stand only
@@ -355,7 +356,7 @@ TEST(Mpc, RobotsTrotUnderC5AndC6) {
       const auto model = Model::load(robot);
       LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
                                 findGaitSequence("trot"));
-      Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+      SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
       RolloutSettings rs;
       rs.command.v_H = Vec3(0.5, 0, 0);
       rs.duration = 10.0;
@@ -370,7 +371,7 @@ TEST(Mpc, HyQRealSurvivesPushesUnderC5) {
   const auto model = hyqreal();
   LocomotionController ctrl(model, findConfiguration("C5"), ControllerSettings{},
                             findGaitSequence("trot"));
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   RolloutSettings rs;
   rs.command.v_H = Vec3(0.5, 0, 0);
   rs.duration = 10.0;
@@ -389,7 +390,7 @@ TEST(Mpc, FailedSolvesFallBackSmoothly) {
     cs.mpc.max_qp_iterations = max_iterations;
     cs.mapper.friction = mu;  // the one pyramid of the mapper and the MPC
     LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
-    Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
     RolloutSettings rs;
     rs.command.v_H = Vec3(0.5, 0, 0);
     rs.duration = 4.0;
@@ -507,7 +508,7 @@ RolloutResult standWithLatency(const std::string& robot, const std::string& late
   ControllerSettings cs;
   cs.mpc.latency = latency;
   LocomotionController ctrl(model, findConfiguration("C6"), cs, findGaitSequence("trot"));
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   RolloutSettings rs;
   rs.settle = settle;
   rs.duration = 0.004;

@@ -17,7 +17,7 @@
 #include "control/configuration.hpp"
 #include "control/gait.hpp"
 #include "control/locomotion_controller.hpp"
-#include "sim/plant.hpp"
+#include "sim/simbody_plant.hpp"
 #include "sim/rollout.hpp"
 #include "terrain/terrain.hpp"
 #include "test_util.hpp"
@@ -29,8 +29,8 @@ class PlantTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override { model_ = test::robot(GetParam()); }
   const Model& model() const { return *model_; }
-  std::unique_ptr<Plant> makePlant(PlantSettings s = {}) const {
-    return std::make_unique<Plant>(model_, std::make_shared<FlatTerrain>(), s);
+  std::unique_ptr<SimbodyPlant> makePlant(PlantSettings s = {}) const {
+    return std::make_unique<SimbodyPlant>(model_, std::make_shared<FlatTerrain>(), s);
   }
   std::shared_ptr<const Model> model_;
 };
@@ -38,7 +38,7 @@ class PlantTest : public ::testing::TestWithParam<std::string> {
 INSTANTIATE_TEST_SUITE_P(Robots, PlantTest, ::testing::ValuesIn(test::robotNames()),
                          [](const auto& info) { return info.param; });
 
-bool anyContact(const Plant& p) {
+bool anyContact(const SimbodyPlant& p) {
   for (const auto& c : p.getContacts())
     if (c.active) return true;
   return false;
@@ -66,7 +66,7 @@ FreeFall runFreeFall(const std::shared_ptr<const Model>& model, const RobotState
                      double h, double duration) {
   PlantSettings ps;
   if (h > 0) ps.time_step = h;
-  Plant plant(model, std::make_shared<FlatTerrain>(), ps);
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), ps);
   FreeFall r;
   r.h = plant.settings().time_step;
   const double m = model->getTotalMass();
@@ -234,7 +234,7 @@ DropRun runDrop(const std::shared_ptr<const Model>& model, const ContactSettings
   PlantSettings ps;
   ps.contact = cs;
   if (h > 0.0) ps.time_step = h;
-  Plant plant(model, std::make_shared<FlatTerrain>(), ps);
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), ps);
   RobotState x0 = standingState(*model);
   x0.p_WB.z() += 0.05;  // level, at rest, feet 5 cm above the ground
   plant.reset(x0);
@@ -361,7 +361,7 @@ TEST(PlantDeterminism, RolloutIsBitIdentical) {
   rs.duration = 2.0;
   rs.command.v_H.x() = 0.5;
   auto run = [&] {
-    Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
     LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
                               findGaitSequence("trot"));
     return runRollout(plant, ctrl, rs);

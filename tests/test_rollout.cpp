@@ -16,7 +16,7 @@
 #include "control/locomotion_controller.hpp"
 #include "control/terrain_awareness.hpp"
 #include "core/error.hpp"
-#include "sim/plant.hpp"
+#include "sim/simbody_plant.hpp"
 #include "sim/rollout.hpp"
 #include "terrain/scenario.hpp"
 #include "terrain/terrain.hpp"
@@ -35,7 +35,7 @@ struct RunResult {
 RunResult rollout(const std::string& robot, const std::string& config, double vf, double duration,
             const std::vector<Push>& pushes = {}, double fs = 1.4, double df = 0.6) {
   const auto model = test::robot(robot);
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   ControllerSettings cs;
   cs.gait.step_frequency = fs;
   cs.gait.duty_factor = df;
@@ -170,7 +170,7 @@ TEST(Push, RejectsMalformedSpecifications) {
 
 TEST(Push, OutsideTheRolloutIsAnInputError) {
   const auto model = test::robot("hyqreal");
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
                             findGaitSequence("trot"));
   RolloutSettings rs;
@@ -234,7 +234,7 @@ TEST(Terrain, StanceFeetDoNotCreepOnBeamTops) {
       loadScenario(std::filesystem::path(__FILE__).parent_path().parent_path() / "examples" /
                    "scenario_beams.yaml"));
   const auto model = test::robot("hyq");
-  Plant plant(model, terrain, PlantSettings{});
+  SimbodyPlant plant(model, terrain, PlantSettings{});
   ControllerSettings cs;
   cs.gait.step_height = 0.15;
   cs.mpc.attitude_gain = 0.0;
@@ -276,7 +276,7 @@ TEST(Terrain, StanceFeetDoNotCreepOnBeamTops) {
 TEST(RolloutSteering, BringsTheTrunkBackOntoTheLine) {
   const auto model = test::robot("hyqreal");
   for (double gain : {0.0, 1.0}) {
-    Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
     LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
                               findGaitSequence("trot"));
     RolloutSettings rs;
@@ -365,7 +365,7 @@ obstacles:
   for (const auto& [robot, config] : std::vector<std::pair<std::string, std::string>>{
            {"hyqreal", "C1"}, {"hyqreal", "C5"}, {"hyq", "C5"}}) {
     const auto model = test::robot(robot);
-    Plant plant(model, terrain, PlantSettings{});
+    SimbodyPlant plant(model, terrain, PlantSettings{});
     LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
                               findGaitSequence("trot"));
     setupTerrainAwareness(ctrl, model, terrain);
@@ -400,7 +400,7 @@ namespace {
 // measured over all it ran: an ordered window and the roll and pitch its samples show.
 TEST(RolloutMetrics, ShortRunIsMeasuredOverWhatItRan) {
   const auto model = Model::load("hyq");
-  Plant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
                             findGaitSequence("trot"));
   RolloutSettings rs;

@@ -1,0 +1,390 @@
+#include "sim/srb_plant.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "models/composite_inertia.hpp"
+#include "models/kinematics.hpp"
+
+namespace trotlab {
+
+namespace {
+constexpr int kN = 13;            // c (3), q_WB (w, x, y, z), v (3), w_B (3)
+constexpr int kMaxEventsPerTick = 64;  // touchdowns and lift-offs within one hold
+
+Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
+
+std::string flagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : std::to_string(flag);
+  std::free(name);
+  return s;
+}
+}  // namespace
+
+struct SrbPlant::Cvode {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver ls = nullptr;
+  SUNNonlinearSolver nls = nullptr;
+  void* mem = nullptr;
+  std::string last_error;
+  ~Cvode() {
+    if (mem) CVodeFree(&mem);
+    if (nls) SUNNonlinSolFree(nls);
+    if (ls) SUNLinSolFree(ls);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+struct SrbRhs {
+  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* self) {
+    static_cast<const SrbPlant*>(self)->calcRhs(t, N_VGetArrayPointer(y),
+                                                N_VGetArrayPointer(ydot));
+    return 0;
+  }
+  static int roots(realtype t, N_Vector y, realtype* g, void* self) {
+    static_cast<const SrbPlant*>(self)->calcRoots(t, N_VGetArrayPointer(y), g);
+    return 0;
+  }
+  static void error(int, const char*, const char* function, char* msg, void* self) {
+    static_cast<SrbPlant::Cvode*>(self)->last_error = std::string(function) + ": " + msg;
+  }
+};
+
+SrbPlant::SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain,
+                   PlantSettings settings)
+    : Plant(std::move(model), std::move(terrain)),
+      settings_(std::move(settings)),
+      cvode_(std::make_unique<Cvode>()) {
+  checkSettings(settings_, "plant.");
+  // The rigid body: composite inertia at the nominal standing pose, level trunk at the origin
+  // (World axes = trunk axes there).
+  Data data(*model_);
+  RobotState nominal;
+  nominal.q = model_->getNominalJointAngles();
+  setState(*model_, data, nominal);
+  const CompositeInertia ci = calcCompositeInertia(*model_, data);
+  mass_ = ci.mass;
+  I_B_ = ci.I_C_W;
+  I_B_inv_ = I_B_.inverse();
+  p_BC_ = ci.p_WC;
+  p_BT_ = calcBodyKinematics(*model_, data).front().p_WBcm;  // the trunk comes first
+
+  Cvode& cv = *cvode_;
+  auto check = [](bool ok, const char* what) {
+    if (!ok) throw std::runtime_error(std::string("CVODE set-up failed: ") + what);
+  };
+  check(SUNContext_Create(nullptr, &cv.ctx) == 0, "SUNContext_Create");
+  cv.y = N_VNew_Serial(kN, cv.ctx);
+  check(cv.y != nullptr, "N_VNew_Serial");
+  N_VConst(0.0, cv.y);
+  N_VGetArrayPointer(cv.y)[3] = 1.0;
+  const bool bdf = settings_.cvode_method == "bdf";
+  cv.mem = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, cv.ctx);
+  check(cv.mem != nullptr, "CVodeCreate");
+  check(CVodeSetErrHandlerFn(cv.mem, &SrbRhs::error, &cv) == CV_SUCCESS, "error handler");
+  check(CVodeInit(cv.mem, &SrbRhs::rhs, 0.0, cv.y) == CV_SUCCESS, "CVodeInit");
+  check(CVodeSetUserData(cv.mem, this) == CV_SUCCESS, "CVodeSetUserData");
+  check(CVodeSStolerances(cv.mem, settings_.cvode_rel_tol, settings_.cvode_abs_tol) == CV_SUCCESS,
+        "CVodeSStolerances");
+  check(CVodeSetMaxNumSteps(cv.mem, settings_.cvode_max_steps) == CV_SUCCESS, "max steps");
+  if (bdf) {
+    cv.A = SUNDenseMatrix(kN, kN, cv.ctx);
+    cv.ls = SUNLinSol_Dense(cv.y, cv.A, cv.ctx);
+    check(cv.A && cv.ls && CVodeSetLinearSolver(cv.mem, cv.ls, cv.A) == CV_SUCCESS,
+          "dense linear solver");
+  } else {
+    cv.nls = SUNNonlinSol_FixedPoint(cv.y, 0, cv.ctx);
+    check(cv.nls && CVodeSetNonlinearSolver(cv.mem, cv.nls) == CV_SUCCESS, "fixed point");
+  }
+  check(CVodeRootInit(cv.mem, kNumLegs, &SrbRhs::roots) == CV_SUCCESS, "CVodeRootInit");
+  check(CVodeSetNoInactiveRootWarn(cv.mem) == CV_SUCCESS, "root warning");
+  RobotState x0;
+  x0.q = model_->getNominalJointAngles();
+  x0.p_WB.z() = model_->getNominalTrunkHeight();
+  reset(x0);
+}
+
+SrbPlant::~SrbPlant() = default;
+
+void SrbPlant::reset(const RobotState& x0) {
+  require(x0.p_WB.allFinite() && x0.q.allFinite() && x0.u.allFinite() &&
+              x0.quat_WB.coeffs().allFinite(),
+          "initial state is not finite");
+  const Quat Q = x0.quat_WB.normalized();
+  const Mat3 R = Q.toRotationMatrix();
+  const Vec3 w_W = x0.u.head<3>();
+  double* y = N_VGetArrayPointer(cvode_->y);
+  const Vec3 c = x0.p_WB + R * p_BC_;
+  const Vec3 v = x0.u.segment<3>(3) + w_W.cross(R * p_BC_);
+  const Vec3 w_B = R.transpose() * w_W;
+  y[0] = c.x(), y[1] = c.y(), y[2] = c.z();
+  y[3] = Q.w(), y[4] = Q.x(), y[5] = Q.y(), y[6] = Q.z();
+  y[7] = v.x(), y[8] = v.y(), y[9] = v.z();
+  y[10] = w_B.x(), y[11] = w_B.y(), y[12] = w_B.z();
+  time_ = 0.0;
+  t_hold_ = 0.0;
+  f_ext_.setZero();
+  q_ref_ = x0.q;
+  qd_ref_ = x0.u.tail<12>();
+  qdd_ref_.setZero();
+  stance_.fill(false);
+  F_cmd_W_.fill(Vec3::Zero());
+  F_W_.fill(ContactForce{});
+  foot_.fill(Foot::Free);
+  x_ = x0;
+  x_.quat_WB = Q;
+  steps_ = 0;
+  first_step_ = 0.0;
+  t_outputs_ = 0.0;
+  // Feet at (or within 1 um of) the ground start in contact.
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Vec3 p = calcReferenceFootCentre(leg, 0.0, y);
+    const double gap = calcClearance(p, leg);
+    if (gap <= 1e-6) {
+      foot_[leg] = Foot::Touching;
+      normal_W_[leg] = terrain_->findNormal(p.x(), p.y());
+      anchor_W_[leg] = p - gap * normal_W_[leg];
+    }
+  }
+  updateOutputs(true);
+}
+
+int SrbPlant::applyControl(const ControllerOutput& out) {
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    stance_[leg] = out.stance[leg];
+    F_cmd_W_[leg] = out.stance[leg] && out.F_d[leg].allFinite() ? out.F_d[leg] : Vec3::Zero();
+  }
+  q_ref_ = out.q_d;
+  qd_ref_ = out.qd_d;
+  qdd_ref_ = out.qdd_d;
+  for (Vec12* v : {&q_ref_, &qd_ref_, &qdd_ref_}) {
+    if (!v->allFinite()) *v = v == &q_ref_ ? x_.q : Vec12::Zero();
+  }
+  t_hold_ = time_;
+  updateFeet(time_, N_VGetArrayPointer(cvode_->y), false, nullptr);
+  updateOutputs(false);
+  return 0;
+}
+
+Vec3 SrbPlant::calcReferenceFootCentre(int leg, double t, const double* y) const {
+  const double s = t - t_hold_;
+  const Vec3 q = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
+                 0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
+  const Mat3 R = quatOf(y).toRotationMatrix();
+  const Vec3 c(y[0], y[1], y[2]);
+  return c + R * (model_->legKinematics(leg).calcFootPosition(q) - p_BC_);
+}
+
+double SrbPlant::calcClearance(const Vec3& p, int leg) const {
+  const double r = model_->description().legs[leg].foot_radius;
+  const Vec3 g(p.x(), p.y(), terrain_->findHeight(p.x(), p.y()));
+  return terrain_->findNormal(p.x(), p.y()).dot(p - g) - r;
+}
+
+void SrbPlant::calcRoots(double t, const double* y, double* g) const {
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] == Foot::Touching && stance_[leg]) {
+      g[leg] = 1.0;  // held by the mapper's force: leaves only when the controller lets go
+      continue;
+    }
+    const double gap = calcClearance(calcReferenceFootCentre(leg, t, y), leg);
+    g[leg] = foot_[leg] == Foot::Free ? gap : -gap;  // positive until the foot switches
+  }
+}
+
+void SrbPlant::calcRhs(double, const double* y, double* ydot) const {
+  const Quat Q = quatOf(y);
+  const Mat3 R = Q.toRotationMatrix();
+  const Vec3 c(y[0], y[1], y[2]);
+  const Vec3 v(y[7], y[8], y[9]);
+  const Vec3 w_B(y[10], y[11], y[12]);
+  Vec3 f = f_ext_ - mass_ * gravity_ * Vec3::UnitZ();
+  Vec3 n_W = (R * (p_BT_ - p_BC_)).cross(f_ext_);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] != Foot::Touching) continue;
+    const Vec3& F = F_W_[leg].force_W;
+    f += F;
+    n_W += (anchor_W_[leg] - c).cross(F);
+  }
+  const Vec3 a = f / mass_;
+  const Vec3 wd_B = I_B_inv_ * (R.transpose() * n_W - w_B.cross(I_B_ * w_B));
+  // dq/dt = q (0, w_B) / 2 on the stored (not renormalised) quaternion.
+  const double qw = y[3], qx = y[4], qy = y[5], qz = y[6];
+  ydot[0] = v.x(), ydot[1] = v.y(), ydot[2] = v.z();
+  ydot[3] = 0.5 * (-qx * w_B.x() - qy * w_B.y() - qz * w_B.z());
+  ydot[4] = 0.5 * (qw * w_B.x() + qy * w_B.z() - qz * w_B.y());
+  ydot[5] = 0.5 * (qw * w_B.y() + qz * w_B.x() - qx * w_B.z());
+  ydot[6] = 0.5 * (qw * w_B.z() + qx * w_B.y() - qy * w_B.x());
+  ydot[7] = a.x(), ydot[8] = a.y(), ydot[9] = a.z();
+  ydot[10] = wd_B.x(), ydot[11] = wd_B.y(), ydot[12] = wd_B.z();
+}
+
+void SrbPlant::updateFeet(double t, const double* y, bool only_roots, const int* roots) {
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (only_roots && roots[leg] == 0) continue;
+    if (foot_[leg] == Foot::Touching && stance_[leg]) {
+      // The contact law's answer to the commanded force on this ground (constant over the hold).
+      F_W_[leg] = calcCommandedContactForce(settings_.contact, normal_W_[leg], F_cmd_W_[leg]);
+      continue;
+    }
+    const Vec3 p = calcReferenceFootCentre(leg, t, y);
+    const double gap = calcClearance(p, leg);
+    if (foot_[leg] == Foot::Free && (gap <= 0.0 || only_roots)) {
+      foot_[leg] = Foot::Touching;  // touchdown: the foot stays where it met the ground
+      normal_W_[leg] = terrain_->findNormal(p.x(), p.y());
+      anchor_W_[leg] = p - std::min(gap, 0.0) * normal_W_[leg];
+    } else if (foot_[leg] == Foot::Touching && (gap > 0.0 || only_roots)) {
+      foot_[leg] = Foot::Free;  // its reference has left the ground
+    }
+    F_W_[leg] = ContactForce{};
+  }
+}
+
+void SrbPlant::advance(double duration) {
+  Cvode& cv = *cvode_;
+  const double t_end = time_ + duration;
+  int events = 0;
+  while (time_ < t_end) {
+    cv.last_error.clear();
+    const auto fail = [&](int flag) {
+      throw PlantError("CVODE " + flagName(flag) + " at t = " + fmt(time_) + " s" +
+                       (cv.last_error.empty() ? "" : " (" + cv.last_error + ")"));
+    };
+    int flag = CVodeReInit(cv.mem, time_, cv.y);
+    if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
+    // Start with the first step of the previous segment (it holds at the new one's order 1
+    // too): spares CVODE's estimate of an initial step, several right-hand sides each time.
+    if (flag == CV_SUCCESS && first_step_ > 0.0) flag = CVodeSetInitStep(cv.mem, first_step_);
+    if (flag != CV_SUCCESS) fail(flag);
+    realtype t = time_;
+    flag = CVode(cv.mem, t_end, cv.y, &t, CV_NORMAL);
+    long n = 0;
+    CVodeGetNumSteps(cv.mem, &n);
+    steps_ += n;
+    if (n > 0) CVodeGetActualInitStep(cv.mem, &first_step_);
+    if (flag < 0) fail(flag);
+    time_ = flag == CV_ROOT_RETURN ? t : t_end;
+    // Renormalise the quaternion between segments (CVODE integrates it freely).
+    double* y = N_VGetArrayPointer(cv.y);
+    const Quat Q = quatOf(y);
+    y[3] = Q.w(), y[4] = Q.x(), y[5] = Q.y(), y[6] = Q.z();
+    if (!N_VGetArrayPointer(cv.y) || !std::isfinite(y[0] + y[2] + y[7] + y[10])) {
+      throw PlantError("the reduced plant's state is not finite at t = " + fmt(time_) + " s");
+    }
+    if (flag == CV_ROOT_RETURN) {
+      int roots[kNumLegs] = {0, 0, 0, 0};
+      CVodeGetRootInfo(cv.mem, roots);
+      if (++events > kMaxEventsPerTick) {
+        throw PlantError("more than " + std::to_string(kMaxEventsPerTick) +
+                         " touchdowns and lift-offs within one control tick at t = " +
+                         fmt(time_) + " s (a foot chatters on the terrain)");
+      }
+      updateFeet(time_, y, true, roots);
+    }
+  }
+  updateOutputs(true);
+}
+
+void SrbPlant::updateOutputs(bool joints) {
+  const double* y = N_VGetArrayPointer(cvode_->y);
+  const Quat Q = quatOf(y);
+  const Mat3 R = Q.toRotationMatrix();
+  const Vec3 c(y[0], y[1], y[2]);
+  const Vec3 v(y[7], y[8], y[9]);
+  const Vec3 w_W = R * Vec3(y[10], y[11], y[12]);
+  RobotState x;
+  x.quat_WB = Q;
+  x.p_WB = c - R * p_BC_;
+  x.u.head<3>() = w_W;
+  x.u.segment<3>(3) = v - w_W.cross(R * p_BC_);
+  const double s = time_ - t_hold_;
+  const double since = time_ - t_outputs_;  // since the joint state was last computed
+  IkSettings ik;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegKinematics& kin = model_->legKinematics(leg);
+    const double r = model_->description().legs[leg].foot_radius;
+    FootContact& fc = contacts_[leg];
+    fc = {};
+    Vec3 q, qd;
+    Mat3 J;
+    if (foot_[leg] == Foot::Touching && !joints) {  // the angles stay, the forces change
+      q = x_.q.segment<3>(3 * leg);
+      qd = x_.u.segment<3>(6 + 3 * leg);
+      J = kin.calcFootJacobian(q);
+      fc.active = true;
+      fc.force_W = F_W_[leg].force_W;
+      fc.sliding = F_W_[leg].sliding;
+      fc.point_W = anchor_W_[leg] - r * normal_W_[leg];
+    } else if (foot_[leg] == Foot::Touching) {
+      // The joint angles that put the foot on its contact point (Newton from the last
+      // angles moved on by their speed); the speeds that keep it there while the trunk moves.
+      const Vec3 r_W = anchor_W_[leg] - x.p_WB;
+      const Vec3 seed = x_.q.segment<3>(3 * leg) + since * x_.u.segment<3>(6 + 3 * leg);
+      q = solveLegIk(kin, R.transpose() * r_W, seed,
+                     model_->getNominalJointAngles().segment<3>(3 * leg), ik)
+              .q;
+      J = kin.calcFootJacobian(q);
+      const Vec3 v_rel_B = -R.transpose() * (x.u.segment<3>(3) + w_W.cross(r_W));
+      qd = J.fullPivLu().solve(v_rel_B);
+      if (!qd.allFinite()) qd.setZero();
+      fc.active = true;
+      fc.force_W = F_W_[leg].force_W;
+      fc.sliding = F_W_[leg].sliding;
+      fc.point_W = anchor_W_[leg] - r * normal_W_[leg];
+    } else {
+      q = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
+          0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
+      qd = qd_ref_.segment<3>(3 * leg) + s * qdd_ref_.segment<3>(3 * leg);
+    }
+    x.q.segment<3>(3 * leg) = q;
+    x.u.segment<3>(6 + 3 * leg) = qd;
+    // Massless legs: the torques that carry the contact force, tau = -J^T R^T F (none in
+    // the air).
+    tau_.segment<3>(3 * leg) =
+        fc.active ? Vec3(-J.transpose() * (R.transpose() * fc.force_W)) : Vec3::Zero();
+  }
+  if (joints) t_outputs_ = time_;
+  x_ = x;
+}
+
+Vec3 SrbPlant::getBodyAngularVelocity() const {
+  const double* y = N_VGetArrayPointer(cvode_->y);
+  return Vec3(y[10], y[11], y[12]);
+}
+
+Vec6 SrbPlant::calcMomentum() const {
+  const double* y = N_VGetArrayPointer(cvode_->y);
+  const Mat3 R = quatOf(y).toRotationMatrix();
+  Vec6 h;
+  h << mass_ * Vec3(y[7], y[8], y[9]), R * (I_B_ * getBodyAngularVelocity());
+  return h;
+}
+
+Vec3 SrbPlant::calcCenterOfMass() const {
+  const double* y = N_VGetArrayPointer(cvode_->y);
+  return Vec3(y[0], y[1], y[2]);
+}
+
+bool SrbPlant::isFinite() const {
+  const double* y = N_VGetArrayPointer(cvode_->y);
+  for (int i = 0; i < kN; ++i)
+    if (!std::isfinite(y[i])) return false;
+  return x_.q.allFinite() && x_.u.allFinite();
+}
+
+}  // namespace trotlab

@@ -1,0 +1,100 @@
+#pragma once
+// The reduced plant: the MPC's own prediction model (5.4.2) as a plant. One rigid body with
+// the robot's total mass and its composite inertia at the nominal standing pose
+// (calcCompositeInertia), rigidly attached to the trunk frame; legs without mass:
+//   - a foot not in contact follows the controller's joint references exactly,
+//     q(t) = q_d + qd_d s + qdd_d s^2 / 2 (s = time since the tick), placed by the trunk's
+//     current pose; when it reaches the terrain it touches there (CVODE root finding);
+//   - a foot in contact stays where it touched; if the controller has given it to the
+//     torque mapper (stance), the ground pushes it with the mapper's force F_d through the
+//     contact law of sim/contact_law.hpp (no pulling, friction cone); if not, with nothing,
+//     and it leaves the ground when its reference rises above the terrain (root finding).
+// So contact is decided by the terrain, not by the gait schedule. Joint angles for the
+// controller come from the references (free feet) or the inverse kinematics of the contact
+// point (feet in contact). The controller's zero-order hold is honoured exactly: CVODE
+// integrates each tick from its start and is reinitialised at every change of the held
+// input and at every touchdown or lift-off.
+//
+// Equations (state: CoM c, orientation quaternion q_WB, CoM velocity v, body rate w_B):
+//   m dv/dt = sum_i F_i + f_ext + m g
+//   I_B dw_B/dt = R^T (sum_i (p_i - c) x F_i + (p_push - c) x f_ext) - w_B x I_B w_B
+//   dq/dt = q (0, w_B) / 2,  dc/dt = v
+// with p_i the foot sphere centres (where the full plant applies its contact forces too).
+#include "sim/plant.hpp"
+
+namespace trotlab {
+
+class SrbPlant final : public Plant {
+ public:
+  SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain,
+           PlantSettings settings);
+  ~SrbPlant() override;
+
+  void reset(const RobotState& x0) override;
+  int applyControl(const ControllerOutput& out) override;
+  void setExternalForce(const Vec3& f_W) override { f_ext_ = f_W; }
+  void advance(double duration) override;
+  void setGravity(bool on) override { gravity_ = on ? kGravity : 0.0; }
+
+  double getTime() const override { return time_; }
+  RobotState getState() const override { return x_; }
+  const std::array<FootContact, kNumLegs>& getContacts() const override { return contacts_; }
+  const Vec12& getAppliedTorques() const override { return tau_; }
+  Vec6 calcMomentum() const override;
+  Vec3 calcCenterOfMass() const override;
+  bool isFinite() const override;
+
+  /// The rigid body's inertia about its CoM in trunk axes [kg m^2] and the CoM in trunk
+  /// coordinates [m].
+  const Mat3& getInertia() const { return I_B_; }
+  double getMass() const { return mass_; }
+  const Vec3& getCenterOfMassInTrunk() const { return p_BC_; }
+  /// Body angular velocity [rad/s] (trunk axes).
+  Vec3 getBodyAngularVelocity() const;
+  /// Integrator statistics since reset: internal steps and reinitialisations.
+  long getStepCount() const { return steps_; }
+
+  struct Cvode;  ///< the CVODE memory, vectors and solvers
+
+ private:
+  friend struct SrbRhs;
+  enum class Foot { Free, Touching };
+  /// The reference foot centre of `leg` at time t for the body state y (13 values).
+  Vec3 calcReferenceFootCentre(int leg, double t, const double* y) const;
+  /// Signed distance of a sphere bottom at centre c above the terrain under it [m].
+  double calcClearance(const Vec3& c, int leg) const;
+  void calcRhs(double t, const double* y, double* ydot) const;
+  void calcRoots(double t, const double* y, double* g) const;
+  /// Switches feet whose reference crossed the terrain at the state y (tick start or root).
+  void updateFeet(double t, const double* y, bool only_roots, const int* roots);
+  /// x_, contacts_, tau_ from the body state and the feet; `joints` false: the joint state
+  /// of the feet in contact is kept (same time, only the commanded forces changed).
+  void updateOutputs(bool joints);
+
+  PlantSettings settings_;
+  std::unique_ptr<Cvode> cvode_;
+  double mass_ = 0.0;
+  Mat3 I_B_ = Mat3::Identity(), I_B_inv_ = Mat3::Identity();
+  Vec3 p_BC_ = Vec3::Zero();  ///< composite CoM in trunk coordinates
+  Vec3 p_BT_ = Vec3::Zero();  ///< trunk link's own CoM (where pushes act), trunk coordinates
+  double gravity_ = kGravity;
+  double time_ = 0.0;
+  Vec3 f_ext_ = Vec3::Zero();
+  // Per foot: contact state, contact point (sphere centre) and its ground normal; the held
+  // command of the tick.
+  std::array<Foot, kNumLegs> foot_{};
+  std::array<Vec3, kNumLegs> anchor_W_{}, normal_W_{};
+  std::array<bool, kNumLegs> stance_{};
+  std::array<Vec3, kNumLegs> F_cmd_W_{};    ///< commanded ground force on the foot
+  std::array<ContactForce, kNumLegs> F_W_{};  ///< the contact law's answer to it
+  Vec12 q_ref_ = Vec12::Zero(), qd_ref_ = Vec12::Zero(), qdd_ref_ = Vec12::Zero();
+  double t_hold_ = 0.0;  ///< start of the held command
+  RobotState x_;
+  std::array<FootContact, kNumLegs> contacts_;
+  Vec12 tau_ = Vec12::Zero();
+  long steps_ = 0;
+  double t_outputs_ = 0.0;   ///< time of x_
+  double first_step_ = 0.0;  ///< CVODE's first step in the last segment [s]
+};
+
+}  // namespace trotlab
