@@ -409,4 +409,190 @@ std::string runPushStudy(const Settings& st, const std::filesystem::path& dir, b
   return text;
 }
 
+namespace {
+
+// The outcome metrics of a run as (name, unit, value) with words kept as text: what the
+// mismatch study puts side by side.
+struct MetricValue {
+  std::string name, unit, text;
+  double value = 0.0;
+  bool numeric = false, present = true;
+};
+struct MetricValueCollector {
+  std::vector<MetricValue> out;
+  void word(const char* name, const std::string& v, const char*) {
+    out.push_back({name, "", v, 0.0, false, true});
+  }
+  void number(const char* name, const char* unit, double v, const char*, MetricKind k,
+              bool present) {
+    if (k == MetricKind::Outcome) out.push_back({name, unit, "", v, true, present});
+  }
+  void count(const char* name, long v, const char*, MetricKind k) {
+    if (k == MetricKind::Outcome) out.push_back({name, "-", "", double(v), true, true});
+  }
+};
+std::vector<MetricValue> metricValues(const RolloutMetrics& m) {
+  MetricValueCollector c;
+  m.visit(c);
+  return c.out;
+}
+double attitudeRms(const RolloutMetrics& m) { return std::hypot(m.rms_roll, m.rms_pitch); }
+/// The share of `full` that the reduced plant removes: 1 - reduced / full.
+double removedShare(double full, double reduced) { return full > 0.0 ? 1.0 - reduced / full : 0.0; }
+
+}  // namespace
+
+std::string runMismatchStudy(const std::vector<std::string>& robots, const Settings& st,
+                             const std::filesystem::path& dir, bool replay) {
+  const std::string started = nowUtc();
+  const StudySettings& s = st.study;
+  const std::vector<std::string>& configs = st.controllers;
+  require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
+  require(!robots.empty(), "robot: at least one robot is needed");
+  RolloutJobBuilder builder;
+  const Settings flat = plainRollout(st);
+  Settings pushed = flat;
+  for (int k = 0; k < s.pushes; ++k) {
+    Push p;
+    p.magnitude = s.push_force;
+    p.start = s.push_first + k * s.push_interval;
+    p.duration = s.push_duration;
+    pushed.pushes.push_back(formatPush(p));
+  }
+  const std::vector<std::string> scenarios =
+      s.pushes > 0 ? std::vector<std::string>{"flat", "pushes"} : std::vector<std::string>{"flat"};
+  const std::vector<std::string> plants{"simbody", "srb"};
+  std::vector<Run> runs;  // robot x configuration x scenario x plant (full, reduced)
+  for (const auto& robot : robots) {
+    for (const auto& c : configs) {
+      for (const auto& scenario : scenarios) {
+        for (const auto& plant : plants) {
+          Settings r = scenario == "flat" ? flat : pushed;
+          r.plant.model = plant;
+          runs.push_back(makeRun(builder, r, robot, c, c + "_" + scenario + "_" + plant));
+        }
+      }
+    }
+  }
+  executeAll(runs, s);
+  ensureOutputDirectory(dir);
+
+  // Every outcome metric side by side: <name>_full, <name>_reduced, <name>_diff (reduced -
+  // full; words have no difference).
+  const std::vector<MetricValue> names = metricValues(RolloutMetrics{});
+  std::vector<std::string> header{"robot", "configuration", "scenario"};
+  for (const MetricValue& v : names) {
+    const std::string unit = v.numeric ? "[" + v.unit + "]" : "";
+    header.push_back(v.name + "_full" + unit);
+    header.push_back(v.name + "_reduced" + unit);
+    if (v.numeric) header.push_back(v.name + "_diff" + unit);
+  }
+  CsvWriter table(dir / "mismatch_summary.csv", header);
+  CsvWriter share(dir / "mismatch_share.csv",
+                  {"robot", "configuration", "scenario", "status_full", "status_reduced",
+                   "rms_verr_full[m/s]", "rms_verr_reduced[m/s]", "verr_removed[-]",
+                   "rms_attitude_full[rad]", "rms_attitude_reduced[rad]", "attitude_removed[-]",
+                   "rms_roll_full[rad]", "rms_roll_reduced[rad]", "rms_pitch_full[rad]",
+                   "rms_pitch_reduced[rad]"});
+  std::string text = tableRow("%-8s %-4s %-7s %-6s %-6s %9s %9s %8s %9s %9s %8s\n", "robot",
+                              "cfg", "case", "full", "srb", "rmsVerr", "rmsVerr", "removed",
+                              "rmsAtt", "rmsAtt", "removed");
+  text += tableRow("%-8s %-4s %-7s %-6s %-6s %9s %9s %8s %9s %9s %8s\n", "", "", "", "status",
+                   "status", "full", "srb", "", "full[deg]", "srb[deg]", "");
+  struct Mean {
+    double verr = 0.0, att = 0.0;
+    int n = 0;
+  };
+  std::vector<std::pair<std::string, Mean>> per_robot;  // in the order of the robots
+  for (std::size_t i = 0; i + 1 < runs.size(); i += 2) {
+    const Run& full = runs[i];
+    const Run& red = runs[i + 1];
+    const RolloutMetrics& mf = full.outcome.metrics;
+    const RolloutMetrics& mr = red.outcome.metrics;
+    const std::string scenario = full.job.rollout.pushes.empty() ? "flat" : "pushes";
+    std::vector<std::string> cells{full.robot, full.config, scenario};
+    const std::vector<MetricValue> vf = metricValues(mf), vr = metricValues(mr);
+    for (std::size_t k = 0; k < vf.size(); ++k) {
+      auto cell = [](const MetricValue& v) {
+        return !v.numeric ? v.text : v.present ? formatNumber(v.value, 6) : std::string();
+      };
+      cells.push_back(cell(vf[k]));
+      cells.push_back(cell(vr[k]));
+      if (vf[k].numeric) {
+        cells.push_back(vf[k].present && vr[k].present ? formatNumber(vr[k].value - vf[k].value, 6)
+                                                       : std::string());
+      }
+    }
+    table.rowCells(cells);
+    const double verr_removed = removedShare(mf.rms_verr, mr.rms_verr);
+    const double att_removed = removedShare(attitudeRms(mf), attitudeRms(mr));
+    share.rowCells({full.robot, full.config, scenario, toString(mf.status), toString(mr.status),
+                    formatNumber(mf.rms_verr, 6), formatNumber(mr.rms_verr, 6),
+                    formatNumber(verr_removed, 4), formatNumber(attitudeRms(mf), 6),
+                    formatNumber(attitudeRms(mr), 6), formatNumber(att_removed, 4),
+                    formatNumber(mf.rms_roll, 6), formatNumber(mr.rms_roll, 6),
+                    formatNumber(mf.rms_pitch, 6), formatNumber(mr.rms_pitch, 6)});
+    text += tableRow("%-8s %-4s %-7s %-6s %-6s %9.4f %9.4f %7.0f%% %9.3f %9.3f %7.0f%%\n",
+                     full.robot.c_str(), full.config.c_str(), scenario.c_str(),
+                     toString(mf.status), toString(mr.status), mf.rms_verr, mr.rms_verr,
+                     100.0 * verr_removed, attitudeRms(mf) * 180.0 / M_PI,
+                     attitudeRms(mr) * 180.0 / M_PI, 100.0 * att_removed);
+    if (per_robot.empty() || per_robot.back().first != full.robot) per_robot.push_back({full.robot, {}});
+    Mean& mean = per_robot.back().second;
+    mean.verr += verr_removed;
+    mean.att += att_removed;
+    ++mean.n;
+  }
+  for (const auto& [robot, mean] : per_robot) {
+    text += tableRow("%s: the reduced plant removes on average %.0f%% of the RMS velocity error "
+                     "and %.0f%% of the RMS attitude error (%d runs of each plant)\n",
+                     robot.c_str(), 100.0 * mean.verr / mean.n, 100.0 * mean.att / mean.n,
+                     mean.n);
+  }
+  for (Run& run : runs) writeRunOutputs(dir, run, started, run.config, replay);
+  table.commit();
+  share.commit();  // the summaries after every per-run file
+  // The answer: RMS velocity error and attitude per configuration on both plants.
+  std::string robot_names, config_names;
+  for (const auto& [robot, mean] : per_robot) robot_names += (robot_names.empty() ? "" : " ") + robot;
+  for (const auto& c : configs) config_names += (config_names.empty() ? "" : " ") + c;
+  renderPlot("mismatch_bars.gp",
+             {{"csv", (dir / "mismatch_share.csv").string()}, {"robots", robot_names},
+              {"configs", config_names},
+              {"title", "model mismatch: full multibody plant against the MPC's single rigid "
+                        "body (" + formatNumber(st.rollout.duration, 4) + " s at " +
+                        formatNumber(st.rollout.command.v_H.x(), 3) + " m/s)"}},
+             dir / "mismatch_bars.png");
+  // Over time: velocity error and attitude of a PD and an MPC configuration on both plants
+  // (C1 and C5 when the study has them), in the pushed runs when there are pushes.
+  std::vector<std::string> shown;
+  for (const char* c : {"C1", "C5"})
+    if (std::find(configs.begin(), configs.end(), c) != configs.end()) shown.push_back(c);
+  for (std::size_t i = 0; shown.size() < 2 && i < configs.size(); ++i)
+    if (std::find(shown.begin(), shown.end(), configs[i]) == shown.end()) shown.push_back(configs[i]);
+  std::string pushes;
+  for (const Push& p : runs.front().job.rollout.pushes.empty() ? runs.back().job.rollout.pushes
+                                                               : runs.front().job.rollout.pushes)
+    pushes += (pushes.empty() ? "" : " ") + formatNumber(p.start, 6);
+  const std::string scenario = scenarios.back();
+  for (const auto& [robot, mean] : per_robot) {
+    const PlotInputs in = collectPlotInputs(
+        runs, dir,
+        [](const Run& r) { return r.config + (r.job.settings.plant.model == "srb" ? "_srb" : "_full"); },
+        [&](const Run& r) {
+          return r.robot == robot &&
+                 std::find(shown.begin(), shown.end(), r.config) != shown.end() &&
+                 (r.job.rollout.pushes.empty() == (scenario == "flat"));
+        });
+    renderPlot("mismatch.gp",
+               {{"csvs", in.csvs}, {"names", in.names}, {"pushes", scenario == "flat" ? "" : pushes},
+                {"title", robot + ": full plant (solid) and reduced plant (dashed), " +
+                              (scenario == "flat" ? std::string("flat trot")
+                                                  : std::to_string(s.pushes) + " pushes of " +
+                                                        formatNumber(s.push_force, 6) + " N")}},
+               dir / ("mismatch_" + robot + ".png"));
+  }
+  return text;
+}
+
 }  // namespace trotlab

@@ -58,4 +58,11 @@ std::string runTerrainStudy(const std::vector<std::string>& robots, const Settin
 std::string runPushStudy(const Settings& st, const std::filesystem::path& dir,
                          bool replay = false);
 
+/// Model-mismatch study: each configuration of st.controllers on each robot, on flat ground
+/// and under the study's pushes, on the full plant (Simbody) and the reduced one (the MPC's
+/// single rigid body); every metric side by side (full, reduced, difference), the share of
+/// the velocity and attitude error the reduced plant removes, and figures.
+std::string runMismatchStudy(const std::vector<std::string>& robots, const Settings& st,
+                             const std::filesystem::path& dir, bool replay = false);
+
 }  // namespace trotlab

@@ -103,7 +103,7 @@ void BM_SrbPlantStandOneSecond(benchmark::State& st) {
     plant.reset(standingState(*model));
     for (int k = 0; k < 250; ++k) {
       for (int leg = 0; leg < kNumLegs; ++leg) {
-        out.F_d[leg] = Vec3((isFront(leg) ? 0.02 : -0.02) * w * std::sin(0.1 * k), 0.0,
+        out.F_c[leg] = Vec3((isFront(leg) ? 0.02 : -0.02) * w * std::sin(0.1 * k), 0.0,
                              isFront(leg) ? front : hind);
       }
       plant.applyControl(out);

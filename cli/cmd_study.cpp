@@ -1,4 +1,4 @@
-// trotlab study compensation | push: the control studies of thesis 5.5.
+// trotlab study compensation | terrain | push | mismatch | margin: the control studies.
 #include <iostream>
 
 #include "analysis/margin_study.hpp"
@@ -160,6 +160,38 @@ void addStudyCommand(CLI::App& app) {
       Model::load(st.robot);
       const std::string text = runPushStudy(st, *out, *replay);
       writeSettingsFile(*out, st, o->sections(), started, {st.robot});
+      std::cout << text;
+    });
+  }
+  {
+    CLI::App* mis = study->add_subcommand(
+        "mismatch",
+        "Model mismatch: each configuration (default C1-C6) on both robots, flat trot and "
+        "under pushes (study.pushes of study.push_force along trunk x), on the full plant "
+        "(Simbody multibody) and on the reduced plant (the MPC's single rigid body, massless "
+        "legs, CVODE): every metric side by side (mismatch_summary.csv: full, reduced, "
+        "difference), the share of the velocity and attitude error the reduced plant removes "
+        "(mismatch_share.csv, mismatch_bars.png), and velocity error and attitude over time "
+        "on both plants (mismatch_<robot>.png); CSV and settings per run.");
+    Settings d;
+    d.robot = "all";
+    d.controllers = configurationNames();
+    d.rollout.command.v_H.x() = 0.5;
+    auto o = std::make_shared<SettingsOptions>(*mis, d, studySections({"controllers"}));
+    o->shorthand("--robot", "robot", "hyq, hyqreal, all or a URDF path");
+    o->listShorthand("--controllers", "controllers", "configurations to compare");
+    addStudyShorthands(*o);
+    auto out = std::make_shared<std::string>();
+    mis->add_option("--out", *out, "output directory")->required();
+    auto replay = addReplayFlag(*mis);
+    mis->callback([o, out, replay] {
+      const Settings st = o->resolve();
+      const std::string started = nowUtc();
+      require(!st.controllers.empty(), "controllers: at least one configuration is needed");
+      for (const auto& c : st.controllers) findConfigurationFor("controllers", c);
+      const std::vector<std::string> robots = resolveRobots(st.robot);
+      const std::string text = runMismatchStudy(robots, st, *out, *replay);
+      writeSettingsFile(*out, st, o->sections(), started, robots);
       std::cout << text;
     });
   }

@@ -367,9 +367,17 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
     const Vec3 e = out_.q_d.segment<3>(3 * leg) - q;
     const Vec3 ed = out_.qd_d.segment<3>(3 * leg) - qd;
     Vec3 tau = Vec3::Zero();
+    out_.F_c[leg] = Vec3::Zero();
     if (out_.stance[leg]) {
-      tau = -data.J_c.block<3, 3>(3 * leg, c).transpose() * out_.F_d[leg];  // (5.3)
-      if (config_.li) tau += s.legs.stance_kp * e + s.legs.stance_kd * ed;
+      const Mat3 J = data.J_c.block<3, 3>(3 * leg, c);
+      tau = -J.transpose() * out_.F_d[leg];  // (5.3)
+      out_.F_c[leg] = out_.F_d[leg];
+      if (config_.li) {
+        const Vec3 tau_li = s.legs.stance_kp * e + s.legs.stance_kd * ed;
+        tau += tau_li;
+        const Vec3 F_li = J.transpose().fullPivLu().solve(-tau_li);
+        if (F_li.allFinite()) out_.F_c[leg] += F_li;
+      }
     } else {
       // Swing: joint PD shaped by the leg's own inertia (so that one natural frequency suits
       // light and heavy joints at the 250 Hz hold), plus the inertial feed-forward.

@@ -171,6 +171,10 @@ struct ControllerOutput {
   Wrench w_d;                            ///< total desired wrench (about CoM, World)
   Wrench w_l;                            ///< leg inertia wrench applied (zero without IC)
   std::array<Vec3, kNumLegs> F_d;        ///< desired GRFs [N]
+  /// The GRFs that the stance legs' torques command through massless legs [N], World:
+  /// -J^T F_c = tau - h_a, i.e. F_d plus the stance impedance's share -J^-T (kp e + kd e_dot)
+  /// (what the reduced plant applies; zero for swing legs).
+  std::array<Vec3, kNumLegs> F_c;
   std::array<bool, kNumLegs> stance{};   ///< legs given to the torque mapper
   std::array<Vec3, kNumLegs> foothold;   ///< predicted touchdown (swing) or contact point
   std::array<Vec3, kNumLegs> p_WF;       ///< measured foot (sphere) centres, World [m]

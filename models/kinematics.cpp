@@ -9,6 +9,8 @@ LegKinematics::LegKinematics(const LegDesc& leg) {
   for (int k = 0; k < 3; ++k) {
     X_PJ_[k] = leg.joints[k].X_PJ;
     R_PJ_[k] = X_PJ_[k].linear();
+    mass_[k] = leg.bodies[k].mass;
+    com_[k] = leg.bodies[k].com;
     p_PJ_[k] = X_PJ_[k].translation();
     axis_[k] = leg.joints[k].axis_J;
     lower_[k] = leg.joints[k].lower;
@@ -31,6 +33,24 @@ void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
     R = R * Eigen::AngleAxisd(q[k], axis_[k]).toRotationMatrix();
   }
   p_BF = R * p_LF_ + p;
+}
+
+void LegKinematics::calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const {
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  std::array<Vec3, 3> o, a;
+  moment.setZero();
+  jacobian.setZero();
+  for (int k = 0; k < 3; ++k) {
+    p = p + R * p_PJ_[k];
+    R = R * R_PJ_[k];
+    o[k] = p;
+    a[k] = R * axis_[k];
+    R = R * Eigen::AngleAxisd(q[k], axis_[k]).toRotationMatrix();
+    const Vec3 c = p + R * com_[k];  // link k's CoM: moved by joints 0..k
+    moment += mass_[k] * c;
+    for (int j = 0; j <= k; ++j) jacobian.col(j) += mass_[k] * a[j].cross(c - o[j]);
+  }
 }
 
 Vec3 LegKinematics::calcFootPosition(const Vec3& q) const {

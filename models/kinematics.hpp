@@ -20,6 +20,9 @@ class LegKinematics {
   Mat3 calcFootJacobian(const Vec3& q) const;
   /// Jdot(q, qd) * qd: the velocity-product part of the foot acceleration [m/s^2].
   Vec3 calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const;
+  /// The leg's first mass moment in B, sum_k m_k p_Bk(q) over its three links (p_Bk: link
+  /// k's CoM) [kg m], and its Jacobian d/dq [kg m/rad].
+  void calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const;
   /// Joint axis origins and directions in B at q (for collision checks and tests).
   void calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B, std::array<Vec3, 3>& a_B,
                        Vec3& p_BF) const;
@@ -32,6 +35,8 @@ class LegKinematics {
  private:
   std::array<Eigen::Isometry3d, 3> X_PJ_;
   std::array<Mat3, 3> R_PJ_;  ///< X_PJ_ split into rotation and translation
+  std::array<double, 3> mass_{};  ///< link masses [kg] and CoMs in the link frames [m]
+  std::array<Vec3, 3> com_;
   std::array<Vec3, 3> p_PJ_;
   std::array<Vec3, 3> axis_;
   Vec3 p_LF_ = Vec3::Zero();

@@ -21,6 +21,7 @@ namespace trotlab {
 namespace {
 constexpr int kN = 13;            // c (3), q_WB (w, x, y, z), v (3), w_B (3)
 constexpr int kMaxEventsPerTick = 64;  // touchdowns and lift-offs within one hold
+constexpr int kMaxCenterOfMassPasses = 30;  // placing the trunk origin (updateOutputs)
 
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
 
@@ -82,6 +83,7 @@ SrbPlant::SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Ter
   I_B_ = ci.I_C_W;
   I_B_inv_ = I_B_.inverse();
   p_BC_ = ci.p_WC;
+  r_BC_ = p_BC_;
   p_BT_ = calcBodyKinematics(*model_, data).front().p_WBcm;  // the trunk comes first
 
   Cvode& cv = *cvode_;
@@ -129,8 +131,9 @@ void SrbPlant::reset(const RobotState& x0) {
   const Mat3 R = Q.toRotationMatrix();
   const Vec3 w_W = x0.u.head<3>();
   double* y = N_VGetArrayPointer(cvode_->y);
-  const Vec3 c = x0.p_WB + R * p_BC_;
-  const Vec3 v = x0.u.segment<3>(3) + w_W.cross(R * p_BC_);
+  calcCenterOfMassInTrunk(x0.q, x0.u.tail<12>());
+  const Vec3 c = x0.p_WB + R * r_BC_;
+  const Vec3 v = x0.u.segment<3>(3) + w_W.cross(R * r_BC_) + R * v_BC_;
   const Vec3 w_B = R.transpose() * w_W;
   y[0] = c.x(), y[1] = c.y(), y[2] = c.z();
   y[3] = Q.w(), y[4] = Q.x(), y[5] = Q.y(), y[6] = Q.z();
@@ -167,7 +170,7 @@ void SrbPlant::reset(const RobotState& x0) {
 int SrbPlant::applyControl(const ControllerOutput& out) {
   for (int leg = 0; leg < kNumLegs; ++leg) {
     stance_[leg] = out.stance[leg];
-    F_cmd_W_[leg] = out.stance[leg] && out.F_d[leg].allFinite() ? out.F_d[leg] : Vec3::Zero();
+    F_cmd_W_[leg] = out.stance[leg] && out.F_c[leg].allFinite() ? out.F_c[leg] : Vec3::Zero();
   }
   q_ref_ = out.q_d;
   qd_ref_ = out.qd_d;
@@ -187,7 +190,7 @@ Vec3 SrbPlant::calcReferenceFootCentre(int leg, double t, const double* y) const
                  0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
   const Mat3 R = quatOf(y).toRotationMatrix();
   const Vec3 c(y[0], y[1], y[2]);
-  return c + R * (model_->legKinematics(leg).calcFootPosition(q) - p_BC_);
+  return c + R * (model_->legKinematics(leg).calcFootPosition(q) - r_BC_);
 }
 
 double SrbPlant::calcClearance(const Vec3& p, int leg) const {
@@ -214,7 +217,7 @@ void SrbPlant::calcRhs(double, const double* y, double* ydot) const {
   const Vec3 v(y[7], y[8], y[9]);
   const Vec3 w_B(y[10], y[11], y[12]);
   Vec3 f = f_ext_ - mass_ * gravity_ * Vec3::UnitZ();
-  Vec3 n_W = (R * (p_BT_ - p_BC_)).cross(f_ext_);
+  Vec3 n_W = (R * (p_BT_ - r_BC_)).cross(f_ext_);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (foot_[leg] != Foot::Touching) continue;
     const Vec3& F = F_W_[leg].force_W;
@@ -300,6 +303,21 @@ void SrbPlant::advance(double duration) {
   updateOutputs(true);
 }
 
+void SrbPlant::calcCenterOfMassInTrunk(const Vec12& q, const Vec12& qd) {
+  // r_BC = (m_trunk c_trunk + sum_legs sum_k m_k p_Bk(q)) / m, v_BC = its rate.
+  const MassProps& trunk = model_->description().trunk;
+  Vec3 moment = trunk.mass * trunk.com, rate = Vec3::Zero();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Vec3 s;
+    Mat3 J;
+    model_->legKinematics(leg).calcMassMoment(q.segment<3>(3 * leg), s, J);
+    moment += s;
+    rate += J * qd.segment<3>(3 * leg);
+  }
+  r_BC_ = moment / mass_;
+  v_BC_ = rate / mass_;
+}
+
 void SrbPlant::updateOutputs(bool joints) {
   const double* y = N_VGetArrayPointer(cvode_->y);
   const Quat Q = quatOf(y);
@@ -307,59 +325,74 @@ void SrbPlant::updateOutputs(bool joints) {
   const Vec3 c(y[0], y[1], y[2]);
   const Vec3 v(y[7], y[8], y[9]);
   const Vec3 w_W = R * Vec3(y[10], y[11], y[12]);
-  RobotState x;
-  x.quat_WB = Q;
-  x.p_WB = c - R * p_BC_;
-  x.u.head<3>() = w_W;
-  x.u.segment<3>(3) = v - w_W.cross(R * p_BC_);
+  auto setContact = [&](int leg) {
+    FootContact& fc = contacts_[leg];
+    fc.active = true;
+    fc.force_W = F_W_[leg].force_W;
+    fc.sliding = F_W_[leg].sliding;
+    fc.point_W = anchor_W_[leg] - model_->description().legs[leg].foot_radius * normal_W_[leg];
+  };
+  // Massless legs: the torques that carry the contact forces, tau = -J^T R^T F (none in the
+  // air).
+  auto setTorques = [&](int leg, const Vec3& q) {
+    tau_.segment<3>(3 * leg) =
+        contacts_[leg].active
+            ? Vec3(-model_->legKinematics(leg).calcFootJacobian(q).transpose() *
+                   (R.transpose() * contacts_[leg].force_W))
+            : Vec3::Zero();
+  };
+  if (!joints) {  // the same instant: the joint state stays, the commanded forces changed
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      contacts_[leg] = {};
+      if (foot_[leg] == Foot::Touching) setContact(leg);
+      setTorques(leg, x_.q.segment<3>(3 * leg));
+    }
+    return;
+  }
   const double s = time_ - t_hold_;
   const double since = time_ - t_outputs_;  // since the joint state was last computed
   IkSettings ik;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    const LegKinematics& kin = model_->legKinematics(leg);
-    const double r = model_->description().legs[leg].foot_radius;
-    FootContact& fc = contacts_[leg];
-    fc = {};
-    Vec3 q, qd;
-    Mat3 J;
-    if (foot_[leg] == Foot::Touching && !joints) {  // the angles stay, the forces change
-      q = x_.q.segment<3>(3 * leg);
-      qd = x_.u.segment<3>(6 + 3 * leg);
-      J = kin.calcFootJacobian(q);
-      fc.active = true;
-      fc.force_W = F_W_[leg].force_W;
-      fc.sliding = F_W_[leg].sliding;
-      fc.point_W = anchor_W_[leg] - r * normal_W_[leg];
-    } else if (foot_[leg] == Foot::Touching) {
-      // The joint angles that put the foot on its contact point (Newton from the last
-      // angles moved on by their speed); the speeds that keep it there while the trunk moves.
-      const Vec3 r_W = anchor_W_[leg] - x.p_WB;
-      const Vec3 seed = x_.q.segment<3>(3 * leg) + since * x_.u.segment<3>(6 + 3 * leg);
-      q = solveLegIk(kin, R.transpose() * r_W, seed,
-                     model_->getNominalJointAngles().segment<3>(3 * leg), ik)
-              .q;
-      J = kin.calcFootJacobian(q);
-      const Vec3 v_rel_B = -R.transpose() * (x.u.segment<3>(3) + w_W.cross(r_W));
-      qd = J.fullPivLu().solve(v_rel_B);
-      if (!qd.allFinite()) qd.setZero();
-      fc.active = true;
-      fc.force_W = F_W_[leg].force_W;
-      fc.sliding = F_W_[leg].sliding;
-      fc.point_W = anchor_W_[leg] - r * normal_W_[leg];
-    } else {
-      q = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
-          0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
-      qd = qd_ref_.segment<3>(3 * leg) + s * qdd_ref_.segment<3>(3 * leg);
+  RobotState x;
+  x.quat_WB = Q;
+  x.u.head<3>() = w_W;
+  x.q = x_.q + since * x_.u.tail<12>();  // the seed of the inverse kinematics
+  // The controller computes the CoM from the joint angles with the full model; the trunk
+  // origin reported is placed so that this CoM is the body's (and its velocity the body's).
+  // r_BC depends on the angles of the feet in contact, which depend on the trunk origin: a
+  // fixed point, contracting by about the stance legs' share of the mass per pass.
+  for (int pass = 0; pass < kMaxCenterOfMassPasses; ++pass) {
+    const Vec3 r_prev = r_BC_, v_prev = v_BC_;
+    x.p_WB = c - R * r_BC_;
+    x.u.segment<3>(3) = v - w_W.cross(R * r_BC_) - R * v_BC_;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const LegKinematics& kin = model_->legKinematics(leg);
+      contacts_[leg] = {};
+      Vec3 q, qd;
+      if (foot_[leg] == Foot::Touching) {
+        // The joint angles that put the foot on its contact point; the speeds that keep it
+        // there while the trunk moves.
+        const Vec3 r_W = anchor_W_[leg] - x.p_WB;
+        q = solveLegIk(kin, R.transpose() * r_W, x.q.segment<3>(3 * leg),
+                       model_->getNominalJointAngles().segment<3>(3 * leg), ik)
+                .q;
+        const Vec3 v_rel_B = -R.transpose() * (x.u.segment<3>(3) + w_W.cross(r_W));
+        qd = kin.calcFootJacobian(q).fullPivLu().solve(v_rel_B);
+        if (!qd.allFinite()) qd.setZero();
+        setContact(leg);
+      } else {
+        q = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
+            0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
+        qd = qd_ref_.segment<3>(3 * leg) + s * qdd_ref_.segment<3>(3 * leg);
+      }
+      x.q.segment<3>(3 * leg) = q;
+      x.u.segment<3>(6 + 3 * leg) = qd;
     }
-    x.q.segment<3>(3 * leg) = q;
-    x.u.segment<3>(6 + 3 * leg) = qd;
-    // Massless legs: the torques that carry the contact force, tau = -J^T R^T F (none in
-    // the air).
-    tau_.segment<3>(3 * leg) =
-        fc.active ? Vec3(-J.transpose() * (R.transpose() * fc.force_W)) : Vec3::Zero();
+    calcCenterOfMassInTrunk(x.q, x.u.tail<12>());
+    if ((r_BC_ - r_prev).norm() < 1e-12 && (v_BC_ - v_prev).norm() < 1e-10) break;
   }
-  if (joints) t_outputs_ = time_;
+  for (int leg = 0; leg < kNumLegs; ++leg) setTorques(leg, x.q.segment<3>(3 * leg));
   x_ = x;
+  t_outputs_ = time_;
 }
 
 Vec3 SrbPlant::getBodyAngularVelocity() const {

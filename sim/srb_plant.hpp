@@ -6,8 +6,10 @@
 //     q(t) = q_d + qd_d s + qdd_d s^2 / 2 (s = time since the tick), placed by the trunk's
 //     current pose; when it reaches the terrain it touches there (CVODE root finding);
 //   - a foot in contact stays where it touched; if the controller has given it to the
-//     torque mapper (stance), the ground pushes it with the mapper's force F_d through the
-//     contact law of sim/contact_law.hpp (no pulling, friction cone); if not, with nothing,
+//     torque mapper (stance), the ground pushes it with the force its stance torques command
+//     through a massless leg (ControllerOutput::F_c: the mapper's F_d and the stance
+//     impedance's share) through the contact law of sim/contact_law.hpp (no pulling,
+//     friction cone); if not, with nothing,
 //     and it leaves the ground when its reference rises above the terrain (root finding).
 // So contact is decided by the terrain, not by the gait schedule. Joint angles for the
 // controller come from the references (free feet) or the inverse kinematics of the contact
@@ -15,6 +17,8 @@
 // integrates each tick from its start and is reinitialised at every change of the held
 // input and at every touchdown or lift-off.
 //
+// The body is the robot's CoM with the trunk's orientation: the trunk origin the controller
+// sees is placed so that the CoM its full model computes from the joint angles is the body's.
 // Equations (state: CoM c, orientation quaternion q_WB, CoM velocity v, body rate w_B):
 //   m dv/dt = sum_i F_i + f_ext + m g
 //   I_B dw_B/dt = R^T (sum_i (p_i - c) x F_i + (p_push - c) x f_ext) - w_B x I_B w_B
@@ -45,7 +49,7 @@ class SrbPlant final : public Plant {
   bool isFinite() const override;
 
   /// The rigid body's inertia about its CoM in trunk axes [kg m^2] and the CoM in trunk
-  /// coordinates [m].
+  /// coordinates at the nominal pose [m].
   const Mat3& getInertia() const { return I_B_; }
   double getMass() const { return mass_; }
   const Vec3& getCenterOfMassInTrunk() const { return p_BC_; }
@@ -67,6 +71,8 @@ class SrbPlant final : public Plant {
   void calcRoots(double t, const double* y, double* g) const;
   /// Switches feet whose reference crossed the terrain at the state y (tick start or root).
   void updateFeet(double t, const double* y, bool only_roots, const int* roots);
+  /// r_BC_, v_BC_ at joint angles q and speeds qd.
+  void calcCenterOfMassInTrunk(const Vec12& q, const Vec12& qd);
   /// x_, contacts_, tau_ from the body state and the feet; `joints` false: the joint state
   /// of the feet in contact is kept (same time, only the commanded forces changed).
   void updateOutputs(bool joints);
@@ -75,7 +81,10 @@ class SrbPlant final : public Plant {
   std::unique_ptr<Cvode> cvode_;
   double mass_ = 0.0;
   Mat3 I_B_ = Mat3::Identity(), I_B_inv_ = Mat3::Identity();
-  Vec3 p_BC_ = Vec3::Zero();  ///< composite CoM in trunk coordinates
+  Vec3 p_BC_ = Vec3::Zero();  ///< composite CoM in trunk coordinates at the nominal pose
+  /// The CoM relative to the trunk origin (trunk axes) at the current joint state as the
+  /// full model places it, and its rate: the reported trunk origin is c - R r_BC.
+  Vec3 r_BC_ = Vec3::Zero(), v_BC_ = Vec3::Zero();
   Vec3 p_BT_ = Vec3::Zero();  ///< trunk link's own CoM (where pushes act), trunk coordinates
   double gravity_ = kGravity;
   double time_ = 0.0;

@@ -168,6 +168,42 @@ TEST_P(Dynamics, CompositeInertiaMatchesSimbodysSystemInertia) {
   }
 }
 
+// The legs' first mass moments (LegKinematics::calcMassMoment) with the trunk's give the
+// robot CoM that Simbody computes, on random joint states with the trunk at the origin; their
+// Jacobians give its velocity and match central finite differences (step 1e-6 rad: error
+// ~1e-12 kg m against moments of ~1 kg m; 1e-8 allowed).
+TEST_P(Dynamics, LegMassMomentsGiveTheCenterOfMass) {
+  std::mt19937 rng(911);
+  const double m = model().getTotalMass();
+  for (int k = 0; k < kStates; ++k) {
+    RobotState x = test::randomState(model(), rng);
+    x.p_WB.setZero();
+    x.quat_WB.setIdentity();
+    x.u.head<6>().setZero();
+    setState(model(), data(), x);
+    const MassProps& trunk = model().description().trunk;
+    Vec3 moment = trunk.mass * trunk.com, rate = Vec3::Zero();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const LegKinematics& kin = model().legKinematics(leg);
+      const Vec3 q = x.q.segment<3>(3 * leg);
+      Vec3 s;
+      Mat3 J;
+      kin.calcMassMoment(q, s, J);
+      moment += s;
+      rate += J * x.u.segment<3>(6 + 3 * leg);
+      for (int j = 0; j < 3; ++j) {
+        Vec3 sp, sm;
+        Mat3 unused;
+        kin.calcMassMoment(q + 1e-6 * Vec3::Unit(j), sp, unused);
+        kin.calcMassMoment(q - 1e-6 * Vec3::Unit(j), sm, unused);
+        EXPECT_LE(((sp - sm) / 2e-6 - J.col(j)).norm(), 1e-8) << "state " << k << " leg " << leg;
+      }
+    }
+    EXPECT_LE((moment / m - data().p_WC).norm(), 1e-12) << "state " << k;
+    EXPECT_LE((rate / m - data().v_WC).norm(), 1e-12 * (1.0 + data().v_WC.norm())) << "state " << k;
+  }
+}
+
 // 3. h at zero speed is the gravity generalised force g(q) = dV/dq.
 TEST_P(Dynamics, BiasForcesAtRestAreGravity) {
   std::mt19937 rng(303);

@@ -174,7 +174,7 @@ TEST_P(SrbPlantTest, StandingCarriesTheWeightAndAgreesWithTheFullPlant) {
     ASSERT_TRUE(last.contact[leg].active);
     ASSERT_TRUE(reduced.getContacts()[leg].active) << "leg " << leg;
     out.stance[leg] = true;
-    out.F_d[leg] = last.contact[leg].force_W;
+    out.F_c[leg] = last.contact[leg].force_W;
   }
   reduced.applyControl(out);
   Vec3 f_full = Vec3::Zero(), f_red = Vec3::Zero();
@@ -256,6 +256,40 @@ TEST_P(SrbPlantTest, TouchdownIsFoundWhereTheFootMeetsTheGround) {
       }
     }
   }
+}
+
+// The CoM and its velocity that the controller computes from the reported state with the
+// full model (setState: trunk pose, joint angles and speeds) are the body's, while the
+// robot trots (legs swinging, feet touching down): the reported trunk origin is placed for
+// it. The two-pass placement leaves a second-order error (measured ~1e-10 m); 1e-7 m and
+// 1e-5 m/s are far below the legs' CoM shift (~1 cm) that an inconsistent placement gives.
+TEST_P(SrbPlantTest, TheControllersCenterOfMassIsTheBodys) {
+  PlantSettings ps;
+  ps.model = "srb";
+  SrbPlant plant(model_, std::make_shared<FlatTerrain>(), ps);
+  LocomotionController ctrl(model_, findConfiguration("C5"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  const RobotState x0 = standingState(*model_);
+  plant.reset(x0);
+  ctrl.reset(x0);
+  Data data(*model_);
+  double max_dp = 0.0, max_dv = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    ControllerInput in;
+    in.t = k * 0.004;
+    in.walking = in.t >= 0.5;
+    in.gait_time = std::max(0.0, in.t - 0.5);
+    in.command.v_H.x() = 0.4;
+    in.x = plant.getState();
+    for (int leg = 0; leg < kNumLegs; ++leg) in.contact[leg] = plant.getContacts()[leg].active;
+    plant.applyControl(ctrl.update(in));
+    plant.advance(0.004);
+    setState(*model_, data, plant.getState());
+    max_dp = std::max(max_dp, (data.p_WC - plant.calcCenterOfMass()).norm());
+    max_dv = std::max(max_dv, (data.v_WC - plant.calcMomentum().head<3>() / plant.getMass()).norm());
+  }
+  EXPECT_LE(max_dp, 1e-7) << "[m]";
+  EXPECT_LE(max_dv, 1e-5) << "[m/s]";
 }
 
 // The same command twice gives bit-identical rollouts (a trot with a push and a switch).
