@@ -75,6 +75,8 @@ void addRolloutCommand(CLI::App& app) {
   opts->shorthand("--settle", "rollout.settle", "standing time before the gait");
   opts->shorthand("--rate", "control_rate", "control task rate");
   opts->shorthand("--dt", "plant.time_step", "plant integration step");
+  opts->shorthand("--plant", "plant.model",
+                  "simbody (full multibody) or srb (the MPC's single rigid body, CVODE)");
   opts->listShorthand("--push", "pushes",
                       "push FORCE@START+DURATION [N@s+s], body-x by default, e.g. 700@2.0+0.1; "
                       "append @body:x,y,z or @world:x,y,z for another direction");

@@ -29,6 +29,7 @@ void addStudyShorthands(SettingsOptions& o) {
   o.shorthand("--duration", "rollout.duration", "walking time of each run");
   o.shorthand("--jobs", "study.jobs", "rollouts run in parallel");
   o.shorthand("--mpc-formulation", "mpc.formulation", "condensed, sparse or auto");
+  o.shorthand("--plant", "plant.model", "simbody (full multibody) or srb (single rigid body)");
 }
 
 /// --replay: each run's 3D replay, DIR/<label>_replay.html.

@@ -341,56 +341,88 @@ void SrbPlant::updateOutputs(bool joints) {
                    (R.transpose() * contacts_[leg].force_W))
             : Vec3::Zero();
   };
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    contacts_[leg] = {};
+    if (foot_[leg] == Foot::Touching) setContact(leg);
+  }
   if (!joints) {  // the same instant: the joint state stays, the commanded forces changed
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      contacts_[leg] = {};
-      if (foot_[leg] == Foot::Touching) setContact(leg);
-      setTorques(leg, x_.q.segment<3>(3 * leg));
-    }
+    for (int leg = 0; leg < kNumLegs; ++leg) setTorques(leg, x_.q.segment<3>(3 * leg));
     return;
   }
   const double s = time_ - t_hold_;
   const double since = time_ - t_outputs_;  // since the joint state was last computed
-  IkSettings ik;
+  const IkSettings ik;
+  const MassProps& trunk = model_->description().trunk;
   RobotState x;
   x.quat_WB = Q;
   x.u.head<3>() = w_W;
   x.q = x_.q + since * x_.u.tail<12>();  // the seed of the inverse kinematics
+  // Free feet follow their references.
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] == Foot::Touching) continue;
+    x.q.segment<3>(3 * leg) = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
+                              0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
+    x.u.segment<3>(6 + 3 * leg) = qd_ref_.segment<3>(3 * leg) + s * qdd_ref_.segment<3>(3 * leg);
+  }
   // The controller computes the CoM from the joint angles with the full model; the trunk
-  // origin reported is placed so that this CoM is the body's (and its velocity the body's).
-  // r_BC depends on the angles of the feet in contact, which depend on the trunk origin: a
-  // fixed point, contracting by about the stance legs' share of the mass per pass.
+  // origin p_WB = c - R r_BC is placed so that this CoM is the body's. r_BC depends on the
+  // angles of the feet in contact, which depend on p_WB: solved by Newton's method on
+  // r = r_BC(q(c - R r)), with d r_BC / d r = G = sum_contact (dS_j/dq) J_j^-1 / m
+  // (S_j: leg j's mass moment, J_j: its foot Jacobian; a foot fixed in World moves by -dr in
+  // the trunk when r grows by dr).
+  std::array<Mat3, kNumLegs> J_inv, dS;
+  Vec3 r = r_BC_;
+  Mat3 G = Mat3::Zero();
   for (int pass = 0; pass < kMaxCenterOfMassPasses; ++pass) {
-    const Vec3 r_prev = r_BC_, v_prev = v_BC_;
-    x.p_WB = c - R * r_BC_;
-    x.u.segment<3>(3) = v - w_W.cross(R * r_BC_) - R * v_BC_;
+    x.p_WB = c - R * r;
+    Vec3 moment = trunk.mass * trunk.com;
+    G.setZero();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const LegKinematics& kin = model_->legKinematics(leg);
-      contacts_[leg] = {};
-      Vec3 q, qd;
+      Vec3 q = x.q.segment<3>(3 * leg);
       if (foot_[leg] == Foot::Touching) {
-        // The joint angles that put the foot on its contact point; the speeds that keep it
-        // there while the trunk moves.
-        const Vec3 r_W = anchor_W_[leg] - x.p_WB;
-        q = solveLegIk(kin, R.transpose() * r_W, x.q.segment<3>(3 * leg),
+        q = solveLegIk(kin, R.transpose() * (anchor_W_[leg] - x.p_WB), q,
                        model_->getNominalJointAngles().segment<3>(3 * leg), ik)
                 .q;
-        const Vec3 v_rel_B = -R.transpose() * (x.u.segment<3>(3) + w_W.cross(r_W));
-        qd = kin.calcFootJacobian(q).fullPivLu().solve(v_rel_B);
-        if (!qd.allFinite()) qd.setZero();
-        setContact(leg);
-      } else {
-        q = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
-            0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
-        qd = qd_ref_.segment<3>(3 * leg) + s * qdd_ref_.segment<3>(3 * leg);
+        x.q.segment<3>(3 * leg) = q;
       }
-      x.q.segment<3>(3 * leg) = q;
-      x.u.segment<3>(6 + 3 * leg) = qd;
+      Vec3 S;
+      kin.calcMassMoment(q, S, dS[leg]);
+      moment += S;
+      if (foot_[leg] == Foot::Touching) {
+        J_inv[leg] = kin.calcFootJacobian(q).inverse();
+        if (!J_inv[leg].allFinite()) J_inv[leg].setZero();  // singular: no coupling
+        G += dS[leg] * J_inv[leg] / mass_;
+      }
     }
-    calcCenterOfMassInTrunk(x.q, x.u.tail<12>());
-    if ((r_BC_ - r_prev).norm() < 1e-12 && (v_BC_ - v_prev).norm() < 1e-10) break;
+    const Vec3 step = (Mat3::Identity() - G).fullPivLu().solve(moment / mass_ - r);
+    r += step.allFinite() ? step : Vec3(moment / mass_ - r);
+    if (step.norm() < 1e-12) break;
   }
-  for (int leg = 0; leg < kNumLegs; ++leg) setTorques(leg, x.q.segment<3>(3 * leg));
+  x.p_WB = c - R * r;
+  r_BC_ = r;
+  // Speeds: a foot in contact stays, qd_j = J_j^-1 (v_BC - b_j) with b_j = R^T (v - w x R r +
+  // w x (a_j - p_WB)); v_BC = (sum_free dS_j qd_j + sum_contact dS_j qd_j) / m, linear in
+  // v_BC: (I - G) v_BC = (sum_free dS_j qd_j - sum_contact dS_j J_j^-1 b_j) / m.
+  std::array<Vec3, kNumLegs> b;
+  Vec3 rhs = Vec3::Zero();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] == Foot::Touching) {
+      b[leg] = R.transpose() * (v - w_W.cross(R * r) + w_W.cross(anchor_W_[leg] - x.p_WB));
+      rhs -= dS[leg] * (J_inv[leg] * b[leg]);
+    } else {
+      rhs += dS[leg] * x.u.segment<3>(6 + 3 * leg);
+    }
+  }
+  const Vec3 v_BC = (Mat3::Identity() - G).fullPivLu().solve(rhs / mass_);
+  v_BC_ = v_BC.allFinite() ? v_BC : Vec3::Zero();
+  x.u.segment<3>(3) = v - w_W.cross(R * r) - R * v_BC_;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] == Foot::Touching) {
+      x.u.segment<3>(6 + 3 * leg) = J_inv[leg] * (v_BC_ - b[leg]);
+    }
+    setTorques(leg, x.q.segment<3>(3 * leg));
+  }
   x_ = x;
   t_outputs_ = time_;
 }

@@ -466,6 +466,35 @@ done
 expect_exit 0 "$TROTLAB" study compensation --robot hyq --duration 0.5 --segment 0.4 --out "$S/comp"
 expect_exit 0 "$TROTLAB" study push --robot hyq --duration 7.2 --set study.pushes=1 --out "$S/push"
 expect_exit 0 "$TROTLAB" study terrain --robot hyq --controllers C5 --trials 1 --duration 1 --out "$S/terr"
+# The model-mismatch study: both plants, side-by-side table, shares, figures; its runs replay;
+# --jobs does not change a byte.
+expect_exit 0 "$TROTLAB" study mismatch --robot hyq --controllers C1 C6 --duration 1.2 \
+  --set study.pushes=1 --set study.push_first=1.0 --out "$S/mis"
+for f in mismatch_summary.csv mismatch_share.csv mismatch_bars.png mismatch_hyq.png \
+         hyq_C6_pushes_srb_rollout.csv hyq_C1_flat_simbody_rollout.csv settings.yaml; do
+  check "study mismatch writes $f" test -s "$S/mis/$f"
+done
+check "mismatch summary has full, reduced and difference columns" \
+  bash -c "head -1 '$S/mis/mismatch_summary.csv' | grep -q 'rms_verr_full\[m/s\],rms_verr_reduced\[m/s\],rms_verr_diff\[m/s\]'"
+check "mismatch share has one row per robot, configuration and case" \
+  bash -c "[ \$(wc -l < '$S/mis/mismatch_share.csv') -eq 5 ]"
+check "mismatch run settings name the reduced plant" \
+  contains "$S/mis/hyq_C6_pushes_srb_settings.yaml" "model: srb"
+expect_exit 0 "$TROTLAB" study mismatch --robot hyq --controllers C1 C6 --duration 1.2 \
+  --set study.pushes=1 --set study.push_first=1.0 --jobs 1 --out "$S/mis1"
+for f in mismatch_summary.csv mismatch_share.csv hyq_C6_pushes_srb_rollout.csv; do
+  check "study mismatch --jobs 1 and 2: $f identical" cmp -s "$S/mis/$f" "$S/mis1/$f"
+done
+expect_exit 0 "$TROTLAB" rollout --config "$S/mis/hyq_C6_pushes_srb_settings.yaml" --out "$S/mis_replay"
+check "a reduced-plant run replayed by rollout: identical rollout.csv" \
+  cmp -s "$S/mis/hyq_C6_pushes_srb_rollout.csv" "$S/mis_replay/rollout.csv"
+expect_rejected "$N" "$TROTLAB" rollout --plant rigid --duration 0.5 --out "$N"
+check "--plant rigid: names the allowed plants" contains "$LAST_ERR" "simbody"
+expect_rejected "$N" "$TROTLAB" rollout --plant srb --set plant.cvode_rel_tol=1e-20 --duration 0.5 --out "$N"
+check "a CVODE tolerance beyond double precision is refused" contains "$LAST_ERR" "plant.cvode_rel_tol"
+expect_exit 0 "$TROTLAB" rollout --plant srb --set plant.cvode_max_steps=1 --duration 0.5 --out "$S/cv_fail"
+check "CVODE refusing is diverged with its flag" contains "$S/cv_fail/summary.yaml" "CV_TOO_MUCH_WORK"
+check "a diverged reduced-plant run has no NaN" bash -c "! grep -qi nan '$S/cv_fail/rollout.csv'"
 for run in comp/hyq_protocol comp/hyq_C2 push/hyq_push_C5 terr/hyq_terrain_C5_0; do
   expect_exit 0 "$TROTLAB" rollout --config "$S/${run}_settings.yaml" --out "$S/replay_${run%%/*}"
   check "study run $run replayed by rollout: identical rollout.csv" \
