@@ -30,6 +30,11 @@ step "push study"
 keep "$OUT/push/push_bars.png" push_bars.png
 keep "$OUT/push/push.png" push.png
 
+step "model-mismatch study"
+"$TROTLAB" study mismatch --config examples/study_mismatch.yaml --jobs 2 --out "$OUT/mismatch" >/dev/null
+keep "$OUT/mismatch/mismatch_bars.png" mismatch_bars.png
+keep "$OUT/mismatch/mismatch_hyq.png" mismatch_hyq.png
+
 step "terrain study"
 "$TROTLAB" study terrain --config examples/study_terrain.yaml --jobs 2 --out "$OUT/terrain" >/dev/null
 keep "$OUT/terrain/terrain.png" terrain.png

@@ -106,6 +106,8 @@ short_overrides() {
     "study push")  # the three pushes moved into the short run
       echo "rollout.duration=1.2 rollout.settle=0.2 rollout.ramp=0.2 study.push_first=0.5 study.push_interval=0.3" ;;
     "study terrain") echo "rollout.duration=1 rollout.settle=0.2 study.trials=1" ;;
+    "study mismatch")  # one push in the short run
+      echo "rollout.duration=1.2 rollout.settle=0.2 rollout.ramp=0.2 study.push_first=0.5 study.pushes=1" ;;
     "study margin") echo "margin.maps=20" ;;
     "heightmaps generate") echo "dataset.count=20" ;;
     leg-inertia) echo "leg_inertia.cycles=1" ;;
