@@ -54,14 +54,18 @@ void BM_Rollout10s(benchmark::State& st) {
   rs.duration = 10.0;
   rs.command.v_H.x() = 0.5;
   RolloutResult r;
-  long steps = 0;
+  long steps = 0, passes = 0;
   for (auto _ : st) {
     const auto plant = makePlant(model, std::make_shared<FlatTerrain>(), ps);
     ControllerSettings cs;
     LocomotionController controller(model, config, cs, findGaitSequence(cs.gait.sequence));
     r = runRollout(*plant, controller, rs, {}, false);
-    if (const auto* srb = dynamic_cast<const SrbPlant*>(plant.get())) steps = srb->getStepCount();
+    if (const auto* srb = dynamic_cast<const SrbPlant*>(plant.get())) {
+      steps = srb->getStepCount();
+      passes = srb->getPlacementPasses();
+    }
   }
+  if (passes > 0) st.counters["placement_passes_per_tick"] = passes / (r.end_time * 250.0);
   if (steps > 0) st.counters["cvode_steps_per_tick"] = steps / (r.end_time * 250.0);
   const double simulated = r.end_time;
   st.counters["status_ok"] = r.status == RolloutStatus::Ok;

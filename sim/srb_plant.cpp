@@ -152,6 +152,7 @@ void SrbPlant::reset(const RobotState& x0) {
   x_ = x0;
   x_.quat_WB = Q;
   steps_ = 0;
+  passes_ = 0;
   first_step_ = 0.0;
   t_outputs_ = 0.0;
   // Feet at (or within 1 um of) the ground start in contact.
@@ -371,7 +372,7 @@ void SrbPlant::updateOutputs(bool joints) {
   // (S_j: leg j's mass moment, J_j: its foot Jacobian; a foot fixed in World moves by -dr in
   // the trunk when r grows by dr).
   std::array<Mat3, kNumLegs> J_inv, dS;
-  Vec3 r = r_BC_;
+  Vec3 r = r_BC_ + since * v_BC_;  // predicted from the last placement
   Mat3 G = Mat3::Zero();
   for (int pass = 0; pass < kMaxCenterOfMassPasses; ++pass) {
     x.p_WB = c - R * r;
@@ -397,7 +398,8 @@ void SrbPlant::updateOutputs(bool joints) {
     }
     const Vec3 step = (Mat3::Identity() - G).fullPivLu().solve(moment / mass_ - r);
     r += step.allFinite() ? step : Vec3(moment / mass_ - r);
-    if (step.norm() < 1e-12) break;
+    passes_ += 1;
+    if (step.norm() < 1e-9) break;  // the angles of this pass then place the feet within 1 nm
   }
   x.p_WB = c - R * r;
   r_BC_ = r;

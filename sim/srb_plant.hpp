@@ -57,6 +57,7 @@ class SrbPlant final : public Plant {
   Vec3 getBodyAngularVelocity() const;
   /// Integrator statistics since reset: internal steps and reinitialisations.
   long getStepCount() const { return steps_; }
+  long getPlacementPasses() const { return passes_; }
 
   struct Cvode;  ///< the CVODE memory, vectors and solvers
 
@@ -102,6 +103,7 @@ class SrbPlant final : public Plant {
   std::array<FootContact, kNumLegs> contacts_;
   Vec12 tau_ = Vec12::Zero();
   long steps_ = 0;
+  long passes_ = 0;
   double t_outputs_ = 0.0;   ///< time of x_
   double first_step_ = 0.0;  ///< CVODE's first step in the last segment [s]
 };
