@@ -58,6 +58,18 @@ Settings plainRollout(const Settings& st) {
   return r;
 }
 
+/// The study's pushes (study.pushes of study.push_force along trunk x, from push_first every
+/// push_interval) added to a run's settings.
+void addStudyPushes(Settings& r, const StudySettings& s) {
+  for (int k = 0; k < s.pushes; ++k) {
+    Push p;
+    p.magnitude = s.push_force;
+    p.start = s.push_first + k * s.push_interval;
+    p.duration = s.push_duration;
+    r.pushes.push_back(formatPush(p));
+  }
+}
+
 /// Writes a run's rollout outputs and its settings (DIR/<label>_settings.yaml), and with
 /// `replay` its 3D replay (DIR/<label>_replay.html).
 void writeRunOutputs(const std::filesystem::path& dir, const Run& run, const std::string& started,
@@ -347,13 +359,7 @@ std::string runPushStudy(const Settings& st, const std::filesystem::path& dir, b
   require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
   RolloutJobBuilder builder;
   Settings base = plainRollout(st);
-  for (int k = 0; k < s.pushes; ++k) {
-    Push p;
-    p.magnitude = s.push_force;
-    p.start = s.push_first + k * s.push_interval;
-    p.duration = s.push_duration;
-    base.pushes.push_back(formatPush(p));
-  }
+  addStudyPushes(base, s);
   std::vector<Run> runs;
   for (const auto& c : configs) runs.push_back(makeRun(builder, base, robot, c, "push_" + c));
   const Model& model = runs.front().model();
@@ -452,13 +458,7 @@ std::string runMismatchStudy(const std::vector<std::string>& robots, const Setti
   RolloutJobBuilder builder;
   const Settings flat = plainRollout(st);
   Settings pushed = flat;
-  for (int k = 0; k < s.pushes; ++k) {
-    Push p;
-    p.magnitude = s.push_force;
-    p.start = s.push_first + k * s.push_interval;
-    p.duration = s.push_duration;
-    pushed.pushes.push_back(formatPush(p));
-  }
+  addStudyPushes(pushed, s);
   const std::vector<std::string> scenarios =
       s.pushes > 0 ? std::vector<std::string>{"flat", "pushes"} : std::vector<std::string>{"flat"};
   const std::vector<std::string> plants{"simbody", "srb"};
