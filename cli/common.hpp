@@ -42,6 +42,7 @@ void addLegInertiaCommand(CLI::App& app);
 void addRolloutCommand(CLI::App& app);
 void addReplayCommand(CLI::App& app);
 void addQpCommand(CLI::App& app);
+void addRobotCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 void addSweepCommand(CLI::App& app);
 void addTuneCommand(CLI::App& app);

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   trotlab::cli::addRolloutCommand(app);
   trotlab::cli::addReplayCommand(app);
   trotlab::cli::addQpCommand(app);
+  trotlab::cli::addRobotCommand(app);
   trotlab::cli::addStudyCommand(app);
   trotlab::cli::addSweepCommand(app);
   trotlab::cli::addTuneCommand(app);

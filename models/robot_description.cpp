@@ -179,14 +179,8 @@ MassProps massPropsOf(const urdf::Link& link, const std::string& where) {
     throw InputError(where + ": link '" + link.name + "' has an inertia outside [-" +
                      fmt(kMaxLinkInertia) + ", " + fmt(kMaxLinkInertia) + "] kg m^2");
   }
-  const Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-  const Vec3 ev = es.eigenvalues();
-  const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
-  if (ev.minCoeff() < -tol || ev[0] + ev[1] < ev[2] - tol) {
-    throw InputError(where + ": link '" + link.name +
-                     "' has an inertia that is not physical (principal moments must be >= 0 "
-                     "and satisfy the triangle inequality)");
-  }
+  // Physicality is checked on the merged body (checkPhysical): a placeholder inertia on a
+  // massless link (a KDL dummy root, a sensor frame) is not a body of its own.
   mp.mass = in.mass;
   mp.com = X.translation();
   mp.inertia_com = X.linear() * I * X.linear().transpose();
@@ -195,7 +189,9 @@ MassProps massPropsOf(const urdf::Link& link, const std::string& where) {
 
 struct Merged {
   MassProps props;
+  std::vector<std::string> links;  // the link and the links fixed to it
   std::vector<std::pair<Vec3, double>> spheres;  // centre in the body frame, radius
+  std::vector<std::string> sphere_links;           // the link each sphere belongs to
   std::vector<BoxShape> visual_boxes, collision_boxes;  // in the body frame
   std::vector<urdf::JointConstSharedPtr> moving_children;
   std::vector<Eigen::Isometry3d> X_BP;  // pose of each moving child's parent link in body
@@ -205,11 +201,13 @@ struct Merged {
 void mergeFixed(const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& X_BL, Merged& m,
                 const std::string& where) {
   m.props = m.props.combinedWith(massPropsOf(*link, where), X_BL);
+  m.links.push_back(link->name);
   for (const auto& c : link->collision_array) {
     if (!c || !c->geometry) continue;
     if (c->geometry->type == urdf::Geometry::SPHERE) {
       const auto* s = static_cast<const urdf::Sphere*>(c->geometry.get());
       m.spheres.emplace_back(X_BL * toIsometry(c->origin).translation(), s->radius);
+      m.sphere_links.push_back(link->name);
     }
   }
   // Box primitives, for drawing (the replay); sizes checked like every length.
@@ -245,6 +243,23 @@ void mergeFixed(const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& X
   }
 }
 
+// A mobile body's mass properties (its links merged): principal moments >= 0 and satisfying
+// the triangle inequality, to a tolerance relative to the body's own largest moment (a
+// placeholder 1e-6 on a folded-in massless link is rounding next to a real body).
+void checkPhysical(const Merged& m, const std::string& where) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(m.props.inertia_com);
+  const Vec3 ev = es.eigenvalues();
+  const double tol = 1e-6 * ev.cwiseAbs().maxCoeff() + 1e-12;
+  if (ev.minCoeff() < -tol || ev[0] + ev[1] < ev[2] - tol) {
+    std::string names;
+    for (const auto& n : m.links) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(where + ": the body of link '" + m.links.front() + "' (links " + names +
+                     ") has an inertia that is not physical: principal moments " +
+                     fmt(ev[0]) + ", " + fmt(ev[1]) + ", " + fmt(ev[2]) +
+                     " kg m^2 (allowed: >= 0 and each at most the sum of the other two)");
+  }
+}
+
 std::string jointTypeName(int t) {
   switch (t) {
     case urdf::Joint::REVOLUTE: return "revolute";
@@ -262,19 +277,25 @@ urdf::LinkConstSharedPtr childLink(const urdf::ModelInterface& model, const urdf
 }
 
 JointDesc jointDesc(const urdf::Joint& j, const Eigen::Isometry3d& X_BP, const std::string& where) {
-  if (j.type != urdf::Joint::REVOLUTE) {
+  const bool continuous = j.type == urdf::Joint::CONTINUOUS;
+  if (j.type != urdf::Joint::REVOLUTE && !continuous) {
     throw InputError(where + ": joint '" + j.name + "' is " + jointTypeName(j.type) +
-                     "; a leg joint must be revolute (with limits)");
+                     "; a leg joint must be revolute or continuous");
   }
-  if (!j.limits) throw InputError(where + ": revolute joint '" + j.name + "' has no <limit>");
+  if (!j.limits) {
+    throw InputError(where + ": " + jointTypeName(j.type) + " joint '" + j.name +
+                     "' has no <limit> (effort and velocity are needed)");
+  }
   JointDesc d;
   d.name = j.name;
   d.X_PJ = X_BP * toIsometry(j.parent_to_joint_origin_transform);
   Vec3 a(j.axis.x, j.axis.y, j.axis.z);
   if (!(a.norm() > 1e-9)) throw InputError(where + ": joint '" + j.name + "' has a zero axis");
   d.axis_J = a.normalized();
-  d.lower = j.limits->lower;
-  d.upper = j.limits->upper;
+  // A continuous joint has no position limits: one turn either way bounds the inverse
+  // kinematics.
+  d.lower = continuous ? -2.0 * M_PI : j.limits->lower;
+  d.upper = continuous ? 2.0 * M_PI : j.limits->upper;
   d.effort = j.limits->effort;
   d.velocity = j.limits->velocity;
   if (!(d.lower < d.upper)) {
@@ -367,7 +388,9 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
   desc.trunk_link = root->name;
   Merged trunk;
   mergeFixed(root, Eigen::Isometry3d::Identity(), trunk, where);
+  checkPhysical(trunk, where);
   desc.trunk = trunk.props;
+  desc.trunk_links = trunk.links;
   desc.trunk_boxes = trunk.visual_boxes.empty() ? trunk.collision_boxes : trunk.visual_boxes;
   const std::string not_quadruped =
       ": not a 4-leg x 3-joint quadruped: ";
@@ -391,7 +414,9 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
       const auto child = childLink(*model, *joint);
       Merged body;
       mergeFixed(child, Eigen::Isometry3d::Identity(), body, where);
+      checkPhysical(body, where);
       leg.links[k] = child->name;
+      leg.folded[k].assign(body.links.begin() + 1, body.links.end());
       leg.bodies[k] = body.props;
       if (k < kJointsPerLeg - 1) {
         if (body.moving_children.size() != 1) {
@@ -413,6 +438,7 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
         }
         leg.p_LF = body.spheres[0].first;
         leg.foot_radius = body.spheres[0].second;
+        leg.foot_link = body.sphere_links[0];
         if (!(leg.foot_radius > 0.0)) {
           throw InputError(where + ": foot sphere of '" + child->name + "' has radius " +
                            fmt(leg.foot_radius));

@@ -37,6 +37,8 @@ struct LegDesc {
   std::array<MassProps, kJointsPerLeg> bodies;      ///< merged mass properties per body
   Vec3 p_LF = Vec3::Zero();  ///< foot centre F in the lower-leg (KFE child) body frame L
   double foot_radius = 0.0;  ///< [m]
+  std::string foot_link;     ///< the link whose sphere collision is the foot
+  std::array<std::vector<std::string>, kJointsPerLeg> folded;  ///< links fixed to each body
   Vec3 q_nominal = Vec3::Zero();  ///< nominal standing pose (sidecar YAML or derived)
 };
 
@@ -50,6 +52,7 @@ struct RobotDescription {
   std::string name;
   std::filesystem::path urdf_path;
   std::string trunk_link;
+  std::vector<std::string> trunk_links;  ///< the trunk link and the links fixed to it
   MassProps trunk;
   /// The trunk's box primitives (visual ones, else collision ones; links fixed to it
   /// included); empty when the URDF has none (the replay then draws the inertia's box).

@@ -466,6 +466,30 @@ done
 expect_exit 0 "$TROTLAB" study compensation --robot hyq --duration 0.5 --segment 0.4 --out "$S/comp"
 expect_exit 0 "$TROTLAB" study push --robot hyq --duration 7.2 --set study.pushes=1 --out "$S/push"
 expect_exit 0 "$TROTLAB" study terrain --robot hyq --controllers C5 --trials 1 --duration 1 --out "$S/terr"
+# robot check: the shipped models and a URDF in the published style (dummy root and sensor
+# link with placeholder inertias, a continuous knee) load and print YAML; bad models exit 2.
+for robot in hyq hyqreal "$MODELS/hyq.urdf"; do
+  expect_exit 0 "$TROTLAB" robot check "$robot"
+  check "robot check $robot: YAML with four legs and their URDF joint names" python3 -c "
+import sys, yaml
+d = yaml.safe_load(open('$LAST_OUT'))
+legs = d['legs']
+assert list(legs) == ['LF', 'RF', 'LH', 'RH'], list(legs)
+assert all(len(l['joints']) == 3 and l['foot']['radius'] > 0 for l in legs.values())
+assert abs(d['mass'] - sum(l['mass'] for l in legs.values()) - d['trunk']['mass']) < 1e-3"
+done
+PH='<inertial><mass value="1e-6"/><inertia ixx="1e-6" ixy="1e-6" ixz="1e-6" iyy="1e-6" iyz="1e-6" izz="1e-6"/></inertial>'
+sed -e "s|<robot name=\"hyq\">|<robot name=\"hyq_published\"><link name=\"base\">$PH</link><joint name=\"fixed_base\" type=\"fixed\"><parent link=\"base\"/><child link=\"trunk\"/></joint><link name=\"camera\">$PH</link><joint name=\"camera_joint\" type=\"fixed\"><parent link=\"trunk\"/><child link=\"camera\"/><origin xyz=\"0.4 0 0.1\"/></joint>|" \
+    -e 's|name="lf_kfe_joint" type="revolute"|name="lf_kfe_joint" type="continuous"|' \
+    "$MODELS/hyq.urdf" > "$T/published.urdf"
+expect_exit 0 "$TROTLAB" robot check "$T/published.urdf"
+check "robot check: a dummy root with a placeholder inertia becomes the trunk link" contains "$LAST_OUT" "link: base"
+check "robot check: the folded links are listed" contains "$LAST_OUT" "fixed_links: .trunk, camera."
+expect_rejected "$N" "$TROTLAB" robot check "$T/does_not_exist.urdf"
+check "robot check: a missing file is named" contains "$LAST_ERR" "does_not_exist.urdf"
+expect_rejected "$N" "$TROTLAB" robot check hyqx
+check "robot check: an unknown name lists the shipped robots" contains "$LAST_ERR" "hyqreal"
+
 # The model-mismatch study: both plants, side-by-side table, shares, figures; its runs replay;
 # --jobs does not change a byte.
 expect_exit 0 "$TROTLAB" study mismatch --robot hyq --controllers C1 C6 --duration 1.2 \

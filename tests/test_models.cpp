@@ -113,6 +113,61 @@ TEST_F(Loader, FootWithoutSphere) {
   EXPECT_THROW(loadRobotDescription(write("none.urdf", none)), InputError);
 }
 
+// URDFs as published: a massless dummy root link (a KDL workaround) and a sensor link, both
+// with the placeholder inertia "1e-6 everywhere" (not positive definite on its own), fixed to
+// the trunk; a continuous knee. They load: physicality is checked on the merged bodies, with a
+// tolerance relative to each body's own scale. The robot is HyQ to the placeholders' 2e-6 kg.
+TEST_F(Loader, PublishedConventionsLoad) {
+  const std::string placeholder =
+      R"(<inertial><mass value="1e-6"/><inertia ixx="1e-6" ixy="1e-6" ixz="1e-6" iyy="1e-6" )"
+      R"(iyz="1e-6" izz="1e-6"/></inertial>)";
+  std::string s = edited(R"(<robot name="hyq">)",
+                         R"(<robot name="hyq_published">)"
+                         R"(<link name="base">)" + placeholder + R"(</link>)"
+                         R"(<joint name="base_to_trunk" type="fixed"><parent link="base"/>)"
+                         R"(<child link="trunk"/><origin xyz="0 0 0"/></joint>)"
+                         R"(<link name="imu_link">)" + placeholder + R"(</link>)"
+                         R"(<joint name="imu_joint" type="fixed"><parent link="trunk"/>)"
+                         R"(<child link="imu_link"/><origin xyz="0.1 0 0.05"/></joint>)");
+  const auto knee = s.find(R"(name="lf_kfe_joint" type="revolute")");
+  ASSERT_NE(knee, std::string::npos);
+  s.replace(knee, std::string(R"(name="lf_kfe_joint" type="revolute")").size(),
+            R"(name="lf_kfe_joint" type="continuous")");
+  RobotDescription d;
+  ASSERT_NO_THROW(d = loadRobotDescription(write("published.urdf", s)));
+  EXPECT_EQ(d.trunk_link, "base");
+  EXPECT_NEAR(d.totalMass(), 84.756 + 2e-6, 1e-9);
+  EXPECT_NEAR(d.legs[LF].joints[2].lower, -2.0 * M_PI, 1e-12);
+  EXPECT_NEAR(d.legs[LF].joints[2].upper, 2.0 * M_PI, 1e-12);
+  const auto published = Model::load(write("published2.urdf", s).string());
+  const auto hyq = Model::load("hyq");
+  Data a(*published), b(*hyq);
+  RobotState x;
+  x.q = hyq->getNominalJointAngles();
+  setState(*published, a, x);
+  setState(*hyq, b, x);
+  calcMassMatrix(*published, a);
+  calcMassMatrix(*hyq, b);
+  // The placeholders add ~1e-6 kg and ~1e-6 kg m^2: 1e-5 relative to |M| ~ 100.
+  EXPECT_LE((a.M - b.M).norm(), 1e-5 * b.M.norm());
+}
+
+// A body whose own inertia is not physical is still refused, with the body named.
+TEST_F(Loader, NonPhysicalBodyIsRefused) {
+  const auto b = hyq_.find("<inertia ");
+  ASSERT_NE(b, std::string::npos);
+  const auto e = hyq_.find("/>", b);
+  std::string s = hyq_;
+  s.replace(b, e + 2 - b, R"(<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="5"/>)");
+  try {
+    loadRobotDescription(write("nonphysical.urdf", s));
+    FAIL() << "a trunk with principal moments 0.1, 0.1, 5 loaded";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("not physical"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("trunk"), std::string::npos) << err.what();
+  }
+}
+
 TEST(Models, UnknownRobotName) {
   EXPECT_THROW(findRobotUrdf("nosuchrobot"), InputError);
   EXPECT_THROW(Model::load("nosuchrobot"), InputError);

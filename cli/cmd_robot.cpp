@@ -1,0 +1,118 @@
+// trotlab robot check: what trotlab understood of a URDF quadruped.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "cli/common.hpp"
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "models/composite_inertia.hpp"
+#include "models/model.hpp"
+
+namespace trotlab::cli {
+
+namespace {
+
+std::string vec(const Vec3& v, int digits = 4) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%.*f, %.*f, %.*f]", digits, v.x(), digits, v.y(), digits,
+                v.z());
+  return buf;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+/// The report: YAML, every quantity with its unit.
+std::string checkRobot(const std::string& robot) {
+  const auto model = Model::load(robot);
+  const RobotDescription& d = model->description();
+  std::ostringstream o;
+  char buf[256];
+  const double total = model->getTotalMass(), legs = model->getLegsMass();
+  o << "robot: " << d.name << "\n";
+  o << "urdf: " << d.urdf_path.string() << "\n";
+  std::snprintf(buf, sizeof buf, "mass: %.4f  # [kg] total\nlegs_mass: %.4f  # [kg] %.1f %% of the total\n",
+                total, legs, 100.0 * legs / total);
+  o << buf;
+  o << "trunk:\n";
+  o << "  link: " << d.trunk_link << "\n";
+  if (d.trunk_links.size() > 1) {
+    o << "  fixed_links: [" << joined({d.trunk_links.begin() + 1, d.trunk_links.end()})
+      << "]  # folded into the trunk body\n";
+  }
+  std::snprintf(buf, sizeof buf, "  mass: %.4f  # [kg] with its fixed links\n", d.trunk.mass);
+  o << buf;
+  o << "  com: " << vec(d.trunk.com) << "  # [m] trunk frame\n";
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(d.trunk.inertia_com);
+  o << "  principal_inertia: " << vec(es.eigenvalues(), 5) << "  # [kg m^2] about its CoM\n";
+  // The composite body at the nominal pose (the MPC's and the reduced plant's rigid body).
+  Data data(*model);
+  RobotState x;
+  x.q = model->getNominalJointAngles();
+  x.p_WB.z() = model->getNominalTrunkHeight();
+  setState(*model, data, x);
+  const CompositeInertia ci = calcCompositeInertia(*model, data);
+  o << "composite_body:  # the whole robot as one rigid body at the nominal pose\n";
+  o << "  com: " << vec(ci.p_WC - x.p_WB) << "  # [m] trunk frame\n";
+  o << "  inertia_diagonal: " << vec(ci.I_C_W.diagonal(), 5) << "  # [kg m^2] trunk axes\n";
+  std::snprintf(buf, sizeof buf,
+                "nominal_height: %.4f  # [m] trunk origin above the ground, standing\n"
+                "nominal_pose_from: %s\n",
+                model->getNominalTrunkHeight(),
+                d.nominal_from_sidecar ? "sidecar YAML" : "derived (inverse kinematics)");
+  o << buf;
+  o << "legs:  # trotlab's order LF, RF, LH, RH; joints HAA, HFE, KFE in chain order\n";
+  const Vec12 q0 = model->getNominalJointAngles();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const LegDesc& L = d.legs[leg];
+    o << "  " << kLegNames[leg] << ":\n";
+    std::snprintf(buf, sizeof buf, "    mass: %.4f  # [kg] %.1f %% of the total\n",
+                  d.legMass(leg), 100.0 * d.legMass(leg) / total);
+    o << buf;
+    o << "    hip: " << vec(L.joints[0].X_PJ.translation()) << "  # [m] trunk frame\n";
+    o << "    joints:\n";
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const JointDesc& J = L.joints[j];
+      std::snprintf(buf, sizeof buf,
+                    "      %s: {urdf: %s, link: %s, mass: %.4f, lower: %.4f, upper: %.4f, "
+                    "effort: %.1f, velocity: %.2f, nominal: %.4f}  # [kg, rad, rad, N m, rad/s, rad]\n",
+                    std::string(kJointNames[j]).c_str(), J.name.c_str(), L.links[j].c_str(),
+                    L.bodies[j].mass, J.lower, J.upper, J.effort, J.velocity, q0[3 * leg + j]);
+      o << buf;
+      if (!L.folded[j].empty()) {
+        o << "      # " << L.links[j] << " carries the fixed links " << joined(L.folded[j]) << "\n";
+      }
+    }
+    std::snprintf(buf, sizeof buf,
+                  "    foot: {link: %s, radius: %.4f, centre: %s, found: sphere collision}  "
+                  "# [m, m in the lower-leg frame]\n",
+                  L.foot_link.c_str(), L.foot_radius, vec(L.p_LF).c_str());
+    o << buf;
+    o << "    foot_nominal: " << vec(model->getNominalFootPositions()[leg]) << "  # [m] trunk frame\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+void addRobotCommand(CLI::App& app) {
+  CLI::App* robot = app.add_subcommand("robot", "What trotlab understands of a robot model");
+  robot->require_subcommand(1);
+  CLI::App* check = robot->add_subcommand(
+      "check",
+      "Loads a robot (hyq, hyqreal or a URDF path) as a rollout would and prints what was "
+      "understood, as YAML: total and leg masses, the trunk and the links folded into it, the "
+      "composite rigid body, each leg's joints in trotlab's order with their URDF names, "
+      "limits, efforts and nominal angles, the foot of each leg and how it was found, the "
+      "standing height. Exits 2 with one message on anything it cannot use.");
+  auto name = std::make_shared<std::string>();
+  check->add_option("robot", *name, "hyq, hyqreal or a path to a URDF quadruped")->required();
+  check->callback([name] { std::cout << checkRobot(*name); });
+}
+
+}  // namespace trotlab::cli
