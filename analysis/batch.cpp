@@ -92,6 +92,9 @@ RolloutJob RolloutJobBuilder::build(const Settings& st, const std::string& label
   }
   PlantSettings plant = st.plant;
   checkSettings(plant, "plant.");
+  if (const std::string error = findPlantSettingsError(*model, plant); !error.empty()) {
+    throw InputError(error);
+  }
   RolloutSettings rollout = job.rollout;
   checkSettings(rollout, "rollout.");
   return job;

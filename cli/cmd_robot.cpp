@@ -9,6 +9,7 @@
 #include "core/parse.hpp"
 #include "models/composite_inertia.hpp"
 #include "models/model.hpp"
+#include "sim/plant.hpp"
 
 namespace trotlab::cli {
 
@@ -32,7 +33,7 @@ std::string checkRobot(const std::string& robot) {
   const auto model = Model::load(robot);
   const RobotDescription& d = model->description();
   std::ostringstream o;
-  char buf[256];
+  char buf[512];
   const double total = model->getTotalMass(), legs = model->getLegsMass();
   o << "robot: " << d.name << "\n";
   o << "urdf: " << d.urdf_path.string() << "\n";
@@ -66,6 +67,15 @@ std::string checkRobot(const std::string& robot) {
                 model->getNominalTrunkHeight(),
                 d.nominal_from_sidecar ? "sidecar YAML" : "derived (inverse kinematics)");
   o << buf;
+  {
+    std::string where;
+    const double h = calcStableContactStep(*model, PlantSettings{}.contact, &where);
+    std::snprintf(buf, sizeof buf,
+                  "stable_time_step: %.6g  # [s] the bound of the Simbody plant's contact springs "
+                  "with the default contact (%s); plant.time_step may use 3/4 of it\n",
+                  h, where.c_str());
+    o << buf;
+  }
   o << "legs:  # trotlab's order LF, RF, LH, RH; joints HAA, HFE, KFE in chain order\n";
   const Vec12 q0 = model->getNominalJointAngles();
   for (int leg = 0; leg < kNumLegs; ++leg) {

@@ -105,6 +105,20 @@ class Plant {
   std::shared_ptr<const Terrain> terrain_;
 };
 
+/// The largest fixed step [s] at which the Simbody plant's semi-implicit Euler keeps the foot
+/// contact springs stable on this robot: for each foot and direction (normal: k_n, d_n;
+/// tangential: k_t, d_t) with the foot's effective mass m (1 / e^T J M^-1 J^T e at the nominal
+/// pose, the whole robot floating), omega = sqrt(k / m), zeta = d / (2 sqrt(k m)) and
+///   h < 2 (sqrt(1 + zeta^2) - zeta) / omega
+/// (the spectral radius of one step of v += h (-omega^2 x - 2 zeta omega v), x += h v).
+/// `where` receives the foot and direction that bind.
+double calcStableContactStep(const Model& model, const ContactSettings& contact,
+                             std::string* where = nullptr);
+
+/// Why these settings cannot run this robot ("" if they can): the Simbody plant's time step
+/// above 3/4 of calcStableContactStep (a light foot's contact spring would ring or blow up).
+std::string findPlantSettingsError(const Model& model, const PlantSettings& settings);
+
 /// The plant that `settings.model` names (settings checked: InputError).
 std::unique_ptr<Plant> makePlant(std::shared_ptr<const Model> model,
                                  std::shared_ptr<const Terrain> terrain,

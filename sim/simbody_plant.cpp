@@ -24,6 +24,9 @@ SimbodyPlant::SimbodyPlant(std::shared_ptr<const Model> model,
       settings_(settings),
       impl_(std::make_unique<Impl>(model_->description())) {
   checkSettings(settings_, "plant.");
+  if (const std::string error = findPlantSettingsError(*model_, settings_); !error.empty()) {
+    throw InputError(error);
+  }
   impl_->state = impl_->system.getDefaultState();
   impl_->mobility_forces = SimTK::Vector(kNumDofs, 0.0);
   anchor_.fill(Vec3::Zero());

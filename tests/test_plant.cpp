@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "control/configuration.hpp"
+#include "core/error.hpp"
 #include "control/gait.hpp"
 #include "control/locomotion_controller.hpp"
 #include "sim/simbody_plant.hpp"
@@ -390,6 +391,60 @@ TEST(PlantDeterminism, RolloutIsBitIdentical) {
   EXPECT_GT(a.touchdowns.size(), 4u);  // it did walk
   // The robot actually moved: the check compares trajectories, not a robot at rest.
   EXPECT_GT(a.samples.back().x.p_WB.x() - a.samples.front().x.p_WB.x(), 0.3);
+}
+
+}  // namespace
+}  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// The step bound of calcStableContactStep, h < 2 (sqrt(1 + zeta^2) - zeta) / omega, is the
+// stability limit of the plant's semi-implicit Euler (v += h a(x, v) at the step start, then
+// x += h v) on a spring-damper x'' = -omega^2 x - 2 zeta omega x': checked by integrating it,
+// independent of the derivation, for damping ratios 0 to 2. 2 % inside the bound the amplitude
+// after 20000 steps stays within 10x the start (undamped, the discrete orbit is an ellipse
+// stretched by 1 / sqrt(1 - (h omega / 2)^2) ~ 5x there); 2 % outside it has grown by orders
+// of magnitude.
+TEST(ContactStep, BoundIsTheSemiImplicitEulerStabilityLimit) {
+  for (const double zeta : {0.0, 0.3, 0.71, 1.0, 2.0}) {
+    const double omega = 700.0;
+    const double h_max = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega;
+    auto amplitude = [&](double h) {
+      double x = 1e-3, v = 0.0, peak = 0.0;
+      for (int i = 0; i < 20000; ++i) {
+        v += h * (-omega * omega * x - 2.0 * zeta * omega * v);
+        x += h * v;
+        if (!std::isfinite(x)) return std::numeric_limits<double>::infinity();
+        if (i > 19000) peak = std::max(peak, std::abs(x));
+      }
+      return peak;
+    };
+    EXPECT_LE(amplitude(0.98 * h_max), 1e-2) << "zeta " << zeta;
+    EXPECT_GE(amplitude(1.02 * h_max), 1.0) << "zeta " << zeta;
+  }
+}
+
+// A time step the feet's contact springs cannot take is refused where it enters, naming the
+// bound; the shipped robots' default step is well inside it.
+TEST(ContactStep, TooLargeAStepIsRefused) {
+  for (const std::string robot : {"hyq", "hyqreal"}) {
+    const auto model = test::robot(robot);
+    const double h_max = calcStableContactStep(*model, ContactSettings{});
+    EXPECT_GT(h_max, 1.2e-3) << robot;  // the default 1 ms is at most 0.83 of the bound
+    PlantSettings ok, bad;
+    ok.time_step = std::min(2e-3, 0.7 * h_max);
+    bad.time_step = std::min(2e-3, 0.8 * h_max);
+    EXPECT_NO_THROW(SimbodyPlant(model, std::make_shared<FlatTerrain>(), ok)) << robot;
+    if (bad.time_step > 0.75 * h_max) {
+      try {
+        SimbodyPlant(model, std::make_shared<FlatTerrain>(), bad);
+        ADD_FAILURE() << robot << ": a step of " << bad.time_step << " s was accepted";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("plant.time_step"), std::string::npos);
+      }
+    }
+  }
 }
 
 }  // namespace
