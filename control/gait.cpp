@@ -19,6 +19,19 @@ GaitSequence findGaitSequence(const std::string& name) {
   throw InputError("--gait: unknown gait '" + name + "' (allowed: " + allowed + ")");
 }
 
+double calcSmallestSupportingDutyFactor(const GaitSequence& sequence) {
+  std::vector<double> phases;
+  for (double o : sequence.offsets) phases.push_back(o - std::floor(o));
+  std::sort(phases.begin(), phases.end());
+  phases.erase(std::unique(phases.begin(), phases.end(),
+                           [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+               phases.end());
+  if (phases.size() < 2) return 1.0;  // all legs together: no support while they swing
+  double gap = 1.0 - phases.back() + phases.front();  // across the cycle's end
+  for (std::size_t i = 1; i < phases.size(); ++i) gap = std::min(gap, phases[i] - phases[i - 1]);
+  return 1.0 - gap;
+}
+
 std::string StanceChange::label() const {
   return std::string(liftoff ? "L_" : "T_") + std::string(kLegNames[leg]);
 }

@@ -46,6 +46,12 @@ struct GaitSequence {
 GaitSequence findGaitSequence(const std::string& name);
 std::vector<std::string> gaitSequenceNames();
 
+/// The smallest duty factor at which the legs that lift off together (a "swing group": the
+/// legs of one phase offset) swing one group at a time, so that the feet of every other group
+/// support the robot: 1 - the smallest phase gap between consecutive groups (trot, pace,
+/// bound: 0.5; crawl: 0.75).
+double calcSmallestSupportingDutyFactor(const GaitSequence& sequence);
+
 /// Where a leg is in its cycle.
 struct LegPhase {
   bool swing = false;

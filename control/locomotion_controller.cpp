@@ -36,6 +36,17 @@ std::string findControllerSettingsError(const ControllerSettings& s, const Contr
     return e.what();
   }
   if (!(s.mapper.f_min < s.mapper.f_max)) return "mapper.f_min must be below mapper.f_max";
+  try {
+    const double df_min = calcSmallestSupportingDutyFactor(findGaitSequence(s.gait.sequence));
+    if (s.gait.duty_factor < df_min - 1e-9) {
+      return "gait.duty_factor = " + fmt(s.gait.duty_factor) + " cannot support the " +
+             s.gait.sequence + ": two of its swing groups would be in the air at once (too few "
+             "feet on the ground); allowed: gait.duty_factor >= " + fmt(df_min) +
+             " for the " + s.gait.sequence;
+    }
+  } catch (const InputError& e) {
+    return e.what();
+  }
   if (!c.mpc) return "";
   const double ratio = s.task_rate / s.mpc.rate;
   if (s.mpc.rate > s.task_rate + 1e-9) {

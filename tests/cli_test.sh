@@ -490,6 +490,13 @@ check "robot check: a missing file is named" contains "$LAST_ERR" "does_not_exis
 expect_rejected "$N" "$TROTLAB" robot check hyqx
 check "robot check: an unknown name lists the shipped robots" contains "$LAST_ERR" "hyqreal"
 
+# Gaits the duty factor cannot support, and plant steps the contact springs cannot take, are
+# refused where they enter, naming what is allowed.
+expect_rejected "$N" "$TROTLAB" rollout --gait crawl --df 0.6 --duration 0.5 --out "$N"
+check "a crawl at D_f 0.6: the smallest duty factor that works is named" contains "$LAST_ERR" "gait.duty_factor >= 0.75"
+expect_rejected "$N" "$TROTLAB" rollout --robot hyq --dt 0.0015 --duration 0.5 --out "$N"
+check "hyq at a 1.5 ms step: the contact springs' bound is named" contains "$LAST_ERR" "plant.time_step <="
+
 # The model-mismatch study: both plants, side-by-side table, shares, figures; its runs replay;
 # --jobs does not change a byte.
 expect_exit 0 "$TROTLAB" study mismatch --robot hyq --controllers C1 C6 --duration 1.2 \

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "control/gait.hpp"
+#include "control/locomotion_controller.hpp"
 #include "control/swing.hpp"
 #include "core/error.hpp"
 #include "models/model.hpp"
@@ -383,6 +385,48 @@ TEST(Swing, ApexHeightClearsWallsAndIsNotLarger) {
   EXPECT_GE(wallClearance(L, T_up, h_up, 0.30, 0.30, 0.15, r), clearance - 0.005);  // edge
   EXPECT_LT(wallClearance(L, T_up, 0.85 * h_up, 0.30, 0.30, 0.15, r), clearance);
   EXPECT_DOUBLE_EQ(calcSwingApexHeight(Wall(0.1, 0.2, 2.0), L, T, r, hs, clearance, 0.3), 0.3);
+}
+
+}  // namespace
+}  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// The smallest duty factor that keeps one swing group in the air at a time, checked against
+// the schedule itself: at that D_f (and above) no instant of the cycle has legs of two phase
+// offsets swinging; 0.02 below it some instant has.
+TEST(GaitSupport, SmallestSupportingDutyFactor) {
+  const std::map<std::string, double> expected{{"trot", 0.5}, {"pace", 0.5}, {"bound", 0.5},
+                                               {"crawl", 0.75}};
+  for (const auto& [name, df] : expected) {
+    const GaitSequence seq = findGaitSequence(name);
+    EXPECT_NEAR(calcSmallestSupportingDutyFactor(seq), df, 1e-12) << name;
+    auto worstSupport = [&](double duty) {  // fewest stance legs over a sampled cycle
+      const GaitSchedule g(seq, 1.0, duty);
+      int fewest = kNumLegs;
+      for (int i = 0; i < 4000; ++i) {
+        int stance = 0;
+        for (int leg = 0; leg < kNumLegs; ++leg) stance += !g.findLegPhase(leg, (i + 0.5) / 4000.0).swing;
+        fewest = std::min(fewest, stance);
+      }
+      return fewest;
+    };
+    const int design = name == "crawl" ? 3 : 2;
+    EXPECT_GE(worstSupport(df + 1e-6), design) << name;
+    EXPECT_GE(worstSupport(std::min(0.99, df + 0.1)), design) << name;
+    EXPECT_LT(worstSupport(df - 0.02), design) << name;
+  }
+  // Groups not evenly spaced: the smallest gap binds.
+  EXPECT_NEAR(calcSmallestSupportingDutyFactor({"custom", {0.0, 0.3, 0.3, 0.0}}), 0.7, 1e-12);
+  // A rollout refuses a duty factor below it, naming the smallest that works.
+  ControllerSettings cs;
+  cs.gait.sequence = "crawl";
+  cs.gait.duty_factor = 0.6;
+  const std::string error = findControllerSettingsError(cs, ControlConfiguration{});
+  EXPECT_NE(error.find("gait.duty_factor >= 0.75"), std::string::npos) << error;
+  cs.gait.duty_factor = 0.75;
+  EXPECT_EQ(findControllerSettingsError(cs, ControlConfiguration{}), "");
 }
 
 }  // namespace
