@@ -99,9 +99,9 @@ std::string checkRobot(const std::string& robot) {
       }
     }
     std::snprintf(buf, sizeof buf,
-                  "    foot: {link: %s, radius: %.4f, centre: %s, found: sphere collision}  "
+                  "    foot: {link: %s, radius: %.4f, centre: %s, found: \"%s\"}  "
                   "# [m, m in the lower-leg frame]\n",
-                  L.foot_link.c_str(), L.foot_radius, vec(L.p_LF).c_str());
+                  L.foot_link.c_str(), L.foot_radius, vec(L.p_LF).c_str(), L.foot_source.c_str());
     o << buf;
     o << "    foot_nominal: " << vec(model->getNominalFootPositions()[leg]) << "  # [m] trunk frame\n";
   }

@@ -190,6 +190,7 @@ MassProps massPropsOf(const urdf::Link& link, const std::string& where) {
 struct Merged {
   MassProps props;
   std::vector<std::string> links;  // the link and the links fixed to it
+  std::vector<Vec3> link_origins;   // their frame origins in the body frame
   std::vector<std::pair<Vec3, double>> spheres;  // centre in the body frame, radius
   std::vector<std::string> sphere_links;           // the link each sphere belongs to
   std::vector<BoxShape> visual_boxes, collision_boxes;  // in the body frame
@@ -202,6 +203,7 @@ void mergeFixed(const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& X
                 const std::string& where) {
   m.props = m.props.combinedWith(massPropsOf(*link, where), X_BL);
   m.links.push_back(link->name);
+  m.link_origins.push_back(X_BL.translation());
   for (const auto& c : link->collision_array) {
     if (!c || !c->geometry) continue;
     if (c->geometry->type == urdf::Geometry::SPHERE) {
@@ -260,6 +262,81 @@ void checkPhysical(const Merged& m, const std::string& where) {
   }
 }
 
+/// The sidecar YAML next to a URDF (same name, .yaml): nominal_joint_angles per leg, and for
+/// URDFs whose feet are not sphere collisions the foot link (by name suffix) and radius.
+struct Sidecar {
+  std::string where;
+  YAML::Node poses;            // nominal_joint_angles (if has_poses)
+  bool has_poses = false;
+  std::string foot_link_suffix;
+  double foot_radius = 0.0;    // [m] 0: not given
+};
+
+constexpr double kDefaultFootRadius = 0.02;  // [m] a foot without a sphere or a sidecar radius
+
+// The foot of a lower leg (its merged body): in this order, the one sphere collision on the
+// lower leg or on a link fixed to it; the fixed link whose name ends in the sidecar's
+// foot_link_suffix; the far end of the lower leg, i.e. the fixed link farthest from the knee,
+// or (no fixed link) twice the lower leg's CoM from the knee, as for a uniform rod. The radius
+// is the sphere's, else the sidecar's foot_radius, else kDefaultFootRadius. leg.foot_source
+// says which.
+void findFoot(const Merged& body, const std::string& lower_leg, const Sidecar& sc,
+              const std::string& where, LegDesc& leg) {
+  if (body.spheres.size() > 1) {
+    throw InputError(where + ": the lower leg '" + lower_leg + "' and its fixed links have " +
+                     std::to_string(body.spheres.size()) +
+                     " sphere collisions; the foot must be exactly one");
+  }
+  if (body.spheres.size() == 1) {
+    leg.p_LF = body.spheres[0].first;
+    leg.foot_radius = body.spheres[0].second;
+    leg.foot_link = body.sphere_links[0];
+    leg.foot_source = "sphere collision";
+    if (!(leg.foot_radius > 0.0)) {
+      throw InputError(where + ": foot sphere of '" + lower_leg + "' has radius " +
+                       fmt(leg.foot_radius));
+    }
+    return;
+  }
+  const double radius = sc.foot_radius > 0.0 ? sc.foot_radius : kDefaultFootRadius;
+  const std::string radius_source =
+      sc.foot_radius > 0.0 ? "sidecar foot_radius" : "default radius " + fmt(kDefaultFootRadius) + " m";
+  if (!sc.foot_link_suffix.empty()) {
+    const std::string& suf = sc.foot_link_suffix;
+    for (std::size_t i = 1; i < body.links.size(); ++i) {
+      const std::string& n = body.links[i];
+      if (n.size() >= suf.size() && n.compare(n.size() - suf.size(), suf.size(), suf) == 0) {
+        leg.p_LF = body.link_origins[i];
+        leg.foot_radius = radius;
+        leg.foot_link = n;
+        leg.foot_source = "sidecar foot_link_suffix '" + suf + "', " + radius_source;
+        return;
+      }
+    }
+    throw InputError(sc.where + ": foot_link_suffix '" + suf + "': no link fixed to the lower "
+                     "leg '" + lower_leg + "' ends with it");
+  }
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < body.links.size(); ++i) {
+    if (body.link_origins[i].norm() > (far ? body.link_origins[far].norm() : 0.0)) far = i;
+  }
+  if (far && body.link_origins[far].norm() > 1e-3) {
+    leg.p_LF = body.link_origins[far];
+    leg.foot_link = body.links[far];
+    leg.foot_source = "far end of the lower leg (fixed link " + body.links[far] + "), " + radius_source;
+  } else if (body.props.mass > 0.0 && body.props.com.norm() > 1e-3) {
+    leg.p_LF = 2.0 * body.props.com;
+    leg.foot_link = lower_leg;
+    leg.foot_source = "far end of the lower leg (twice its CoM from the knee), " + radius_source;
+  } else {
+    throw InputError(where + ": cannot find the foot of the lower leg '" + lower_leg +
+                     "': no sphere collision, no fixed child link and no CoM away from the knee "
+                     "(give it a sphere collision, or foot_link_suffix and foot_radius in the "
+                     "sidecar YAML)");
+  }
+  leg.foot_radius = radius;
+}
+
 std::string jointTypeName(int t) {
   switch (t) {
     case urdf::Joint::REVOLUTE: return "revolute";
@@ -309,21 +386,53 @@ JointDesc jointDesc(const urdf::Joint& j, const Eigen::Isometry3d& X_BP, const s
   return d;
 }
 
-void readSidecar(const fs::path& urdf_path, RobotDescription& desc) {
+Sidecar readSidecar(const fs::path& urdf_path) {
   fs::path yaml = urdf_path;
   yaml.replace_extension(".yaml");
-  if (!fs::exists(yaml)) return;
-  const std::string where = yaml.string();
+  Sidecar sc;
+  if (!fs::exists(yaml)) return sc;
+  sc.where = yaml.string();
+  const std::string& where = sc.where;
   const YAML::Node root = loadYamlFile(yaml, "robot sidecar");
-  if (!root.IsMap()) throw InputError(where + ": expected a map with the key nominal_joint_angles");
+  const char* allowed = "nominal_joint_angles, foot_link_suffix, foot_radius";
+  if (!root.IsMap()) throw InputError(where + ": expected a map with the keys " + allowed);
   for (const auto& kv : root) {
-    if (!kv.first.IsScalar() || kv.first.Scalar() != "nominal_joint_angles") {
-      throw InputError(where + ": unknown key '" + (kv.first.IsScalar() ? kv.first.Scalar() : "?") +
-                       "' (allowed: nominal_joint_angles)");
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+    if (k != "nominal_joint_angles" && k != "foot_link_suffix" && k != "foot_radius") {
+      throw InputError(where + ": unknown key '" + k + "' (allowed: " + allowed + ")");
     }
   }
-  const YAML::Node poses = root["nominal_joint_angles"];
-  if (!poses || !poses.IsMap()) throw InputError(where + ": needs a map 'nominal_joint_angles'");
+  if (const YAML::Node poses = root["nominal_joint_angles"]) {
+    sc.poses = poses;
+    sc.has_poses = true;
+  }
+  if (sc.has_poses && !sc.poses.IsMap()) {
+    throw InputError(where + ": nominal_joint_angles must be a map LF, RF, LH, RH -> 3 angles");
+  }
+  if (const YAML::Node n = root["foot_link_suffix"]) {
+    if (!n.IsScalar() || n.Scalar().empty()) {
+      throw InputError(where + ": foot_link_suffix must be a non-empty name suffix, e.g. _foot");
+    }
+    sc.foot_link_suffix = n.Scalar();
+  }
+  if (const YAML::Node n = root["foot_radius"]) {
+    try {
+      sc.foot_radius = n.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(where + ": foot_radius must be a number [m]");
+    }
+    if (!(sc.foot_radius > 0.0 && sc.foot_radius <= 0.2)) {
+      throw InputError(where + ": foot_radius = " + fmt(sc.foot_radius) +
+                       " m is outside (0, 0.2] m");
+    }
+  }
+  return sc;
+}
+
+void applyNominalPoses(const Sidecar& sc, RobotDescription& desc) {
+  if (!sc.has_poses) return;
+  const std::string& where = sc.where;
+  const YAML::Node& poses = sc.poses;
   for (const auto& kv : poses) {
     const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
     if (k != "LF" && k != "RF" && k != "LH" && k != "RH") {
@@ -382,6 +491,7 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw InputError(where + ": URDF has no root link");
 
+  const Sidecar sidecar = readSidecar(urdf_path);
   RobotDescription desc;
   desc.name = model->getName();
   desc.urdf_path = urdf_path;
@@ -431,18 +541,7 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
           throw InputError(where + not_quadruped + "the leg ending at '" + child->name +
                            "' has more than 3 moving joints");
         }
-        if (body.spheres.size() != 1) {
-          throw InputError(where + ": the lower leg '" + child->name + "' needs exactly one "
-                           "sphere collision (the foot), found " +
-                           std::to_string(body.spheres.size()));
-        }
-        leg.p_LF = body.spheres[0].first;
-        leg.foot_radius = body.spheres[0].second;
-        leg.foot_link = body.sphere_links[0];
-        if (!(leg.foot_radius > 0.0)) {
-          throw InputError(where + ": foot sphere of '" + child->name + "' has radius " +
-                           fmt(leg.foot_radius));
-        }
+        findFoot(body, child->name, sidecar, where, leg);
       }
     }
     const Vec3 p_hip = leg.joints[0].X_PJ.translation();
@@ -483,7 +582,7 @@ RobotDescription loadRobotDescription(const fs::path& urdf_path) {
       desc.legs[leg].q_nominal[j] = std::clamp(0.0, jd.lower, jd.upper);
     }
   }
-  readSidecar(urdf_path, desc);
+  applyNominalPoses(sidecar, desc);
   return desc;
 }
 

@@ -37,7 +37,8 @@ struct LegDesc {
   std::array<MassProps, kJointsPerLeg> bodies;      ///< merged mass properties per body
   Vec3 p_LF = Vec3::Zero();  ///< foot centre F in the lower-leg (KFE child) body frame L
   double foot_radius = 0.0;  ///< [m]
-  std::string foot_link;     ///< the link whose sphere collision is the foot
+  std::string foot_link;     ///< the link that carries the foot
+  std::string foot_source;   ///< how the foot was found (sphere collision, sidecar, far end)
   std::array<std::vector<std::string>, kJointsPerLeg> folded;  ///< links fixed to each body
   Vec3 q_nominal = Vec3::Zero();  ///< nominal standing pose (sidecar YAML or derived)
 };

@@ -102,15 +102,38 @@ TEST_F(Loader, LegWithTwoJoints) {
   EXPECT_THROW(loadRobotDescription(write("two.urdf", s)), InputError);
 }
 
-TEST_F(Loader, FootWithoutSphere) {
-  const std::string s = edited(R"(<sphere radius="0.02175"/>)", R"(<box size="0.04 0.04 0.04"/>)");
-  EXPECT_THROW(loadRobotDescription(write("box.urdf", s)), InputError);
-  // ... and with no collision at all.
-  const auto b = hyq_.find("<collision>"), e = hyq_.find("</collision>");
-  ASSERT_NE(b, std::string::npos);
-  std::string none = hyq_;
-  none.erase(b, e + std::string("</collision>").size() - b);
-  EXPECT_THROW(loadRobotDescription(write("none.urdf", none)), InputError);
+// Feet that are not a sphere collision, as published (a box or mesh on a foot link, or no
+// collision at all): the foot is the far end of the lower leg, the fixed foot link's origin
+// (where HyQ's sphere sits), with the default radius, and says so; a sidecar's
+// foot_link_suffix and foot_radius take precedence; without any fixed link, twice the lower
+// leg's CoM from the knee. Two spheres are refused.
+TEST_F(Loader, FeetWithoutSpheres) {
+  const RobotDescription ref = loadRobotDescription(write("ref.urdf", hyq_));
+  std::string box = hyq_;
+  for (std::size_t pos; (pos = box.find(R"(<sphere radius="0.02175"/>)")) != std::string::npos;)
+    box.replace(pos, std::string(R"(<sphere radius="0.02175"/>)").size(), R"(<box size="0.04 0.04 0.04"/>)");
+  RobotDescription d;
+  ASSERT_NO_THROW(d = loadRobotDescription(write("box.urdf", box)));
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    EXPECT_LE((d.legs[leg].p_LF - ref.legs[leg].p_LF).norm(), 1e-12) << "leg " << leg;
+    EXPECT_DOUBLE_EQ(d.legs[leg].foot_radius, 0.02);
+    EXPECT_NE(d.legs[leg].foot_source.find("far end"), std::string::npos) << d.legs[leg].foot_source;
+  }
+  // The sidecar names the foot link and its radius.
+  write("box.yaml", "foot_link_suffix: _foot\nfoot_radius: 0.03\n");
+  ASSERT_NO_THROW(d = loadRobotDescription(dir_ / "box.urdf"));
+  EXPECT_DOUBLE_EQ(d.legs[LF].foot_radius, 0.03);
+  EXPECT_EQ(d.legs[LF].foot_link, "lf_foot");
+  EXPECT_NE(d.legs[LF].foot_source.find("foot_link_suffix"), std::string::npos);
+  write("box.yaml", "foot_link_suffix: _toe\n");
+  EXPECT_THROW(loadRobotDescription(dir_ / "box.urdf"), InputError);
+  write("box.yaml", "foot_radius: -1\n");
+  EXPECT_THROW(loadRobotDescription(dir_ / "box.urdf"), InputError);
+  // Two spheres on one lower leg.
+  const std::string two = edited(R"(<sphere radius="0.02175"/></geometry>)",
+                                 R"(<sphere radius="0.02175"/></geometry></collision>)"
+                                 R"(<collision><geometry><sphere radius="0.01"/></geometry>)");
+  EXPECT_THROW(loadRobotDescription(write("two_spheres.urdf", two)), InputError);
 }
 
 // URDFs as published: a massless dummy root link (a KDL workaround) and a sensor link, both
