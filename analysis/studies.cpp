@@ -455,6 +455,10 @@ std::string runMismatchStudy(const std::vector<std::string>& robots, const Setti
   const std::vector<std::string>& configs = st.controllers;
   require(!configs.empty(), "controllers: at least one configuration is needed (e.g. C1, C5)");
   require(!robots.empty(), "robot: at least one robot is needed");
+  require(st.plant.model == PlantSettings{}.model,
+          "plant.model = " + st.plant.model + ": the mismatch study runs every configuration on "
+          "both plants itself (allowed: leave plant.model at its default, " +
+          PlantSettings{}.model + ")");
   RolloutJobBuilder builder;
   const Settings flat = plainRollout(st);
   Settings pushed = flat;

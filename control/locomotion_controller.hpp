@@ -174,7 +174,7 @@ struct ControllerOutput {
   /// The GRFs that the stance legs' torques command through massless legs [N], World:
   /// -J^T F_c = tau - h_a, i.e. F_d plus the stance impedance's share -J^-T (kp e + kd e_dot)
   /// (what the reduced plant applies; zero for swing legs).
-  std::array<Vec3, kNumLegs> F_c;
+  std::array<Vec3, kNumLegs> F_c{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   std::array<bool, kNumLegs> stance{};   ///< legs given to the torque mapper
   std::array<Vec3, kNumLegs> foothold;   ///< predicted touchdown (swing) or contact point
   std::array<Vec3, kNumLegs> p_WF;       ///< measured foot (sphere) centres, World [m]

@@ -1,4 +1,4 @@
-# Nominal standing pose of hyqreal (source: robots.md "default pose").
+# Nominal standing pose of hyqreal (source: the robot reference, "default pose").
 nominal_joint_angles:   # [rad] HAA, HFE, KFE per leg
   LF: [0.0, 0.9, -1.8]
   RF: [0.0, 0.9, -1.8]

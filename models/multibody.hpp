@@ -29,7 +29,7 @@ void calcGravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const Si
 void setSimbodyState(const RobotState& x, SimTK::State& state);
 
 /// A Simbody system holding one robot under gravity (the model's and the plant's). The
-/// subsystem handles live as long as the system (stack-notes pitfall 3).
+/// subsystem handles live as long as the system (the contact subsystems keep references to them).
 struct RobotSystem {
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};

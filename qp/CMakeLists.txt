@@ -1,4 +1,4 @@
-# SuiteSparse ships no CMake config on Debian 12 (stack-notes.md): find CHOLMOD by hand.
+# SuiteSparse ships no CMake config or pkg-config file on Debian 12: find CHOLMOD by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 foreach(lib cholmod suitesparseconfig amd camd colamd ccolamd)
   find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)

@@ -10,7 +10,7 @@
 // The force acts at the sphere centre (a freely rolling ball foot), so the contact stores or
 // dissipates all the work it does: it creates no energy (drop-test in tests/test_plant.cpp).
 // The anchor spring gives true sticking without a small friction regularisation velocity,
-// which is what makes fixed steps of 0.5 ms accurate (regularised Coulomb friction forces
+// which is what makes fixed steps of 1 ms accurate (regularised Coulomb friction forces
 // tiny steps).
 //
 // A massless foot (the reduced plant) pressing on the ground with a commanded force F gets

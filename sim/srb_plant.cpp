@@ -22,6 +22,7 @@ namespace {
 constexpr int kN = 13;            // c (3), q_WB (w, x, y, z), v (3), w_B (3)
 constexpr int kMaxEventsPerTick = 64;  // touchdowns and lift-offs within one hold
 constexpr int kMaxCenterOfMassPasses = 30;  // placing the trunk origin (updateOutputs)
+constexpr double kReleaseGap = 1e-6;  // [m] a resting foot leaves when its reference is this high
 
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
 
@@ -154,12 +155,13 @@ void SrbPlant::reset(const RobotState& x0) {
   steps_ = 0;
   passes_ = 0;
   first_step_ = 0.0;
+  CVodeSetInitStep(cvode_->mem, 0.0);  // CVODE estimates the first step again
   t_outputs_ = 0.0;
   // Feet at (or within 1 um of) the ground start in contact.
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const Vec3 p = calcReferenceFootCentre(leg, 0.0, y);
     const double gap = calcClearance(p, leg);
-    if (gap <= 1e-6) {
+    if (gap <= kReleaseGap) {
       foot_[leg] = Foot::Touching;
       normal_W_[leg] = terrain_->findNormal(p.x(), p.y());
       anchor_W_[leg] = p - gap * normal_W_[leg];
@@ -181,8 +183,30 @@ int SrbPlant::applyControl(const ControllerOutput& out) {
   }
   t_hold_ = time_;
   updateFeet(time_, N_VGetArrayPointer(cvode_->y), false, nullptr);
+  int clipped = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) clipped += clipToEffortLimits(leg);
   updateOutputs(false);
-  return 0;
+  return clipped;
+}
+
+int SrbPlant::clipToEffortLimits(int leg) {
+  if (foot_[leg] != Foot::Touching || !stance_[leg]) return 0;
+  // The torques that carry the force through the massless leg, tau = -J^T R^T F, at the
+  // joint state of the hold's start, within the URDF effort limits as on the full plant:
+  // the force is scaled down until the most loaded joint is at its limit.
+  const Mat3 R = quatOf(N_VGetArrayPointer(cvode_->y)).toRotationMatrix();
+  const Vec3 tau = -model_->legKinematics(leg).calcFootJacobian(x_.q.segment<3>(3 * leg)).transpose() *
+                   (R.transpose() * F_W_[leg].force_W);
+  const Vec12 effort = model_->getJointEffortLimits();
+  double ratio = 0.0;
+  int over = 0;
+  for (int j = 0; j < 3; ++j) {
+    const double r = std::abs(tau[j]) / effort[3 * leg + j];
+    ratio = std::max(ratio, r);
+    over += r > 1.0;
+  }
+  if (ratio > 1.0 && std::isfinite(ratio)) F_W_[leg].force_W /= ratio;
+  return over;
 }
 
 Vec3 SrbPlant::calcReferenceFootCentre(int leg, double t, const double* y) const {
@@ -207,7 +231,9 @@ void SrbPlant::calcRoots(double t, const double* y, double* g) const {
       continue;
     }
     const double gap = calcClearance(calcReferenceFootCentre(leg, t, y), leg);
-    g[leg] = foot_[leg] == Foot::Free ? gap : -gap;  // positive until the foot switches
+    // Positive until the foot switches: a free foot touches at gap 0, a resting one (no
+    // force) leaves once its reference is kReleaseGap above the ground.
+    g[leg] = foot_[leg] == Foot::Free ? gap : kReleaseGap - gap;
   }
 }
 
@@ -248,14 +274,18 @@ void SrbPlant::updateFeet(double t, const double* y, bool only_roots, const int*
     }
     const Vec3 p = calcReferenceFootCentre(leg, t, y);
     const double gap = calcClearance(p, leg);
+    F_W_[leg] = ContactForce{};
     if (foot_[leg] == Foot::Free && (gap <= 0.0 || only_roots)) {
       foot_[leg] = Foot::Touching;  // touchdown: the foot stays where it met the ground
       normal_W_[leg] = terrain_->findNormal(p.x(), p.y());
       anchor_W_[leg] = p - std::min(gap, 0.0) * normal_W_[leg];
-    } else if (foot_[leg] == Foot::Touching && (gap > 0.0 || only_roots)) {
+      // Already given to the mapper (a late touchdown): pushed from this instant on.
+      if (stance_[leg]) {
+        F_W_[leg] = calcCommandedContactForce(settings_.contact, normal_W_[leg], F_cmd_W_[leg]);
+      }
+    } else if (foot_[leg] == Foot::Touching && (gap > kReleaseGap || only_roots)) {
       foot_[leg] = Foot::Free;  // its reference has left the ground
     }
-    F_W_[leg] = ContactForce{};
   }
 }
 
@@ -280,14 +310,17 @@ void SrbPlant::advance(double duration) {
     long n = 0;
     CVodeGetNumSteps(cv.mem, &n);
     steps_ += n;
-    if (n > 0) CVodeGetActualInitStep(cv.mem, &first_step_);
+    // Only a segment that ran a whole hold sets it (a short one would only shrink it).
+    if (n > 0 && flag != CV_ROOT_RETURN && events == 0) CVodeGetActualInitStep(cv.mem, &first_step_);
     if (flag < 0) fail(flag);
     time_ = flag == CV_ROOT_RETURN ? t : t_end;
     // Renormalise the quaternion between segments (CVODE integrates it freely).
     double* y = N_VGetArrayPointer(cv.y);
     const Quat Q = quatOf(y);
     y[3] = Q.w(), y[4] = Q.x(), y[5] = Q.y(), y[6] = Q.z();
-    if (!N_VGetArrayPointer(cv.y) || !std::isfinite(y[0] + y[2] + y[7] + y[10])) {
+    bool finite = true;
+    for (int i = 0; i < kN; ++i) finite = finite && std::isfinite(y[i]);
+    if (!finite) {
       throw PlantError("the reduced plant's state is not finite at t = " + fmt(time_) + " s");
     }
     if (flag == CV_ROOT_RETURN) {
@@ -369,8 +402,8 @@ void SrbPlant::updateOutputs(bool joints) {
   // origin p_WB = c - R r_BC is placed so that this CoM is the body's. r_BC depends on the
   // angles of the feet in contact, which depend on p_WB: solved by Newton's method on
   // r = r_BC(q(c - R r)), with d r_BC / d r = G = sum_contact (dS_j/dq) J_j^-1 / m
-  // (S_j: leg j's mass moment, J_j: its foot Jacobian; a foot fixed in World moves by -dr in
-  // the trunk when r grows by dr).
+  // (S_j: leg j's mass moment, J_j: its foot Jacobian; a foot fixed in World moves by +dr in
+  // the trunk when r grows by dr, since p_Bf = R^T (a - c) + r).
   std::array<Mat3, kNumLegs> J_inv, dS;
   Vec3 r = r_BC_ + since * v_BC_;  // predicted from the last placement
   Mat3 G = Mat3::Zero();

@@ -9,7 +9,8 @@
 //     torque mapper (stance), the ground pushes it with the force its stance torques command
 //     through a massless leg (ControllerOutput::F_c: the mapper's F_d and the stance
 //     impedance's share) through the contact law of sim/contact_law.hpp (no pulling,
-//     friction cone); if not, with nothing,
+//     friction cone), scaled down where the joint torques that carry it through the leg
+//     would exceed the URDF effort limits (as the full plant clips them); if not, with nothing,
 //     and it leaves the ground when its reference rises above the terrain (root finding).
 // So contact is decided by the terrain, not by the gait schedule. Joint angles for the
 // controller come from the references (free feet) or the inverse kinematics of the contact
@@ -35,6 +36,7 @@ class SrbPlant final : public Plant {
   ~SrbPlant() override;
 
   void reset(const RobotState& x0) override;
+  /// Returns how many joint torques of the stance legs were over their limits.
   int applyControl(const ControllerOutput& out) override;
   void setExternalForce(const Vec3& f_W) override { f_ext_ = f_W; }
   void advance(double duration) override;
@@ -72,6 +74,9 @@ class SrbPlant final : public Plant {
   void calcRoots(double t, const double* y, double* g) const;
   /// Switches feet whose reference crossed the terrain at the state y (tick start or root).
   void updateFeet(double t, const double* y, bool only_roots, const int* roots);
+  /// Scales a stance foot's force so that the joint torques carrying it stay within the
+  /// effort limits; returns how many joints were over.
+  int clipToEffortLimits(int leg);
   /// r_BC_, v_BC_ at joint angles q and speeds qd.
   void calcCenterOfMassInTrunk(const Vec12& q, const Vec12& qd);
   /// x_, contacts_, tau_ from the body state and the feet; `joints` false: the joint state

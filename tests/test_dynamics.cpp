@@ -170,8 +170,8 @@ TEST_P(Dynamics, CompositeInertiaMatchesSimbodysSystemInertia) {
 
 // The legs' first mass moments (LegKinematics::calcMassMoment) with the trunk's give the
 // robot CoM that Simbody computes, on random joint states with the trunk at the origin; their
-// Jacobians give its velocity and match central finite differences (step 1e-6 rad: error
-// ~1e-12 kg m against moments of ~1 kg m; 1e-8 allowed).
+// Jacobians give its velocity and match central finite differences (step 1e-6 rad: truncation
+// ~1e-12, rounding eps |S| / h ~ 1e-9 kg m/rad for moments |S| of a few kg m; 1e-8 allowed).
 TEST_P(Dynamics, LegMassMomentsGiveTheCenterOfMass) {
   std::mt19937 rng(911);
   const double m = model().getTotalMass();

@@ -210,7 +210,7 @@ TEST(Models, MassTotalsAndLegShares) {
     EXPECT_NEAR(hyq->getLegMass(leg), 6.449, 1e-3);
     EXPECT_NEAR(real->getLegMass(leg), 12.143, 1e-3);
   }
-  // Legs / total: 0.304 and 0.374 (README, robots.md: 0.30 and 0.37); HyQReal's legs are
+  // Legs / total: 0.304 and 0.374 (README; the robot reference: 0.30 and 0.37); HyQReal's legs are
   // the larger share, the thesis' point.
   const double r_hyq = hyq->getLegsMass() / hyq->getTotalMass();
   const double r_real = real->getLegsMass() / real->getTotalMass();
@@ -236,7 +236,7 @@ TEST(Models, SidecarNominalPoseAndHeight) {
   EXPECT_EQ(Vec3(qh.segment<3>(3 * LF)), Vec3(-0.2, 0.75, -1.5));
   EXPECT_EQ(Vec3(qh.segment<3>(3 * LH)), Vec3(-0.2, -0.75, 1.5));
   EXPECT_EQ(Vec3(real->getNominalJointAngles().segment<3>(3 * RH)), Vec3(0.0, 0.9, -1.8));
-  // Standing heights (README: 0.5957 m and 0.4920 m; robots.md ~0.60 and ~0.50).
+  // Standing heights (README: 0.5957 m and 0.4920 m; the robot reference ~0.60 and ~0.50).
   EXPECT_GE(hyq->getNominalTrunkHeight(), 0.57);
   EXPECT_LE(hyq->getNominalTrunkHeight(), 0.62);
   EXPECT_GE(real->getNominalTrunkHeight(), 0.47);

@@ -431,12 +431,15 @@ TEST(ContactStep, TooLargeAStepIsRefused) {
   for (const std::string robot : {"hyq", "hyqreal"}) {
     const auto model = test::robot(robot);
     const double h_max = calcStableContactStep(*model, ContactSettings{});
-    EXPECT_GT(h_max, 1.2e-3) << robot;  // the default 1 ms is at most 0.83 of the bound
+    // The default 1 ms within the allowed 3/4 of the bound, and the bound below the
+    // largest settable step (2 ms) so that a refusal can be tested.
+    EXPECT_GE(0.75 * h_max, PlantSettings{}.time_step) << robot;
+    ASSERT_LT(0.8 * h_max, 2e-3) << robot;
     PlantSettings ok, bad;
-    ok.time_step = std::min(2e-3, 0.7 * h_max);
-    bad.time_step = std::min(2e-3, 0.8 * h_max);
+    ok.time_step = 0.7 * h_max;
+    bad.time_step = 0.8 * h_max;
     EXPECT_NO_THROW(SimbodyPlant(model, std::make_shared<FlatTerrain>(), ok)) << robot;
-    if (bad.time_step > 0.75 * h_max) {
+    {
       try {
         SimbodyPlant(model, std::make_shared<FlatTerrain>(), bad);
         ADD_FAILURE() << robot << ": a step of " << bad.time_step << " s was accepted";

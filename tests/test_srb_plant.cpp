@@ -73,7 +73,7 @@ PlantSettings tight() {
 // The plant integrates in trunk axes with a quaternion, renormalised between holds, so the
 // check covers its Euler equations, attitude kinematics and frame handling. Over 3 s (750
 // holds, about a period of the nutation) with relative tolerance 1e-11 the global error
-// stays ~1e-9 rad/s; 1e-7 rad/s (1e-7 relative to |w| ~ 2 rad/s) is far below any modelling
+// stays ~1e-9 rad/s; 1e-7 rad/s (5e-8 relative to |w| ~ 2 rad/s) is far below any modelling
 // error (a wrong sign or axis gives O(1)) and still above the integrator's error.
 TEST_P(SrbPlantTest, TorqueFreeRotationFollowsTheAnalyticSolution) {
   SrbPlant plant(model_, std::make_shared<FlatTerrain>(), tight());
@@ -233,26 +233,35 @@ TEST(SrbContactLaw, AgreesWithTheFullPlantsLawOnAPointFoot) {
   EXPECT_LT(sliding, 190);
 }
 
-// A free foot touches the ground where its reference meets it (CVODE's root finding):
-// dropped level from 5 cm with the joints held, every foot's contact point lies on the
-// ground to the root tolerance and the touchdown happens in the hold that contains the
-// analytic time sqrt(2 h / g) (the feet carry no force without a stance command).
+// A free foot touches the ground where its reference meets it (CVODE's root finding, not at
+// the next hold): dropped level from 5 cm while moving forward at 1 m/s with the joints held,
+// every foot touches in the hold that contains the analytic time t* = sqrt(2 h / g), at the
+// point it had reached then, x(0) + 1 m/s t*. A touchdown found only at a hold's start would
+// sit up to 4 mm further on; 1e-6 m allowed (tolerance 1e-11 gives ~1e-9 m).
 TEST_P(SrbPlantTest, TouchdownIsFoundWhereTheFootMeetsTheGround) {
   SrbPlant plant(model_, std::make_shared<FlatTerrain>(), tight());
   RobotState x0 = standingState(*model_);
-  const double h = 0.05;
+  const double h = 0.05, vx = 1.0;
   x0.p_WB.z() += h;
+  x0.u.segment<3>(3) = Vec3(vx, 0.0, 0.0);
   plant.reset(x0);
   const double t_hit = std::sqrt(2.0 * h / kGravity);
+  std::array<double, kNumLegs> x_start;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    x_start[leg] = (x0.p_WB + model_->getNominalFootPositions()[leg]).x();
+    ASSERT_FALSE(plant.getContacts()[leg].active);
+  }
   for (int k = 0; k < 60; ++k) {
     const double t = plant.getTime();
     plant.advance(0.004);
-    for (const FootContact& c : plant.getContacts()) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const FootContact& c = plant.getContacts()[leg];
       if (plant.getTime() < t_hit - 1e-9) {
         EXPECT_FALSE(c.active) << "t = " << plant.getTime();
-      } else if (t > t_hit) {
+      } else if (t > t_hit - 0.004) {
         ASSERT_TRUE(c.active) << "t = " << plant.getTime();
-        EXPECT_NEAR(c.point_W.z(), 0.0, 1e-9);
+        EXPECT_NEAR(c.point_W.x(), x_start[leg] + vx * t_hit, 1e-6) << "leg " << leg;
+        EXPECT_NEAR(c.point_W.z(), 0.0, 1e-12);
       }
     }
   }
