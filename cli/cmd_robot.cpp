@@ -22,10 +22,32 @@ std::string vec(const Vec3& v, int digits = 4) {
   return buf;
 }
 
+/// A YAML double-quoted scalar: URDF names may hold any character.
+std::string quoted(const std::string& text) {
+  std::string q = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') q += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\x%02x", static_cast<unsigned char>(c));
+      q += esc;
+    } else {
+      q += c;
+    }
+  }
+  return q + "\"";
+}
+
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + quoted(n);
   return s;
+}
+
+std::string num(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
 }
 
 /// The report: YAML, every quantity with its unit.
@@ -35,13 +57,13 @@ std::string checkRobot(const std::string& robot) {
   std::ostringstream o;
   char buf[512];
   const double total = model->getTotalMass(), legs = model->getLegsMass();
-  o << "robot: " << d.name << "\n";
-  o << "urdf: " << d.urdf_path.string() << "\n";
+  o << "robot: " << quoted(d.name) << "\n";
+  o << "urdf: " << quoted(d.urdf_path.string()) << "\n";
   std::snprintf(buf, sizeof buf, "mass: %.4f  # [kg] total\nlegs_mass: %.4f  # [kg] %.1f %% of the total\n",
                 total, legs, 100.0 * legs / total);
   o << buf;
   o << "trunk:\n";
-  o << "  link: " << d.trunk_link << "\n";
+  o << "  link: " << quoted(d.trunk_link) << "\n";
   if (d.trunk_links.size() > 1) {
     o << "  fixed_links: [" << joined({d.trunk_links.begin() + 1, d.trunk_links.end()})
       << "]  # folded into the trunk body\n";
@@ -88,21 +110,23 @@ std::string checkRobot(const std::string& robot) {
     o << "    joints:\n";
     for (int j = 0; j < kJointsPerLeg; ++j) {
       const JointDesc& J = L.joints[j];
-      std::snprintf(buf, sizeof buf,
-                    "      %s: {urdf: %s, link: %s, mass: %.4f, lower: %.4f, upper: %.4f, "
-                    "effort: %.1f, velocity: %.2f, nominal: %.4f}  # [kg, rad, rad, N m, rad/s, rad]\n",
-                    std::string(kJointNames[j]).c_str(), J.name.c_str(), L.links[j].c_str(),
-                    L.bodies[j].mass, J.lower, J.upper, J.effort, J.velocity, q0[3 * leg + j]);
-      o << buf;
-      if (!L.folded[j].empty()) {
-        o << "      # " << L.links[j] << " carries the fixed links " << joined(L.folded[j]) << "\n";
-      }
+      o << "      " << kJointNames[j] << ": {urdf: " << quoted(J.name)
+        << ", link: " << quoted(L.links[j]) << ", mass: " << num(L.bodies[j].mass, 4)
+        << ", lower: " << num(J.lower, 4) << ", upper: " << num(J.upper, 4)
+        << ", effort: " << num(J.effort, 1) << ", velocity: " << num(J.velocity, 2)
+        << ", nominal: " << num(q0[3 * leg + j], 4)
+        << "}  # [-, -, kg, rad, rad, N m, rad/s, rad]\n";
     }
-    std::snprintf(buf, sizeof buf,
-                  "    foot: {link: %s, radius: %.4f, centre: %s, found: \"%s\"}  "
-                  "# [m, m in the lower-leg frame]\n",
-                  L.foot_link.c_str(), L.foot_radius, vec(L.p_LF).c_str(), L.foot_source.c_str());
-    o << buf;
+    std::string fixed;  // links folded into each moving body, by the joint that moves it
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      if (L.folded[j].empty()) continue;
+      fixed += std::string(fixed.empty() ? "" : ", ") + std::string(kJointNames[j]) + ": [" +
+               joined(L.folded[j]) + "]";
+    }
+    if (!fixed.empty()) o << "    fixed_links: {" << fixed << "}  # folded into the body each joint moves\n";
+    o << "    foot: {link: " << quoted(L.foot_link) << ", radius: " << num(L.foot_radius, 4)
+      << ", centre: " << vec(L.p_LF) << ", found: " << quoted(L.foot_source)
+      << "}  # [m, m in the lower-leg frame]\n";
     o << "    foot_nominal: " << vec(model->getNominalFootPositions()[leg]) << "  # [m] trunk frame\n";
   }
   return o.str();

@@ -483,8 +483,8 @@ sed -e "s|<robot name=\"hyq\">|<robot name=\"hyq_published\"><link name=\"base\"
     -e 's|name="lf_kfe_joint" type="revolute"|name="lf_kfe_joint" type="continuous"|' \
     "$MODELS/hyq.urdf" > "$T/published.urdf"
 expect_exit 0 "$TROTLAB" robot check "$T/published.urdf"
-check "robot check: a dummy root with a placeholder inertia becomes the trunk link" contains "$LAST_OUT" "link: base"
-check "robot check: the folded links are listed" contains "$LAST_OUT" "fixed_links: .trunk, camera."
+check "robot check: a dummy root with a placeholder inertia becomes the trunk link" contains "$LAST_OUT" "link: \"base\""
+check "robot check: the folded links are listed" contains "$LAST_OUT" "fixed_links: .\"trunk\", \"camera\"."
 expect_rejected "$N" "$TROTLAB" robot check "$T/does_not_exist.urdf"
 check "robot check: a missing file is named" contains "$LAST_ERR" "does_not_exist.urdf"
 expect_rejected "$N" "$TROTLAB" robot check hyqx
