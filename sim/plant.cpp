@@ -68,8 +68,8 @@ std::string findPlantSettingsError(const Model& model, const PlantSettings& s) {
   if (s.model != "simbody") return "";
   std::string where;
   const double h_max = calcStableContactStep(model, s.contact, &where);
-  // Close to the bound one step's spectral radius nears 1 and the contact rings (HyQ fell at
-  // 0.98 of it, HyQReal at 0.99): a quarter kept in reserve.
+  // Close to the bound one step's spectral radius nears 1 and the contact rings, and the
+  // bound neglects the coupling of the normal and tangential modes: a quarter kept in reserve.
   const double allowed = kStableStepShare * h_max;
   if (s.time_step <= allowed) return "";
   return "plant.time_step = " + fmt(s.time_step) + " s is too large for " + model.name() +

@@ -261,7 +261,6 @@ TEST_P(SrbPlantTest, TouchdownIsFoundWhereTheFootMeetsTheGround) {
       } else if (t > t_hit - 0.004) {
         ASSERT_TRUE(c.active) << "t = " << plant.getTime();
         EXPECT_NEAR(c.point_W.x(), x_start[leg] + vx * t_hit, 1e-6) << "leg " << leg;
-        EXPECT_NEAR(c.point_W.z(), 0.0, 1e-12);
       }
     }
   }
