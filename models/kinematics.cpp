@@ -12,42 +12,49 @@ LegKinematics::LegKinematics(const LegDesc& leg) {
     mass_[k] = leg.bodies[k].mass;
     com_[k] = leg.bodies[k].com;
     p_PJ_[k] = X_PJ_[k].translation();
-    axis_[k] = leg.joints[k].axis_J;
+    axis_[k] = leg.joints[k].axis_J.normalized();
+    Mat3 K;
+    K << 0.0, -axis_[k].z(), axis_[k].y(), axis_[k].z(), 0.0, -axis_[k].x(), -axis_[k].y(),
+        axis_[k].x(), 0.0;
+    R_PJ_K_[k] = R_PJ_[k] * K;
+    R_PJ_K2_[k] = R_PJ_[k] * K * K;
+    a_P_[k] = R_PJ_[k] * axis_[k];
     lower_[k] = leg.joints[k].lower;
     upper_[k] = leg.joints[k].upper;
   }
   p_LF_ = leg.p_LF;
 }
 
+Mat3 LegKinematics::calcJointRotation(int k, double q) const {
+  const double s = std::sin(q), c = std::cos(q);
+  return R_PJ_[k] + s * R_PJ_K_[k] + (1.0 - c) * R_PJ_K2_[k];
+}
+
 void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
                                     std::array<Vec3, 3>& a_B, Vec3& p_BF) const {
   // The chain X_B = X_PJ0 Rot(a0, q0) X_PJ1 Rot(a1, q1) X_PJ2 Rot(a2, q2), as rotation and
-  // translation (3x3 products, no 4x4 transforms).
-  Mat3 R = Mat3::Identity();
-  Vec3 p = Vec3::Zero();
-  for (int k = 0; k < 3; ++k) {
-    p = p + R * p_PJ_[k];
-    R = R * R_PJ_[k];
-    o_B[k] = p;
-    a_B[k] = R * axis_[k];
-    R = R * Eigen::AngleAxisd(q[k], axis_[k]).toRotationMatrix();
+  // translation (one 3x3 product per joint, no 4x4 transforms).
+  o_B[0] = p_PJ_[0];
+  a_B[0] = a_P_[0];
+  Mat3 R = calcJointRotation(0, q[0]);
+  for (int k = 1; k < 3; ++k) {
+    o_B[k] = o_B[k - 1] + R * p_PJ_[k];
+    a_B[k] = R * a_P_[k];
+    R = (R * calcJointRotation(k, q[k])).eval();
   }
-  p_BF = R * p_LF_ + p;
+  p_BF = R * p_LF_ + o_B[2];
 }
 
 void LegKinematics::calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const {
   Mat3 R = Mat3::Identity();
-  Vec3 p = Vec3::Zero();
   std::array<Vec3, 3> o, a;
   moment.setZero();
   jacobian.setZero();
   for (int k = 0; k < 3; ++k) {
-    p = p + R * p_PJ_[k];
-    R = R * R_PJ_[k];
-    o[k] = p;
-    a[k] = R * axis_[k];
-    R = R * Eigen::AngleAxisd(q[k], axis_[k]).toRotationMatrix();
-    const Vec3 c = p + R * com_[k];  // link k's CoM: moved by joints 0..k
+    o[k] = k == 0 ? p_PJ_[0] : Vec3(o[k - 1] + R * p_PJ_[k]);
+    a[k] = R * a_P_[k];
+    R = (R * calcJointRotation(k, q[k])).eval();
+    const Vec3 c = o[k] + R * com_[k];  // link k's CoM: moved by joints 0..k
     moment += mass_[k] * c;
     for (int j = 0; j <= k; ++j) jacobian.col(j) += mass_[k] * a[j].cross(c - o[j]);
   }
@@ -61,12 +68,16 @@ Vec3 LegKinematics::calcFootPosition(const Vec3& q) const {
 }
 
 Mat3 LegKinematics::calcFootJacobian(const Vec3& q) const {
-  std::array<Vec3, 3> o, a;
   Vec3 p;
-  calcJointFrames(q, o, a, p);
   Mat3 J;
-  for (int k = 0; k < 3; ++k) J.col(k) = a[k].cross(p - o[k]);
+  calcFootPositionAndJacobian(q, p, J);
   return J;
+}
+
+void LegKinematics::calcFootPositionAndJacobian(const Vec3& q, Vec3& p_BF, Mat3& J) const {
+  std::array<Vec3, 3> o, a;
+  calcJointFrames(q, o, a, p_BF);
+  for (int k = 0; k < 3; ++k) J.col(k) = a[k].cross(p_BF - o[k]);
 }
 
 Vec3 LegKinematics::calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const {
@@ -97,10 +108,13 @@ class FootResidual final : public ceres::SizedCostFunction<3, 3> {
                 double** jacobians) const override {
     const Vec3 q(parameters[0][0], parameters[0][1], parameters[0][2]);
     Eigen::Map<Vec3> r(residuals);
-    r = kin_.calcFootPosition(q) - target_;
+    Vec3 p;
+    Mat3 J;
+    kin_.calcFootPositionAndJacobian(q, p, J);
+    r = p - target_;
     if (jacobians && jacobians[0]) {
-      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[0]);
-      J = kin_.calcFootJacobian(q);
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J_out(jacobians[0]);
+      J_out = J;
     }
     return true;
   }
@@ -159,13 +173,15 @@ IkResult newtonFrom(const LegKinematics& kin, const Vec3& target, const Vec3& se
   IkResult r;
   r.q = seed.cwiseMax(kin.lower()).cwiseMin(kin.upper());
   for (int it = 0; it < 8; ++it) {
-    const Vec3 e = target - kin.calcFootPosition(r.q);
+    Vec3 p;
+    Mat3 J;
+    kin.calcFootPositionAndJacobian(r.q, p, J);
+    const Vec3 e = target - p;
     r.error = e.norm();
     if (r.error <= s.tolerance) {
       r.success = true;
       return r;
     }
-    const Mat3 J = kin.calcFootJacobian(r.q);
     const Mat3 A = J.transpose() * J + 1e-9 * Mat3::Identity();
     r.q = (r.q + A.ldlt().solve(J.transpose() * e)).cwiseMax(kin.lower()).cwiseMin(kin.upper());
   }

@@ -18,6 +18,8 @@ class LegKinematics {
   Vec3 calcFootPosition(const Vec3& q) const;
   /// J = d p_BF / dq (3x3).
   Mat3 calcFootJacobian(const Vec3& q) const;
+  /// p_BF and J together (one pass over the chain).
+  void calcFootPositionAndJacobian(const Vec3& q, Vec3& p_BF, Mat3& J) const;
   /// Jdot(q, qd) * qd: the velocity-product part of the foot acceleration [m/s^2].
   Vec3 calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const;
   /// The leg's first mass moment in B, sum_k m_k p_Bk(q) over its three links (p_Bk: link
@@ -33,8 +35,14 @@ class LegKinematics {
   Vec3 getHipPosition() const { return X_PJ_[0].translation(); }
 
  private:
+  /// Joint k's rotation in its parent at angle q, R_PJ Rot(a, q) = R_PJ + sin q R_PJ [a]x +
+  /// (1 - cos q) R_PJ [a]x^2 (Rodrigues), from the three constant terms below.
+  Mat3 calcJointRotation(int k, double q) const;
+
   std::array<Eigen::Isometry3d, 3> X_PJ_;
   std::array<Mat3, 3> R_PJ_;  ///< X_PJ_ split into rotation and translation
+  std::array<Mat3, 3> R_PJ_K_, R_PJ_K2_;  ///< R_PJ [a]x and R_PJ [a]x^2
+  std::array<Vec3, 3> a_P_;  ///< the joint axes in their parents, R_PJ a
   std::array<double, 3> mass_{};  ///< link masses [kg] and CoMs in the link frames [m]
   std::array<Vec3, 3> com_;
   std::array<Vec3, 3> p_PJ_;
