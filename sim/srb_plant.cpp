@@ -19,9 +19,11 @@
 namespace trotlab {
 
 namespace {
-constexpr int kN = 13;            // c (3), q_WB (w, x, y, z), v (3), w_B (3)
+constexpr int kN = 13;     // the body state: c (3), q_WB (w, x, y, z), v (3), w_B (3)
+constexpr int kNRot = 7;   // what CVODE integrates: q_WB (4), w_B (3)
 constexpr int kMaxEventsPerTick = 64;  // touchdowns and lift-offs within one hold
 constexpr int kMaxCenterOfMassPasses = 30;  // placing the trunk origin (updateOutputs)
+constexpr double kLinearPlacementStep = 1e-5;  // [m] placement steps below: linear in r
 constexpr double kReleaseGap = 1e-6;  // [m] a resting foot leaves when its reference is this high
 
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
@@ -54,8 +56,8 @@ struct SrbPlant::Cvode {
 
 struct SrbRhs {
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* self) {
-    static_cast<const SrbPlant*>(self)->calcRhs(t, N_VGetArrayPointer(y),
-                                                N_VGetArrayPointer(ydot));
+    static_cast<const SrbPlant*>(self)->calcAttitudeRhs(t, N_VGetArrayPointer(y),
+                                                        N_VGetArrayPointer(ydot));
     return 0;
   }
   static int roots(realtype t, N_Vector y, realtype* g, void* self) {
@@ -92,10 +94,10 @@ SrbPlant::SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Ter
     if (!ok) throw std::runtime_error(std::string("CVODE set-up failed: ") + what);
   };
   check(SUNContext_Create(nullptr, &cv.ctx) == 0, "SUNContext_Create");
-  cv.y = N_VNew_Serial(kN, cv.ctx);
+  cv.y = N_VNew_Serial(kNRot, cv.ctx);
   check(cv.y != nullptr, "N_VNew_Serial");
   N_VConst(0.0, cv.y);
-  N_VGetArrayPointer(cv.y)[3] = 1.0;
+  N_VGetArrayPointer(cv.y)[0] = 1.0;
   const bool bdf = settings_.cvode_method == "bdf";
   cv.mem = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, cv.ctx);
   check(cv.mem != nullptr, "CVodeCreate");
@@ -106,7 +108,7 @@ SrbPlant::SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Ter
         "CVodeSStolerances");
   check(CVodeSetMaxNumSteps(cv.mem, settings_.cvode_max_steps) == CV_SUCCESS, "max steps");
   if (bdf) {
-    cv.A = SUNDenseMatrix(kN, kN, cv.ctx);
+    cv.A = SUNDenseMatrix(kNRot, kNRot, cv.ctx);
     cv.ls = SUNLinSol_Dense(cv.y, cv.A, cv.ctx);
     check(cv.A && cv.ls && CVodeSetLinearSolver(cv.mem, cv.ls, cv.A) == CV_SUCCESS,
           "dense linear solver");
@@ -131,7 +133,7 @@ void SrbPlant::reset(const RobotState& x0) {
   const Quat Q = x0.quat_WB.normalized();
   const Mat3 R = Q.toRotationMatrix();
   const Vec3 w_W = x0.u.head<3>();
-  double* y = N_VGetArrayPointer(cvode_->y);
+  double* y = y_.data();
   calcCenterOfMassInTrunk(x0.q, x0.u.tail<12>());
   const Vec3 c = x0.p_WB + R * r_BC_;
   const Vec3 v = x0.u.segment<3>(3) + w_W.cross(R * r_BC_) + R * v_BC_;
@@ -141,6 +143,7 @@ void SrbPlant::reset(const RobotState& x0) {
   y[7] = v.x(), y[8] = v.y(), y[9] = v.z();
   y[10] = w_B.x(), y[11] = w_B.y(), y[12] = w_B.z();
   time_ = 0.0;
+  a_seg_.setZero();
   t_hold_ = 0.0;
   f_ext_.setZero();
   q_ref_ = x0.q;
@@ -182,7 +185,7 @@ int SrbPlant::applyControl(const ControllerOutput& out) {
     if (!v->allFinite()) *v = v == &q_ref_ ? x_.q : Vec12::Zero();
   }
   t_hold_ = time_;
-  updateFeet(time_, N_VGetArrayPointer(cvode_->y), false, nullptr);
+  updateFeet(time_, y_.data(), false, nullptr);
   int clipped = 0;
   for (int leg = 0; leg < kNumLegs; ++leg) clipped += clipToEffortLimits(leg);
   updateOutputs(false);
@@ -194,7 +197,7 @@ int SrbPlant::clipToEffortLimits(int leg) {
   // The torques that carry the force through the massless leg, tau = -J^T R^T F, at the
   // joint state of the hold's start, within the URDF effort limits as on the full plant:
   // the force is scaled down until the most loaded joint is at its limit.
-  const Mat3 R = quatOf(N_VGetArrayPointer(cvode_->y)).toRotationMatrix();
+  const Mat3 R = quatOf(y_.data()).toRotationMatrix();
   const Vec3 tau = -model_->legKinematics(leg).calcFootJacobian(x_.q.segment<3>(3 * leg)).transpose() *
                    (R.transpose() * F_W_[leg].force_W);
   const Vec12 effort = model_->getJointEffortLimits();
@@ -224,7 +227,29 @@ double SrbPlant::calcClearance(const Vec3& p, int leg) const {
   return terrain_->findNormal(p.x(), p.y()).dot(p - g) - r;
 }
 
-void SrbPlant::calcRoots(double t, const double* y, double* g) const {
+void SrbPlant::calcBodyState(double t, const double* y_rot, double* y) const {
+  // Within a segment the net force is constant (held contact forces, push, gravity): the
+  // CoM moves with constant acceleration, c = c_0 + v_0 s + a s^2 / 2, exactly.
+  const double s = t - time_;
+  for (int i = 0; i < 3; ++i) {
+    y[i] = y_[i] + s * y_[7 + i] + 0.5 * s * s * a_seg_[i];
+    y[7 + i] = y_[7 + i] + s * a_seg_[i];
+  }
+  for (int i = 0; i < 4; ++i) y[3 + i] = y_rot[i];
+  for (int i = 0; i < 3; ++i) y[10 + i] = y_rot[4 + i];
+}
+
+Vec3 SrbPlant::calcNetForce() const {
+  Vec3 f = f_ext_ - mass_ * gravity_ * Vec3::UnitZ();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] == Foot::Touching) f += F_W_[leg].force_W;
+  }
+  return f;
+}
+
+void SrbPlant::calcRoots(double t, const double* y_rot, double* g) const {
+  double y[kN];
+  calcBodyState(t, y_rot, y);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (foot_[leg] == Foot::Touching && stance_[leg]) {
       g[leg] = 1.0;  // held by the mapper's force: leaves only when the controller lets go
@@ -237,31 +262,23 @@ void SrbPlant::calcRoots(double t, const double* y, double* g) const {
   }
 }
 
-void SrbPlant::calcRhs(double, const double* y, double* ydot) const {
-  const Quat Q = quatOf(y);
-  const Mat3 R = Q.toRotationMatrix();
-  const Vec3 c(y[0], y[1], y[2]);
-  const Vec3 v(y[7], y[8], y[9]);
-  const Vec3 w_B(y[10], y[11], y[12]);
-  Vec3 f = f_ext_ - mass_ * gravity_ * Vec3::UnitZ();
+void SrbPlant::calcAttitudeRhs(double t, const double* y_rot, double* ydot) const {
+  const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
+  const double s = t - time_;
+  const Vec3 c = Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + 0.5 * s * s * a_seg_;
+  const Vec3 w_B(y_rot[4], y_rot[5], y_rot[6]);
   Vec3 n_W = (R * (p_BT_ - r_BC_)).cross(f_ext_);
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    if (foot_[leg] != Foot::Touching) continue;
-    const Vec3& F = F_W_[leg].force_W;
-    f += F;
-    n_W += (anchor_W_[leg] - c).cross(F);
+    if (foot_[leg] == Foot::Touching) n_W += (anchor_W_[leg] - c).cross(F_W_[leg].force_W);
   }
-  const Vec3 a = f / mass_;
   const Vec3 wd_B = I_B_inv_ * (R.transpose() * n_W - w_B.cross(I_B_ * w_B));
   // dq/dt = q (0, w_B) / 2 on the stored (not renormalised) quaternion.
-  const double qw = y[3], qx = y[4], qy = y[5], qz = y[6];
-  ydot[0] = v.x(), ydot[1] = v.y(), ydot[2] = v.z();
-  ydot[3] = 0.5 * (-qx * w_B.x() - qy * w_B.y() - qz * w_B.z());
-  ydot[4] = 0.5 * (qw * w_B.x() + qy * w_B.z() - qz * w_B.y());
-  ydot[5] = 0.5 * (qw * w_B.y() + qz * w_B.x() - qx * w_B.z());
-  ydot[6] = 0.5 * (qw * w_B.z() + qx * w_B.y() - qy * w_B.x());
-  ydot[7] = a.x(), ydot[8] = a.y(), ydot[9] = a.z();
-  ydot[10] = wd_B.x(), ydot[11] = wd_B.y(), ydot[12] = wd_B.z();
+  const double qw = y_rot[0], qx = y_rot[1], qy = y_rot[2], qz = y_rot[3];
+  ydot[0] = 0.5 * (-qx * w_B.x() - qy * w_B.y() - qz * w_B.z());
+  ydot[1] = 0.5 * (qw * w_B.x() + qy * w_B.z() - qz * w_B.y());
+  ydot[2] = 0.5 * (qw * w_B.y() + qz * w_B.x() - qx * w_B.z());
+  ydot[3] = 0.5 * (qw * w_B.z() + qx * w_B.y() - qy * w_B.x());
+  ydot[4] = wd_B.x(), ydot[5] = wd_B.y(), ydot[6] = wd_B.z();
 }
 
 void SrbPlant::updateFeet(double t, const double* y, bool only_roots, const int* roots) {
@@ -299,6 +316,11 @@ void SrbPlant::advance(double duration) {
       throw PlantError("CVODE " + flagName(flag) + " at t = " + fmt(time_) + " s" +
                        (cv.last_error.empty() ? "" : " (" + cv.last_error + ")"));
     };
+    // The segment's constant net force; CVODE integrates the attitude from the body state.
+    a_seg_ = calcNetForce() / mass_;
+    double* y_rot = N_VGetArrayPointer(cv.y);
+    for (int i = 0; i < 4; ++i) y_rot[i] = y_[3 + i];
+    for (int i = 0; i < 3; ++i) y_rot[4 + i] = y_[10 + i];
     int flag = CVodeReInit(cv.mem, time_, cv.y);
     if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
     // Start with the first step of the previous segment (it holds at the new one's order 1
@@ -313,9 +335,11 @@ void SrbPlant::advance(double duration) {
     // Only a segment that ran a whole hold sets it (a short one would only shrink it).
     if (n > 0 && flag != CV_ROOT_RETURN && events == 0) CVodeGetActualInitStep(cv.mem, &first_step_);
     if (flag < 0) fail(flag);
-    time_ = flag == CV_ROOT_RETURN ? t : t_end;
+    const double t_seg = flag == CV_ROOT_RETURN ? t : t_end;
+    double* y = y_.data();
+    calcBodyState(t_seg, y_rot, y);
+    time_ = t_seg;
     // Renormalise the quaternion between segments (CVODE integrates it freely).
-    double* y = N_VGetArrayPointer(cv.y);
     const Quat Q = quatOf(y);
     y[3] = Q.w(), y[4] = Q.x(), y[5] = Q.y(), y[6] = Q.z();
     bool finite = true;
@@ -353,7 +377,7 @@ void SrbPlant::calcCenterOfMassInTrunk(const Vec12& q, const Vec12& qd) {
 }
 
 void SrbPlant::updateOutputs(bool joints) {
-  const double* y = N_VGetArrayPointer(cvode_->y);
+  const double* y = y_.data();
   const Quat Q = quatOf(y);
   const Mat3 R = Q.toRotationMatrix();
   const Vec3 c(y[0], y[1], y[2]);
@@ -432,7 +456,15 @@ void SrbPlant::updateOutputs(bool joints) {
     const Vec3 step = (Mat3::Identity() - G).fullPivLu().solve(moment / mass_ - r);
     r += step.allFinite() ? step : Vec3(moment / mass_ - r);
     passes_ += 1;
-    if (step.norm() < 1e-9) break;  // the angles of this pass then place the feet within 1 nm
+    if (step.allFinite() && step.norm() < kLinearPlacementStep) {
+      // A small step: the angles of the feet in contact follow it to first order, dq_j =
+      // J_j^-1 dr (the foot moves by +dr in the trunk), leaving an O(|step|^2) error far
+      // below the IK tolerance instead of another pass.
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        if (foot_[leg] == Foot::Touching) x.q.segment<3>(3 * leg) += J_inv[leg] * step;
+      }
+      break;
+    }
   }
   x.p_WB = c - R * r;
   r_BC_ = r;
@@ -463,12 +495,12 @@ void SrbPlant::updateOutputs(bool joints) {
 }
 
 Vec3 SrbPlant::getBodyAngularVelocity() const {
-  const double* y = N_VGetArrayPointer(cvode_->y);
+  const double* y = y_.data();
   return Vec3(y[10], y[11], y[12]);
 }
 
 Vec6 SrbPlant::calcMomentum() const {
-  const double* y = N_VGetArrayPointer(cvode_->y);
+  const double* y = y_.data();
   const Mat3 R = quatOf(y).toRotationMatrix();
   Vec6 h;
   h << mass_ * Vec3(y[7], y[8], y[9]), R * (I_B_ * getBodyAngularVelocity());
@@ -476,12 +508,12 @@ Vec6 SrbPlant::calcMomentum() const {
 }
 
 Vec3 SrbPlant::calcCenterOfMass() const {
-  const double* y = N_VGetArrayPointer(cvode_->y);
+  const double* y = y_.data();
   return Vec3(y[0], y[1], y[2]);
 }
 
 bool SrbPlant::isFinite() const {
-  const double* y = N_VGetArrayPointer(cvode_->y);
+  const double* y = y_.data();
   for (int i = 0; i < kN; ++i)
     if (!std::isfinite(y[i])) return false;
   return x_.q.allFinite() && x_.u.allFinite();

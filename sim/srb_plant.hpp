@@ -25,6 +25,9 @@
 //   I_B dw_B/dt = R^T (sum_i (p_i - c) x F_i + (p_push - c) x f_ext) - w_B x I_B w_B
 //   dq/dt = q (0, w_B) / 2,  dc/dt = v
 // with p_i the foot sphere centres (where the full plant applies its contact forces too).
+// Between two events (a tick's start, a touchdown, a lift-off) the forces are constant, so
+// the CoM moves with constant acceleration and is computed in closed form; CVODE integrates
+// the attitude (q_WB, w_B), whose torque depends on c(t).
 #include "sim/plant.hpp"
 
 namespace trotlab {
@@ -70,8 +73,13 @@ class SrbPlant final : public Plant {
   Vec3 calcReferenceFootCentre(int leg, double t, const double* y) const;
   /// Signed distance of a sphere bottom at centre c above the terrain under it [m].
   double calcClearance(const Vec3& c, int leg) const;
-  void calcRhs(double t, const double* y, double* ydot) const;
-  void calcRoots(double t, const double* y, double* g) const;
+  /// The body state (13 values) at time t of the current segment from CVODE's attitude
+  /// state y_rot (q_WB, w_B) and the segment's closed-form translation.
+  void calcBodyState(double t, const double* y_rot, double* y) const;
+  /// Net force on the body: held contact forces, push and gravity [N].
+  Vec3 calcNetForce() const;
+  void calcAttitudeRhs(double t, const double* y_rot, double* ydot) const;
+  void calcRoots(double t, const double* y_rot, double* g) const;
   /// Switches feet whose reference crossed the terrain at the state y (tick start or root).
   void updateFeet(double t, const double* y, bool only_roots, const int* roots);
   /// Scales a stance foot's force so that the joint torques carrying it stay within the
@@ -93,7 +101,9 @@ class SrbPlant final : public Plant {
   Vec3 r_BC_ = Vec3::Zero(), v_BC_ = Vec3::Zero();
   Vec3 p_BT_ = Vec3::Zero();  ///< trunk link's own CoM (where pushes act), trunk coordinates
   double gravity_ = kGravity;
-  double time_ = 0.0;
+  double time_ = 0.0;  ///< start of the current segment (between advances: now)
+  std::array<double, 13> y_{};  ///< body state at time_ (layout of calcBodyState)
+  Vec3 a_seg_ = Vec3::Zero();   ///< CoM acceleration over the current segment [m/s^2]
   Vec3 f_ext_ = Vec3::Zero();
   // Per foot: contact state, contact point (sphere centre) and its ground normal; the held
   // command of the tick.
