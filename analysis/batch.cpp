@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "control/scaled_defaults.hpp"
 #include "control/terrain_awareness.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
@@ -29,6 +30,11 @@ std::vector<ControlConfiguration> configurations(const RolloutJob& job) {
   return c;
 }
 }  // namespace
+
+void resolveRobotDefaults(const Model& model, Settings& s) {
+  resolveScaledDefaults(calcRobotScale(model), s.control);
+  resolvePlantDefaults(model, s.plant);
+}
 
 std::string formatPush(const Push& p) {
   auto n = [](double v) { return formatShortestNumber(v); };
@@ -78,6 +84,7 @@ RolloutJob RolloutJobBuilder::build(const Settings& st, const std::string& label
   auto& model = models_[st.robot];
   if (!model) model = Model::load(st.robot);
   job.model = model;
+  resolveRobotDefaults(*model, job.settings);  // the run's settings hold numbers only
   if (!st.scenario.empty()) {
     auto& terrain = terrains_[st.scenario];
     if (!terrain) terrain = loadScenario(st.scenario);
@@ -87,10 +94,10 @@ RolloutJob RolloutJobBuilder::build(const Settings& st, const std::string& label
   }
   // What the controller's constructor would refuse, refused here, on this thread.
   for (const ControlConfiguration& c : configurations(job)) {
-    const std::string error = findControllerSettingsError(st.control, c);
+    const std::string error = findControllerSettingsError(job.settings.control, c);
     if (!error.empty()) throw InputError(error);
   }
-  PlantSettings plant = st.plant;
+  PlantSettings plant = job.settings.plant;
   checkSettings(plant, "plant.");
   if (const std::string error = findPlantSettingsError(*model, plant); !error.empty()) {
     throw InputError(error);

@@ -62,6 +62,10 @@ RolloutOutcome runJob(const RolloutJob& job);
 std::vector<RolloutOutcome> runBatch(const std::vector<RolloutJob>& jobs,
                                      const BatchOptions& options);
 
+/// Sets the settings' `auto` keys (control/scaled_defaults.hpp, plant.time_step) to their
+/// values for this robot; numbers stay as given.
+void resolveRobotDefaults(const Model& model, Settings& s);
+
 /// "FORCE@START+DURATION@frame:x,y,z", the text parsePush() reads.
 std::string formatPush(const Push& p);
 

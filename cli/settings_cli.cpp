@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "analysis/batch.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
@@ -138,6 +139,9 @@ Settings SettingsOptions::resolve() const {
     apply(a.substr(0, eq), a.substr(eq + 1), "--set");
   }
   checkSettings(s, "");
+  // Keys left `auto` take this robot's values, so that the settings a run records are the
+  // numbers it ran with (with `robot: all` each run's job resolves its own).
+  if (s.robot != "all") resolveRobotDefaults(*Model::load(s.robot), s);
   *given_ = given;
   return s;
 }

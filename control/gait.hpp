@@ -23,15 +23,17 @@ std::vector<std::string> gaitSequenceNames();
 /// Gait sequence and timing parameters.
 struct GaitSettings {
   std::string sequence = "trot";  ///< G: trot, pace, bound, crawl
-  double step_frequency = 1.4;  ///< f_s [Hz]
-  double duty_factor = 0.6;     ///< D_f [-], stance time / step period
-  double step_height = 0.10;    ///< h_s [m], apex of the swing above the lift-off height
+  double step_frequency = kAuto;  ///< f_s [Hz] (auto: scaled with the robot's leg length)
+  double duty_factor = 0.6;       ///< D_f [-], stance time / step period
+  double step_height = kAuto;     ///< h_s [m], apex of the swing above the lift-off height
   template <class V>
   void visit(V& v) {
     v.choice("sequence", sequence, gaitSequenceNames(), "gait sequence G");
-    v.field("step_frequency", step_frequency, "Hz", kStepFrequencyRange, "f_s");
+    v.field("step_frequency", step_frequency, "Hz", kStepFrequencyRange.orAuto(),
+            "f_s; auto: 1.4 on HyQReal, scaled as sqrt(g / L) (equal Froude number)");
     v.field("duty_factor", duty_factor, "-", kDutyFactorRange, "D_f");
-    v.field("step_height", step_height, "m", kStepHeightRange, "h_s");
+    v.field("step_height", step_height, "m", kStepHeightRange.orAuto(),
+            "h_s; auto: 0.10 on HyQReal, scaled as L");
   }
 };
 

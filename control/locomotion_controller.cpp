@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "control/scaled_defaults.hpp"
 #include "core/error.hpp"
 #include "models/composite_inertia.hpp"
 
@@ -22,6 +23,13 @@ Vec3 orientationError(const Mat3& R_d, const Mat3& R) {
 
 }  // namespace
 
+namespace {
+ControllerSettings withScaledDefaults(const Model& model, ControllerSettings s) {
+  resolveScaledDefaults(calcRobotScale(model), s);
+  return s;
+}
+}  // namespace
+
 std::string findControllerSettingsError(const ControllerSettings& s, const ControlConfiguration& c) {
   try {
     ControllerSettings t = s;
@@ -35,7 +43,9 @@ std::string findControllerSettingsError(const ControllerSettings& s, const Contr
   } catch (const InputError& e) {
     return e.what();
   }
-  if (!(s.mapper.f_min < s.mapper.f_max)) return "mapper.f_min must be below mapper.f_max";
+  if (!isAuto(s.mapper.f_min) && !isAuto(s.mapper.f_max) && !(s.mapper.f_min < s.mapper.f_max)) {
+    return "mapper.f_min must be below mapper.f_max";
+  }
   try {
     const double df_min = calcSmallestSupportingDutyFactor(findGaitSequence(s.gait.sequence));
     if (s.gait.duty_factor < df_min - 1e-9) {
@@ -65,8 +75,8 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
                                            ControllerSettings settings, GaitSequence sequence)
     : model_(std::move(model)),
       config_(std::move(config)),
-      settings_(settings),
-      gait_(std::move(sequence), settings.gait.step_frequency, settings.gait.duty_factor),
+      settings_(withScaledDefaults(*model_, std::move(settings))),
+      gait_(std::move(sequence), settings_.gait.step_frequency, settings_.gait.duty_factor),
       data_(std::make_unique<Data>(*model_)) {
   const std::string error = findControllerSettingsError(settings_, ControlConfiguration{});
   if (!error.empty()) throw InputError(error);

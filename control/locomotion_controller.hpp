@@ -70,10 +70,11 @@ struct TrunkPdSettings {
 /// Joint-space gains of the legs. Swing: tau = M_leg (qdd_d + w^2 e + 2 zeta w e_dot) [+ h_a],
 /// with M_leg the leg's 3x3 block of M. Stance (LI): tau += kp e + kd e_dot.
 struct LegGainSettings {
-  double swing_frequency = 40.0;    ///< swing joint PD natural frequency [rad/s]
+  // auto: scaled with the robot (control/scaled_defaults.hpp).
+  double swing_frequency = kAuto;    ///< swing joint PD natural frequency [rad/s]
   double swing_damping_ratio = 0.8;  ///< [-]
-  double stance_kp = 60.0;   ///< stance leg impedance (LI) [N m/rad]
-  double stance_kd = 4.0;    ///< [N m s/rad]
+  double stance_kp = kAuto;  ///< stance leg impedance (LI) [N m/rad]
+  double stance_kd = kAuto;  ///< [N m s/rad]
   double touchdown_progress = 0.75;  ///< [-] swing share after which contact = touchdown
   double touchdown_height_tolerance = 0.03;  ///< [m] on terrain, an early contact counts as
                                              ///< touchdown only this close below the target
@@ -86,12 +87,15 @@ struct LegGainSettings {
                               ///< moved by capture_gain sqrt(dz/g) (v - v_cmd)
   template <class V>
   void visit(V& v) {
-    v.field("swing_frequency", swing_frequency, "rad/s", Range::closed(0, 200),
-            "swing PD natural frequency (gains = M_leg w^2, 2 zeta w M_leg)");
+    v.field("swing_frequency", swing_frequency, "rad/s", Range::closed(0, 200).orAuto(),
+            "swing PD natural frequency (gains = M_leg w^2, 2 zeta w M_leg); auto: 40 on "
+            "HyQReal, scaled as sqrt(g / L)");
     v.field("swing_damping_ratio", swing_damping_ratio, "-", Range::closed(0, 5),
             "swing PD damping ratio");
-    v.field("stance_kp", stance_kp, "N*m/rad", Range::closed(0, 1e5), "LI stiffness");
-    v.field("stance_kd", stance_kd, "N*m*s/rad", Range::closed(0, 1e4), "LI damping");
+    v.field("stance_kp", stance_kp, "N*m/rad", Range::closed(0, 1e5).orAuto(),
+            "LI stiffness; auto: 60 on HyQReal, scaled as m g L");
+    v.field("stance_kd", stance_kd, "N*m*s/rad", Range::closed(0, 1e4).orAuto(),
+            "LI damping; auto: 4 on HyQReal, scaled as m g L sqrt(L / g)");
     v.field("touchdown_progress", touchdown_progress, "-", Range::closed(0, 1),
             "early touchdown accepted after this swing share");
     v.field("touchdown_height_tolerance", touchdown_height_tolerance, "m", Range::closed(0, 1),

@@ -188,6 +188,9 @@ MpcController::MpcController(double mass, const Mat3& I_B, double nominal_com_he
       s_(s),
       formulation_(formulation) {
   checkSettings(s_, "mpc.");
+  require(!isAuto(s_.weight_input) && !isAuto(s_.f_min) && !isAuto(s_.f_max),
+          "mpc: weight_input, f_min and f_max must be numbers (auto is resolved for a robot "
+          "by resolveScaledDefaults)");
   require(s_.f_min < s_.f_max, "mpc.f_min must be below mpc.f_max");
   const double horizon = s_.horizon_cycles * gait_.getPeriod();
   if (s_.sample_time > 0.0) {

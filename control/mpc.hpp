@@ -53,7 +53,7 @@ struct MpcSettings {
   double weight_height = 1.0;       ///< L on r_z [1/m^2]
   double weight_angular_velocity = 1.0;  ///< L on omega [s^2/rad^2]
   double weight_velocity = 1.0;     ///< L on r_dot [s^2/m^2]
-  double weight_input = 1e-9;       ///< K [1/N^2]
+  double weight_input = kAuto;      ///< K [1/N^2] (auto: scaled with the robot's weight)
   int warm_start = 1;               ///< 1: warm-start each solve from the last one
   double friction = 0.55;           ///< mu of the friction pyramid [-] (= mapper.friction)
   double f_min = 10.0;              ///< u_min on F_z [N] (= mapper.f_min)
@@ -86,7 +86,8 @@ struct MpcSettings {
     v.field("weight_angular_velocity", weight_angular_velocity, "s^2/rad^2",
             Range::closed(0, 1e9), "L_omega");
     v.field("weight_velocity", weight_velocity, "s^2/m^2", Range::closed(0, 1e9), "L_rdot");
-    v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3), "K (> 0)");
+    v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3).orAuto(),
+            "K (> 0); auto: 1e-9 on HyQReal, scaled as 1 / (m g)^2");
     v.field("warm_start", warm_start, "-", Range::closed(0, 1),
             "1: warm starts across solves (active set / shifted primal)");
     // friction, f_min and f_max: the controller sets the mapper's (one pyramid, one key).

@@ -1,5 +1,7 @@
 #include "control/terrain_awareness.hpp"
 
+#include "control/scaled_defaults.hpp"
+
 #include <algorithm>
 
 namespace trotlab {
@@ -32,8 +34,10 @@ bool isSwingReachable(const FootholdEvaluator& ev, const Terrain& terrain,
 
 LocomotionController::FootholdAdjuster makeFootholdAdjuster(
     std::shared_ptr<const Model> model, std::shared_ptr<const Terrain> terrain,
-    const ControllerSettings& cs, const FootholdEvaluationSettings& settings,
+    const ControllerSettings& cs_given, const FootholdEvaluationSettings& settings,
     const SwingReachSettings& reach, std::shared_ptr<FootholdAdjusterStats> stats) {
+  ControllerSettings cs = cs_given;
+  resolveScaledDefaults(calcRobotScale(*model), cs);
   SwingReachSettings rs = reach;
   checkSettings(rs, "swing_reach.");
   FootholdEvaluationSettings s = settings;

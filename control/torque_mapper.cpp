@@ -1,5 +1,7 @@
 #include "control/torque_mapper.hpp"
 
+#include "core/error.hpp"
+
 namespace trotlab {
 
 namespace {
@@ -21,6 +23,9 @@ QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
                               const std::array<bool, kNumLegs>& stance,
                               const std::array<Vec3, kNumLegs>& normals,
                               const ActuatorLimits* limits) {
+  require(!isAuto(s.f_min) && !isAuto(s.f_max),
+          "mapper: f_min and f_max must be numbers (auto is resolved for a robot by "
+          "resolveScaledDefaults)");
   int n_st = 0;
   for (bool b : stance) n_st += b;
   const int n = 3 * n_st;

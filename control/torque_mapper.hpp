@@ -12,8 +12,8 @@ namespace trotlab {
 struct TorqueMapperSettings {
   double friction = 0.55;      ///< mu of the pyramid (5.2) [-]: its corners, at mu sqrt(2) =
                                ///< 0.78, stay inside the plant's cone (mu 0.8)
-  double f_min = 10.0;         ///< F_min [N], lower bound of a stance foot's normal force
-  double f_max = 2000.0;       ///< F_max [N]
+  double f_min = kAuto;        ///< F_min [N], lower bound of a stance foot's normal force
+  double f_max = kAuto;        ///< F_max [N] (auto: scaled with the robot's weight)
   double weight_force = 1.0;   ///< L on the force rows [1/N^2]
   double weight_moment = 20.0;  ///< L on the moment rows [1/(N m)^2]
   double regularization = 1e-6;  ///< K on the forces [1/N^2]
@@ -23,10 +23,12 @@ struct TorqueMapperSettings {
   void visit(V& v) {
     v.field("friction", friction, "-", Range::openLow(0.0, 3.0),
             "friction coefficient mu of the pyramid (the mapper's and the MPC's)");
-    v.field("f_min", f_min, "N", Range::closed(0.0, 1e4),
-            "minimum normal force of a stance foot (mapper and MPC)");
-    v.field("f_max", f_max, "N", Range::openLow(0.0, 1e5),
-            "maximum normal force of a stance foot (mapper and MPC)");
+    v.field("f_min", f_min, "N", Range::closed(0.0, 1e4).orAuto(),
+            "minimum normal force of a stance foot (mapper and MPC); auto: 10 on HyQReal, "
+            "scaled as m g");
+    v.field("f_max", f_max, "N", Range::openLow(0.0, 1e5).orAuto(),
+            "maximum normal force of a stance foot (mapper and MPC); auto: 2000 on HyQReal, "
+            "scaled as m g");
     v.field("weight_force", weight_force, "1/N^2", Range::closed(0.0, 1e6), "L (force rows)");
     v.field("weight_moment", weight_moment, "1/(N*m)^2", Range::closed(0.0, 1e6),
             "L (moment rows)");

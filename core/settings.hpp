@@ -18,7 +18,9 @@
 // list of names), quantity (a number with unit and range, or one of a few words, e.g.
 // `mpc.latency: 0.01 | measured`), text (a name or path), list (names), and section (a
 // nested struct with its own visit(), addressed as "section.key").
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -32,13 +34,26 @@ class Node;
 
 namespace trotlab {
 
-/// A valid range; bounds may be open (exclusive) or closed (inclusive).
+/// The value of a number key that scales with the robot: `auto` in YAML and --set, resolved
+/// to a number from the robot's own size where a robot is bound (control/scaled_defaults.hpp).
+inline constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
+inline bool isAuto(double v) { return std::isnan(v); }
+
+/// A valid range; bounds may be open (exclusive) or closed (inclusive). `automatic`: the key
+/// may also be `auto` (kAuto).
 struct Range {
   double lo, hi;
   bool lo_open = false, hi_open = false;
+  bool automatic = false;
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range open(double lo, double hi) { return {lo, hi, true, true}; }
   static Range openLow(double lo, double hi) { return {lo, hi, true, false}; }
+  /// This range, or `auto`.
+  Range orAuto() const {
+    Range r = *this;
+    r.automatic = true;
+    return r;
+  }
   bool contains(double x) const {
     return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
   }

@@ -13,7 +13,8 @@
 namespace trotlab {
 
 std::string Range::str() const {
-  return std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+  return std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]") +
+         (automatic ? " or auto" : "");
 }
 
 namespace {
@@ -84,6 +85,7 @@ std::string yamlScalar(const std::string& s) {
 }  // namespace
 
 void checkRange(const std::string& name, double value, const std::string& unit, const Range& r) {
+  if (r.automatic && isAuto(value)) return;
   if (!std::isfinite(value) || !r.contains(value)) {
     throw InputError(name + " = " + fmt(value) + (unit.empty() ? "" : " " + unit) +
                      " is outside the allowed range " + r.str());
@@ -114,8 +116,8 @@ std::string checkQuantity(const std::string& name, const std::string& value, con
 
 void SettingsDocumenter::field(const char* key, double& v, const char* unit, const Range& r,
                                const char* doc) {
-  out_ << "  " << path_.name(key) << " [" << unit << "] = " << fmt(v) << "  " << r.str() << "  "
-       << doc << "\n";
+  out_ << "  " << path_.name(key) << " [" << unit << "] = " << (isAuto(v) ? "auto" : fmt(v))
+       << "  " << r.str() << "  " << doc << "\n";
 }
 void SettingsDocumenter::field(const char* key, int& v, const char* unit, const Range& r,
                                const char* doc) {
@@ -195,7 +197,8 @@ void YamlSettingsReader::field(const char* key, double& v, const char* unit, con
                                const char*) {
   YAML::Node n;
   if (!impl_->get(key, n)) return;
-  v = parseDouble(impl_->name(key), impl_->scalar(n, key, "a number"));
+  const std::string text = impl_->scalar(n, key, r.automatic ? "a number or auto" : "a number");
+  v = r.automatic && text == "auto" ? kAuto : parseDouble(impl_->name(key), text);
   checkRange(impl_->name(key), v, unit, r);
 }
 
@@ -286,7 +289,7 @@ void YamlSettingsWriter::line(const std::string& text, const std::string& commen
 void YamlSettingsWriter::field(const char* key, double& v, const char* unit, const Range& r,
                                const char* doc) {
   if (!wanted(key)) return;
-  line(std::string(key) + ": " + formatShortestNumber(v),
+  line(std::string(key) + ": " + (isAuto(v) ? std::string("auto") : formatShortestNumber(v)),
        std::string("[") + unit + "] " + r.str() + " " + doc);
 }
 void YamlSettingsWriter::field(const char* key, int& v, const char* unit, const Range& r,
@@ -334,7 +337,7 @@ bool SettingsSetter::matches(const char* key) {
 void SettingsSetter::field(const char* key, double& v, const char* unit, const Range& r,
                            const char*) {
   if (!matches(key)) return;
-  const double x = parseDouble(name(key), value_);
+  const double x = r.automatic && value_ == "auto" ? kAuto : parseDouble(name(key), value_);
   checkRange(name(key), x, unit, r);
   v = x;
 }

@@ -64,8 +64,18 @@ namespace {
 constexpr double kStableStepShare = 0.75;  // of calcStableContactStep that a step may use
 }  // namespace
 
-std::string findPlantSettingsError(const Model& model, const PlantSettings& s) {
-  if (s.model != "simbody") return "";
+double calcDefaultTimeStep(const Model& model, const ContactSettings& contact) {
+  return std::min(kDefaultTimeStep, kStableStepShare * calcStableContactStep(model, contact));
+}
+
+void resolvePlantDefaults(const Model& model, PlantSettings& s) {
+  if (isAuto(s.time_step)) s.time_step = calcDefaultTimeStep(model, s.contact);
+}
+
+std::string findPlantSettingsError(const Model& model, const PlantSettings& settings) {
+  if (settings.model != "simbody") return "";
+  PlantSettings s = settings;
+  resolvePlantDefaults(model, s);
   std::string where;
   const double h_max = calcStableContactStep(model, s.contact, &where);
   // Close to the bound one step's spectral radius nears 1 and the contact rings, and the

@@ -21,7 +21,8 @@ namespace trotlab {
 
 struct PlantSettings {
   std::string model = "simbody";  ///< simbody (full multibody) | srb (single rigid body)
-  double time_step = 1.0e-3;  ///< [s] fixed integration step of the Simbody plant
+  double time_step = kAuto;  ///< [s] fixed integration step of the Simbody plant (auto:
+                             ///< resolvePlantDefaults)
   ContactSettings contact;
   std::string cvode_method = "adams";  ///< srb plant: CVODE's Adams (the body is not stiff) or BDF
   double cvode_rel_tol = 1e-5;       ///< [-]
@@ -34,8 +35,9 @@ struct PlantSettings {
              "the MPC's single rigid body (composite inertia at the nominal pose, massless "
              "legs: swing feet follow their references, stance feet apply the commanded "
              "forces within the contact law), integrated by CVODE");
-    v.field("time_step", time_step, "s", Range::closed(1e-5, 2e-3),
-            "integration step of the simbody plant");
+    v.field("time_step", time_step, "s", Range::closed(1e-5, 2e-3).orAuto(),
+            "integration step of the simbody plant; auto: 1 ms, or 3/4 of the foot contact "
+            "springs' stability bound where that is smaller (a light foot)");
     contact.visit(v);
     v.choice("cvode_method", cvode_method, {"adams", "bdf"},
              "srb plant: CVODE's linear multistep method (adams: Adams-Moulton with "
@@ -119,6 +121,13 @@ double calcStableContactStep(const Model& model, const ContactSettings& contact,
 /// Why these settings cannot run this robot ("" if they can): the Simbody plant's time step
 /// above 3/4 of calcStableContactStep (a light foot's contact spring would ring or blow up).
 std::string findPlantSettingsError(const Model& model, const PlantSettings& settings);
+
+/// The Simbody plant's default step: kDefaultTimeStep, or 3/4 of calcStableContactStep where
+/// that is smaller.
+inline constexpr double kDefaultTimeStep = 1e-3;  ///< [s]
+double calcDefaultTimeStep(const Model& model, const ContactSettings& contact);
+/// Sets `auto` keys of `s` (plant.time_step) to their values for this robot.
+void resolvePlantDefaults(const Model& model, PlantSettings& s);
 
 /// The plant that `settings.model` names (settings checked: InputError).
 std::unique_ptr<Plant> makePlant(std::shared_ptr<const Model> model,

@@ -24,6 +24,7 @@ SimbodyPlant::SimbodyPlant(std::shared_ptr<const Model> model,
       settings_(settings),
       impl_(std::make_unique<Impl>(model_->description())) {
   checkSettings(settings_, "plant.");
+  resolvePlantDefaults(*model_, settings_);
   if (const std::string error = findPlantSettingsError(*model_, settings_); !error.empty()) {
     throw InputError(error);
   }

@@ -596,7 +596,7 @@ extent: [-1.0, -1.0, 2.0, 1.0]
 obstacles:
   - {type: step, x: 0.5, y: 0.0, yaw: 0.0, height: 0.20}
 )"), "test"));
-  ControllerSettings cs;
+  ControllerSettings cs = test::settingsFor(*model);
   cs.gait.step_height = 0.15;
   const int leg = LF;
   const Vec3 v(0.4, 0.0, 0.0);
@@ -676,7 +676,7 @@ FootholdEvaluation evaluateWithHipOver(const FootholdEvaluator& ev, const Model&
 TEST(Footholds, AdjusterWithNoFeasibleCellAvoidsTheGap) {
   const auto model = robot("hyq");
   const auto terrain = gapTerrain(0.3);
-  ControllerSettings cs;
+  ControllerSettings cs = test::settingsFor(*model);
   FootholdEvaluationSettings fs;
   fs.shin_diameter = 0.5;
   const int leg = LF;
@@ -713,7 +713,7 @@ TEST(Footholds, AdjusterWithNoFeasibleCellAvoidsTheGap) {
 TEST(Footholds, AdjusterLooksAgainWithTheHipOverTheGroundAroundAGap) {
   const auto model = robot("hyq");
   const auto terrain = gapTerrain(0.5);
-  ControllerSettings cs;
+  ControllerSettings cs = test::settingsFor(*model);
   const int leg = RF;
   const Vec3 nominal(0.0, model->getNominalFootPositions()[leg].y(), 0.0);
   const Vec3 liftoff(-0.2, nominal.y(), 0.0);

@@ -9,6 +9,7 @@
 #include "qp/riccati_qp.hpp"
 #include "sim/rollout.hpp"
 #include "sim/simbody_plant.hpp"
+#include "test_util.hpp"
 
 namespace trotlab {
 namespace {
@@ -43,6 +44,7 @@ MpcInput trotInput(const Model& model, double t, std::mt19937& rng, double noise
 }
 
 MpcController makeMpc(const Model& model, MpcFormulation f, MpcSettings s = {}) {
+  s = test::mpcSettingsFor(model, s);
   ControllerSettings cs;
   LocomotionController lc(hyqreal(), findConfiguration("C5"), cs, findGaitSequence("trot"));
   const GaitSchedule gait(findGaitSequence("trot"), 1.4, 0.6);
@@ -156,7 +158,7 @@ TEST(Mpc, ContactSequenceAndReferenceMatchHandComputation) {
   LocomotionController lc(hyqreal(), findConfiguration("C5"), cs, findGaitSequence("trot"));
   const GaitSchedule gait(findGaitSequence("trot"), 1.4, 0.65);
   MpcController mpc(model.getTotalMass(), lc.getCentroidalInertia(), 0.45,
-                    model.getNominalFootPositions(), gait, MpcSettings{},
+                    model.getNominalFootPositions(), gait, test::mpcSettingsFor(model),
                     MpcFormulation::Condensed);
   std::mt19937 rng(1);
   MpcInput in = trotInput(model, 0.0, rng, 0.0);

@@ -339,7 +339,7 @@ TEST_P(PlantTest, DropDoesNotCreateEnergy) {
 // the sliding anchor was kept on the cone, these did not shrink with h.)
 TEST_P(PlantTest, DropEnergyRiseIsIntegratorError) {
   constexpr double kDuration = 0.4;
-  const double h = PlantSettings{}.time_step;
+  const double h = calcDefaultTimeStep(*model_, ContactSettings{});
   for (bool damped : {true, false}) {
     const ContactSettings c = damped ? ContactSettings{} : undampedContact();
     const DropRun coarse = runDrop(model_, c, kDuration, h);
@@ -426,14 +426,15 @@ TEST(ContactStep, BoundIsTheSemiImplicitEulerStabilityLimit) {
 }
 
 // A time step the feet's contact springs cannot take is refused where it enters, naming the
-// bound; the shipped robots' default step is well inside it.
+// bound; the shipped robots' default step is well inside it (so `auto` gives them 1 ms).
 TEST(ContactStep, TooLargeAStepIsRefused) {
   for (const std::string robot : {"hyq", "hyqreal"}) {
     const auto model = test::robot(robot);
     const double h_max = calcStableContactStep(*model, ContactSettings{});
     // The default 1 ms within the allowed 3/4 of the bound, and the bound below the
     // largest settable step (2 ms) so that a refusal can be tested.
-    EXPECT_GE(0.75 * h_max, PlantSettings{}.time_step) << robot;
+    EXPECT_GE(0.75 * h_max, kDefaultTimeStep) << robot;
+    EXPECT_EQ(calcDefaultTimeStep(*model, ContactSettings{}), kDefaultTimeStep) << robot;
     ASSERT_LT(0.8 * h_max, 2e-3) << robot;
     PlantSettings ok, bad;
     ok.time_step = 0.7 * h_max;

@@ -470,7 +470,7 @@ double worstFlatViolation(const TorqueMapperSettings& s, const Vec3& F) {
 
 TEST(TorqueMapper, AchievableWrenchIsReproduced) {
   std::mt19937 rng(1101);
-  const TorqueMapperSettings s;  // K = 1e-6, L = (1, 20), mu = 0.6, F in [10, 2000] N
+  const TorqueMapperSettings s = test::mapperSettingsFor(*test::robot("hyqreal"));  // K = 1e-6, L = (1, 20), mu = 0.6, F in [10, 2000] N
   double worst_rel = 0.0;
   for (int k = 0; k < 300; ++k) {
     const MapperCase c = makeMapperCase(rng, s);
@@ -528,7 +528,7 @@ TEST(TorqueMapper, TiltedNormalsKeepForcesInTheirCones) {
   // inside the pyramid around n, whose tangent directions are the mapper's choice; every
   // such pyramid lies inside the cone |F_t| <= sqrt(2) mu F_n and contains |F_t| <= mu F_n.
   std::mt19937 rng(1102);
-  const TorqueMapperSettings s;
+  const TorqueMapperSettings s = test::mapperSettingsFor(*test::robot("hyqreal"));
   for (int k = 0; k < 100; ++k) {
     MapperCase c = makeMapperCase(rng, s);
     for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -565,7 +565,7 @@ TEST(TorqueMapper, TiltedNormalsKeepForcesInTheirCones) {
 
 TEST(TorqueMapper, UnachievablePullStaysFeasible) {
   std::mt19937 rng(1103);
-  const TorqueMapperSettings s;
+  const TorqueMapperSettings s = test::mapperSettingsFor(*test::robot("hyqreal"));
   for (int k = 0; k < 50; ++k) {
     const MapperCase c = makeMapperCase(rng, s);
     Wrench w_d;
@@ -606,7 +606,7 @@ TEST(TorqueMapper, UnachievablePullStaysFeasible) {
 // limits (they only remove choices); limits 10 times those torques change nothing (1e-6 N).
 TEST(TorqueMapper, ActuatorLimitsHoldAndCostOnlyWhenActive) {
   std::mt19937 rng(2207);
-  const TorqueMapperSettings s;
+  const TorqueMapperSettings s = test::mapperSettingsFor(*test::robot("hyqreal"));
   int active = 0, binding = 0;
   for (int k = 0; k < 200; ++k) {
     const MapperCase c = makeMapperCase(rng, s);
@@ -673,7 +673,7 @@ TEST(TorqueMapper, ActuatorLimitsHoldAndCostOnlyWhenActive) {
 }
 
 TEST(TorqueMapper, NoStanceLegsGivesZeroForces) {
-  const TorqueMapperSettings s;
+  const TorqueMapperSettings s = test::mapperSettingsFor(*test::robot("hyqreal"));
   std::array<Vec3, kNumLegs> p, nrm;
   p.fill(Vec3::Zero());
   nrm.fill(Vec3::UnitZ());

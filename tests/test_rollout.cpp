@@ -318,7 +318,7 @@ TEST(Footholds, CaptureGainMovesThePredictionByTheCapturePointOffset) {
     x.u[3] = v.x();
     x.u[4] = v.y();
     const int leg = 0;  // LF
-    ControllerSettings cs;
+    ControllerSettings cs = test::settingsFor(*model);
     const GaitSchedule gait(findGaitSequence("trot"), cs.gait.step_frequency,
                             cs.gait.duty_factor);
     const double t = gait.findLiftoffTime(leg, 2) + 0.25 * gait.getSwingDuration();

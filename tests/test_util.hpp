@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "control/scaled_defaults.hpp"
 #include "models/model.hpp"
 
 namespace trotlab::test {
@@ -38,6 +39,28 @@ inline std::shared_ptr<const Model> robot(const std::string& name) {
   auto it = cache.find(name);
   if (it == cache.end()) it = cache.emplace(name, Model::load(name)).first;
   return it->second;
+}
+
+/// The controller's settings with their `auto` keys resolved for `model`, as a
+/// LocomotionController resolves them.
+inline ControllerSettings settingsFor(const Model& model, ControllerSettings s = {}) {
+  resolveScaledDefaults(calcRobotScale(model), s);
+  return s;
+}
+
+/// The torque mapper's settings for `model` (its force bounds resolved).
+inline TorqueMapperSettings mapperSettingsFor(const Model& model) {
+  return settingsFor(model).mapper;
+}
+
+/// The MPC's settings `s` for `model`: its `auto` keys resolved as the controller resolves
+/// them (numbers stay).
+inline MpcSettings mpcSettingsFor(const Model& model, MpcSettings s = {}) {
+  const ControllerSettings cs = settingsFor(model);
+  if (isAuto(s.weight_input)) s.weight_input = cs.mpc.weight_input;
+  if (isAuto(s.f_min)) s.f_min = cs.mapper.f_min;
+  if (isAuto(s.f_max)) s.f_max = cs.mapper.f_max;
+  return s;
 }
 
 inline double uniform(std::mt19937& rng, double lo, double hi) {

@@ -193,8 +193,14 @@ TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& set
       p.integer = p.integer && info.kind == "int";
       if (unit.empty()) unit = info.unit;
     }
-    p.init = ps[i]["init"] ? readSpecNumber(ps[i]["init"], w + ".init")
-                           : findSpecValue(spec.base, p.keys.front());
+    if (ps[i]["init"]) {
+      p.init = readSpecNumber(ps[i]["init"], w + ".init");
+    } else {
+      // The default; a key that scales with the robot starts from the robot's value.
+      Settings robot_defaults = spec.base;
+      resolveRobotDefaults(*Model::load(spec.base.robot), robot_defaults);
+      p.init = findSpecValue(robot_defaults, p.keys.front());
+    }
     if (p.init < p.lo || p.init > p.hi) {
       throw InputError(w + ": the initial value " + fmt(p.init) + (ps[i]["init"] ? "" : " (the default)") +
                        " is outside [" + fmt(p.lo) + ", " + fmt(p.hi) + "] (give init or widen the bounds)");

@@ -1,0 +1,80 @@
+#include "control/scaled_defaults.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+
+namespace trotlab {
+
+namespace {
+
+struct Law {
+  const char* key;
+  const char* unit;
+  double reference;      ///< HyQReal's value
+  double mass_exponent;  ///< b
+  double length_exponent;  ///< a
+  const char* law;
+  std::function<double&(ControllerSettings&)> field;
+};
+
+// The one table of scaled keys.
+const std::vector<Law>& laws() {
+  static const std::vector<Law> table{
+      {"gait.step_frequency", "Hz", 1.4, 0.0, -0.5, "sqrt(g / L)",
+       [](ControllerSettings& s) -> double& { return s.gait.step_frequency; }},
+      {"gait.step_height", "m", 0.10, 0.0, 1.0, "L",
+       [](ControllerSettings& s) -> double& { return s.gait.step_height; }},
+      {"legs.swing_frequency", "rad/s", 40.0, 0.0, -0.5, "sqrt(g / L)",
+       [](ControllerSettings& s) -> double& { return s.legs.swing_frequency; }},
+      {"legs.stance_kp", "N*m/rad", 60.0, 1.0, 1.0, "m g L",
+       [](ControllerSettings& s) -> double& { return s.legs.stance_kp; }},
+      {"legs.stance_kd", "N*m*s/rad", 4.0, 1.0, 1.5, "m g L sqrt(L / g)",
+       [](ControllerSettings& s) -> double& { return s.legs.stance_kd; }},
+      {"mapper.f_min", "N", 10.0, 1.0, 0.0, "m g",
+       [](ControllerSettings& s) -> double& { return s.mapper.f_min; }},
+      {"mapper.f_max", "N", 2000.0, 1.0, 0.0, "m g",
+       [](ControllerSettings& s) -> double& { return s.mapper.f_max; }},
+      {"mpc.weight_input", "1/N^2", 1e-9, -2.0, 0.0, "1 / (m g)^2",
+       [](ControllerSettings& s) -> double& { return s.mpc.weight_input; }},
+  };
+  return table;
+}
+
+/// x to 3 significant digits, as the decimal it prints as (the reference robot gets its
+/// reference values bit for bit).
+double roundToSignificant(double x) {
+  if (!(x > 0.0) || !std::isfinite(x)) return x;
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2e", x);
+  return std::strtod(text, nullptr);
+}
+
+double calcValue(const Law& law, const RobotScale& scale) {
+  return roundToSignificant(law.reference * std::pow(scale.mass / kReferenceMass, law.mass_exponent) *
+                            std::pow(scale.leg_length / kReferenceLegLength, law.length_exponent));
+}
+
+}  // namespace
+
+std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale) {
+  std::vector<ScaledDefault> out;
+  for (const Law& law : laws()) {
+    out.push_back({law.key, law.unit, law.reference, calcValue(law, scale), law.law});
+  }
+  return out;
+}
+
+void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s) {
+  for (const Law& law : laws()) {
+    double& v = law.field(s);
+    if (isAuto(v)) v = calcValue(law, scale);
+  }
+}
+
+double calcSimilarSpeed(const RobotScale& scale, double v_ref) {
+  return v_ref * std::sqrt(scale.leg_length / kReferenceLegLength);
+}
+
+}  // namespace trotlab

@@ -1,0 +1,41 @@
+#pragma once
+// Defaults that scale with the robot. The controller's gains and gait were tuned on HyQReal;
+// for any robot, a key left `auto` takes HyQReal's value moved by dynamic similarity (equal
+// Froude number: lengths scale as the leg length L, times as sqrt(L / g), forces as the
+// weight m g), rounded to 3 significant digits:
+//   value = value_HyQReal (m / m_HyQReal)^b (L / L_HyQReal)^a.
+// The table of keys, reference values and exponents is written once, in scaled_defaults.cpp;
+// `trotlab robot check` prints it for a robot, and any key set to a number overrides it.
+#include <string>
+#include <vector>
+
+#include "control/locomotion_controller.hpp"
+#include "models/robot_scale.hpp"
+
+namespace trotlab {
+
+/// The reference robot of the scaling (HyQReal): mass [kg] and leg length [m].
+inline constexpr double kReferenceMass = 130.0;
+inline constexpr double kReferenceLegLength = 0.74;
+/// The reference forward speed [m/s] (HyQReal's trot in the studies), for
+/// calcSimilarSpeed.
+inline constexpr double kReferenceSpeed = 0.5;
+
+struct ScaledDefault {
+  std::string key;   ///< dotted settings key
+  std::string unit;
+  double reference;  ///< HyQReal's value
+  double value;      ///< this robot's
+  std::string law;   ///< "m g L", "sqrt(g / L)", ...
+};
+
+/// Every scaled key with its value for a robot of this size.
+std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale);
+
+/// Sets every `auto` key of `s` to its value for this robot (numbers stay as given).
+void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s);
+
+/// The forward speed of equal Froude number v^2 / (g L) as HyQReal's at `v_ref` [m/s].
+double calcSimilarSpeed(const RobotScale& scale, double v_ref = kReferenceSpeed);
+
+}  // namespace trotlab
