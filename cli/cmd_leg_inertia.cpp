@@ -1,6 +1,7 @@
 // trotlab leg-inertia: the leg-inertia wrench study (thesis 5.4.4).
 #include <iostream>
 
+#include "analysis/batch.hpp"
 #include "analysis/leg_inertia.hpp"
 #include "analysis/plot.hpp"
 #include "cli/common.hpp"
@@ -29,7 +30,14 @@ void runLegInertiaCommand(const Settings& st, const std::vector<std::string>& se
   std::vector<LegInertiaSummary> summary;
   for (const auto& r : robots) {
     models.push_back(Model::load(r));
-    runs.push_back(runLegInertia(*models.back(), s, seq));
+    // Gait keys left auto take each robot's values.
+    Settings robot_st = st;
+    resolveRobotDefaults(*models.back(), robot_st);
+    LegInertiaSettings rs = s;
+    rs.gait = robot_st.control.gait;
+    rs.rate = robot_st.control.task_rate;
+    if (robots.size() == 1) s = rs;  // the values the heading below prints
+    runs.push_back(runLegInertia(*models.back(), rs, seq));
     summary.push_back(summarizeLegInertia(*models.back(), runs.back()));
   }
   const std::filesystem::path dir(out_dir);
@@ -44,10 +52,14 @@ void runLegInertiaCommand(const Settings& st, const std::vector<std::string>& se
   renderPlot("leg_inertia.gp", {{"csvs", csvs}, {"names", names}}, dir / "leg_inertia.png");
   writeSettingsFile(dir, st, sections, started, robots);
   const std::string table = writeLegInertiaSummary(summary, dir / "leg_inertia_summary.csv");
+  auto shown = [](double v, const char* unit) {
+    return isAuto(v) ? std::string("auto (per robot)") : fmt(v) + " " + unit;
+  };
   std::cout << "Leg-inertia wrench w_l = M_ua qdd_d (5.26): gait " << st.control.gait.sequence
-            << ", V_f = " << s.forward_velocity << " m/s, f_s = " << s.gait.step_frequency
-            << " Hz, D_f = " << s.gait.duty_factor << ", h_s = " << s.gait.step_height
-            << " m, " << s.cycles << " cycles at " << s.rate << " Hz\n"
+            << ", V_f = " << s.forward_velocity << " m/s, f_s = "
+            << shown(s.gait.step_frequency, "Hz") << ", D_f = " << s.gait.duty_factor
+            << ", h_s = " << shown(s.gait.step_height, "m") << ", " << s.cycles
+            << " cycles at " << shown(s.rate, "Hz") << "\n"
             << "ref = m g * half trunk length (hip x distance / 2)\n"
             << table;
   std::cout << "wrote " << dir.string() << "/{leg_inertia_*.csv, leg_inertia_summary.csv, "

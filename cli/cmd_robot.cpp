@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli/common.hpp"
+#include "control/scaled_defaults.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "models/composite_inertia.hpp"
@@ -96,6 +97,32 @@ std::string checkRobot(const std::string& robot) {
                   "stable_time_step: %.6g  # [s] the bound of the Simbody plant's contact springs "
                   "with the default contact (%s); plant.time_step may use 3/4 of it\n",
                   h, where.c_str());
+    o << buf;
+  }
+  {
+    // The defaults of the keys left `auto`, for this robot (control/scaled_defaults.hpp).
+    const RobotScale scale = calcRobotScale(*model);
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "scaled_defaults:  # HyQReal's values moved by dynamic similarity: leg length "
+                  "L = %.4f m, mass m = %.3f kg (HyQReal: %.2f m, %.0f kg); any key set to a "
+                  "number overrides its line\n",
+                  scale.leg_length, scale.mass, kReferenceLegLength, kReferenceMass);
+    o << buf;
+    for (const ScaledDefault& d : calcScaledDefaults(scale)) {
+      std::snprintf(buf, sizeof buf, "  %s: %.6g  # [%s] HyQReal %.6g, scaled as %s\n",
+                    d.key.c_str(), d.value, d.unit.c_str(), d.reference, d.law.c_str());
+      o << buf;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "  plant.time_step: %.6g  # [s] 1 ms, or 3/4 of stable_time_step if smaller\n",
+                  calcDefaultTimeStep(*model, ContactSettings{}));
+    o << buf;
+    std::snprintf(buf, sizeof buf,
+                  "froude_speed: %.4g  # [m/s] forward speed of HyQReal's Froude number at %.2g m/s, "
+                  "v^2 / (g L) = %.4f\n",
+                  calcSimilarSpeed(scale), kReferenceSpeed,
+                  kReferenceSpeed * kReferenceSpeed / (kGravity * kReferenceLegLength));
     o << buf;
   }
   o << "legs:  # trotlab's order LF, RF, LH, RH; joints HAA, HFE, KFE in chain order\n";

@@ -39,7 +39,7 @@ std::string findControllerSettingsError(const ControllerSettings& s, const Contr
     checkSettings(t.legs, "legs.");
     checkSettings(t.ik, "ik.");
     checkSettings(t.mpc, "mpc.");
-    checkRange("task rate", t.task_rate, "Hz", Range::closed(1.0, 1e4));
+    checkRange("task rate", t.task_rate, "Hz", Range::closed(1.0, 1e4).orAuto());
   } catch (const InputError& e) {
     return e.what();
   }

@@ -124,7 +124,8 @@ struct ControllerSettings {
   LegGainSettings legs;
   IkSettings ik;
   MpcSettings mpc;
-  double task_rate = 250.0;  ///< [Hz] control ticks per second (the MPC rate divides it)
+  /// [Hz] control ticks per second (the MPC rate divides it); auto: scaled with the robot
+  double task_rate = kAuto;
 };
 
 /// One MPC solve, for logs (Fig. 5.4) and statistics.

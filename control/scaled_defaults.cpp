@@ -1,5 +1,6 @@
 #include "control/scaled_defaults.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,6 +52,19 @@ double roundToSignificant(double x) {
   return std::strtod(text, nullptr);
 }
 
+// The control task rate: HyQReal's 250 Hz scaled as 1 / L (a smaller robot's swing, contact
+// and attitude dynamics are faster, its trunk lighter against its legs), to the nearest (in
+// ratio) of 250, 500 and 1000 Hz, which every MPC rate that divides 250 Hz divides too.
+constexpr double kReferenceTaskRate = 250.0;  // [Hz]
+double calcTaskRate(const RobotScale& scale) {
+  const double scaled = kReferenceTaskRate * kReferenceLegLength / scale.leg_length;
+  double best = kReferenceTaskRate;
+  for (double rate : {250.0, 500.0, 1000.0}) {
+    if (std::abs(std::log(scaled / rate)) < std::abs(std::log(scaled / best))) best = rate;
+  }
+  return best;
+}
+
 double calcValue(const Law& law, const RobotScale& scale) {
   return roundToSignificant(law.reference * std::pow(scale.mass / kReferenceMass, law.mass_exponent) *
                             std::pow(scale.leg_length / kReferenceLegLength, law.length_exponent));
@@ -60,6 +74,8 @@ double calcValue(const Law& law, const RobotScale& scale) {
 
 std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale) {
   std::vector<ScaledDefault> out;
+  out.push_back({"control_rate", "Hz", kReferenceTaskRate, calcTaskRate(scale),
+                 "1 / L, to the nearest of 250, 500, 1000 Hz"});
   for (const Law& law : laws()) {
     out.push_back({law.key, law.unit, law.reference, calcValue(law, scale), law.law});
   }
@@ -67,6 +83,7 @@ std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale) {
 }
 
 void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s) {
+  if (isAuto(s.task_rate)) s.task_rate = calcTaskRate(scale);
   for (const Law& law : laws()) {
     double& v = law.field(s);
     if (isAuto(v)) v = calcValue(law, scale);

@@ -3,7 +3,9 @@
 // for any robot, a key left `auto` takes HyQReal's value moved by dynamic similarity (equal
 // Froude number: lengths scale as the leg length L, times as sqrt(L / g), forces as the
 // weight m g), rounded to 3 significant digits:
-//   value = value_HyQReal (m / m_HyQReal)^b (L / L_HyQReal)^a.
+//   value = value_HyQReal (m / m_HyQReal)^b (L / L_HyQReal)^a;
+// the control task rate (HyQReal's 250 Hz, as 1 / L) goes to the nearest of 250, 500 and
+// 1000 Hz instead.
 // The table of keys, reference values and exponents is written once, in scaled_defaults.cpp;
 // `trotlab robot check` prints it for a robot, and any key set to a number overrides it.
 #include <string>

@@ -30,6 +30,13 @@ add_test(NAME scaleout_test
           ${CMAKE_CURRENT_BINARY_DIR}/scaleout_test_tmp ${PROJECT_SOURCE_DIR})
 set_tests_properties(scaleout_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
+# URDF quadrupeds as published (tests/robots_test.sh): three generated test robots load,
+# stand and trot at their Froude-scaled speeds on defaults only.
+add_test(NAME robots_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robots_test.sh $<TARGET_FILE:trotlab>
+          ${CMAKE_CURRENT_BINARY_DIR}/robots_test_tmp ${PROJECT_SOURCE_DIR})
+set_tests_properties(robots_test PROPERTIES TIMEOUT 300)
+
 # End-to-end checks of trotlab tune (tests/tune_test.sh): outputs, best.yaml replay, resume
 # after SIGKILL, --max-evals, bad specs.
 add_test(NAME tune_test

@@ -431,3 +431,53 @@ TEST(GaitSupport, SmallestSupportingDutyFactor) {
 
 }  // namespace
 }  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// Scaled defaults: the reference robot (HyQReal) gets the values it was tuned with, bit for
+// bit; another robot gets them moved by dynamic similarity, value_ref (m / 130 kg)^b
+// (L / 0.74 m)^a to 3 significant digits, with its mass and leg length (HFE to KFE plus KFE
+// to foot centre) read here from the description; numbers given stay.
+TEST(ScaledDefaults, ReferenceRobotKeepsItsValuesOthersScaleByDynamicSimilarity) {
+  const ControllerSettings ref = test::settingsFor(*test::robot("hyqreal"));
+  EXPECT_EQ(ref.task_rate, 250.0);
+  EXPECT_EQ(ref.gait.step_frequency, 1.4);
+  EXPECT_EQ(ref.gait.step_height, 0.10);
+  EXPECT_EQ(ref.legs.swing_frequency, 40.0);
+  EXPECT_EQ(ref.legs.stance_kp, 60.0);
+  EXPECT_EQ(ref.legs.stance_kd, 4.0);
+  EXPECT_EQ(ref.mapper.f_min, 10.0);
+  EXPECT_EQ(ref.mapper.f_max, 2000.0);
+  EXPECT_EQ(ref.mpc.weight_input, 1e-9);
+
+  const auto hyq = test::robot("hyq");
+  double L = 0.0;
+  for (const LegDesc& leg : hyq->description().legs) {
+    L += 0.25 * (leg.joints[2].X_PJ.translation().norm() + leg.p_LF.norm());
+  }
+  EXPECT_NEAR(L, 0.35 + 0.341, 1e-12);  // HyQ's thigh and shank lengths
+  const double m = hyq->getTotalMass();
+  auto scaled = [&](double value, double b, double a) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2e", value * std::pow(m / 130.0, b) * std::pow(L / 0.74, a));
+    return std::strtod(text, nullptr);
+  };
+  ControllerSettings given;
+  given.legs.stance_kd = 7.0;  // a number overrides its scaled default
+  const ControllerSettings s = test::settingsFor(*hyq, given);
+  EXPECT_EQ(s.gait.step_frequency, scaled(1.4, 0, -0.5));
+  EXPECT_EQ(s.gait.step_height, scaled(0.10, 0, 1));
+  EXPECT_EQ(s.legs.swing_frequency, scaled(40, 0, -0.5));
+  EXPECT_EQ(s.legs.stance_kp, scaled(60, 1, 1));
+  EXPECT_EQ(s.legs.stance_kd, 7.0);
+  EXPECT_EQ(s.mapper.f_min, scaled(10, 1, 0));
+  EXPECT_EQ(s.mapper.f_max, scaled(2000, 1, 0));
+  EXPECT_EQ(s.mpc.weight_input, scaled(1e-9, -2, 0));
+  EXPECT_EQ(s.task_rate, 250.0);  // 250 Hz x 0.74 / 0.691 is nearest to 250 of 250, 500, 1000
+  // The swing PD keeps its frequency ratio to the stepping: both scale as sqrt(g / L).
+  EXPECT_NEAR(s.legs.swing_frequency / s.gait.step_frequency, 40.0 / 1.4, 0.02 * 40.0 / 1.4);
+}
+
+}  // namespace
+}  // namespace trotlab

@@ -157,3 +157,43 @@ TEST(Settings, FlagStyleRangeMessages) {
 
 }  // namespace
 }  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// A number key that may be `auto`: read, written and set as the word, range-checked
+// otherwise; a key without orAuto() refuses the word.
+struct Scalable {
+  double k = kAuto;
+  double fixed = 1.0;
+  template <class V>
+  void visit(V& v) {
+    v.field("k", k, "N", Range::closed(0.0, 10.0).orAuto(), "a scaled key");
+    v.field("fixed", fixed, "N", Range::closed(0.0, 10.0), "a plain key");
+  }
+};
+
+TEST(Settings, AutoIsAWordOfScaledKeysOnly) {
+  Scalable s;
+  const std::string text = writeSettingsYaml(s);
+  EXPECT_NE(text.find("k: auto"), std::string::npos) << text;
+  Scalable r;
+  r.k = 3.0;
+  readSettings(YAML::Load(text), "test", r);
+  EXPECT_TRUE(isAuto(r.k));
+  setSetting(r, "k=2.5", "--set");
+  EXPECT_EQ(r.k, 2.5);
+  setSetting(r, "k=auto", "--set");
+  EXPECT_TRUE(isAuto(r.k));
+  EXPECT_THROW(setSetting(r, "k=11", "--set"), InputError);
+  try {
+    setSetting(r, "fixed=auto", "--set");
+    ADD_FAILURE() << "auto accepted by a plain key";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fixed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(readSettings(YAML::Load("fixed: auto"), "test", r), InputError);
+}
+
+}  // namespace
+}  // namespace trotlab
