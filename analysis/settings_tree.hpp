@@ -127,7 +127,7 @@ struct Settings {
     v.choice("leg", leg, {"LF", "RF", "LH", "RH"}, "leg of the foothold tools and margin study");
     v.field("control_rate", control.task_rate, "Hz", Range::closed(10.0, 10000.0).orAuto(),
             "controller task rate (torques held in between; the MPC rate divides it); auto: "
-            "250 on HyQReal, scaled as 1 / L to the nearest of 250, 500, 1000 Hz");
+            "250 on HyQReal, times the one of 1, 2, 4 nearest to (0.74 m / L)^2");
     v.list("pushes", pushes,
            "rollout pushes FORCE@START+DURATION [N@s+s], optionally @body:x,y,z or @world:x,y,z");
     v.list("switches", switches, "configuration switches CONFIG@TIME [s], e.g. C2@3.0");

@@ -156,7 +156,7 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   auto addRow = [&](const Run& run, const std::string& config, const std::string& kind,
                     double from, double to) {
     RolloutMetrics m = calcRolloutMetrics(run.result(), run.model().getNominalTrunkHeight(),
-                                          from, to, run.job.uses_mpc() ? st.control.mpc.rate : 0.0);
+                                          from, to, run.job.uses_mpc() ? run.job.settings.control.mpc.rate : 0.0);
     if (run.result().end_time + 1e-9 >= to) {  // the run outlived this segment
       m.status = RolloutStatus::Ok;
       m.reason.clear();

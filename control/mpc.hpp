@@ -47,7 +47,7 @@ struct MpcSettings {
   int horizon_cycles = 2;   ///< gait cycles in the horizon (5.3): 2 = 8 footholds
   int samples = 20;         ///< N, constant sampling dt_s = horizon / N
   double sample_time = 0.0; ///< [s] dt_s; > 0 overrides samples: N = round(horizon / dt_s)
-  double rate = 25.0;       ///< [Hz] solves per second (divides the task rate)
+  double rate = kAuto;      ///< [Hz] solves per second (divides the task rate); auto: scaled
   double weight_orientation = 1.0;  ///< L on Theta [1/rad^2]
   double weight_position = 1.0;     ///< L on r_x, r_y [1/m^2]
   double weight_height = 1.0;       ///< L on r_z [1/m^2]
@@ -79,7 +79,9 @@ struct MpcSettings {
             "horizon samples N (solve cost grows as N^3 condensed, N sparse)");
     v.field("sample_time", sample_time, "s", Range::closed(0, 100),
             "sampling time dt_s (0: horizon / N)");
-    v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4), "MPC rate (divides the task rate)");
+    v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4).orAuto(),
+            "MPC rate (divides the task rate); auto: 25 on HyQReal, scaled with the control "
+            "rate (1 / L^2, nearest of 25, 50, 100 Hz)");
     v.field("weight_orientation", weight_orientation, "1/rad^2", Range::closed(0, 1e9), "L_Theta");
     v.field("weight_position", weight_position, "1/m^2", Range::closed(0, 1e9), "L_r (x, y)");
     v.field("weight_height", weight_height, "1/m^2", Range::closed(0, 1e9), "L_r (z)");

@@ -52,15 +52,18 @@ double roundToSignificant(double x) {
   return std::strtod(text, nullptr);
 }
 
-// The control task rate: HyQReal's 250 Hz scaled as 1 / L (a smaller robot's swing, contact
-// and attitude dynamics are faster, its trunk lighter against its legs), to the nearest (in
-// ratio) of 250, 500 and 1000 Hz, which every MPC rate that divides 250 Hz divides too.
+// The control and MPC rates: HyQReal's 250 Hz and 25 Hz times the one of 1, 2, 4 nearest (in
+// ratio) to (L_HyQReal / L)^2, so that the MPC rate keeps dividing the control rate. Not a
+// similarity law (that would be sqrt(g / L)): a small robot's trunk is light against its
+// legs and turns fast under a held force, and needs shorter holds and replans than its
+// Froude number says.
 constexpr double kReferenceTaskRate = 250.0;  // [Hz]
-double calcTaskRate(const RobotScale& scale) {
-  const double scaled = kReferenceTaskRate * kReferenceLegLength / scale.leg_length;
-  double best = kReferenceTaskRate;
-  for (double rate : {250.0, 500.0, 1000.0}) {
-    if (std::abs(std::log(scaled / rate)) < std::abs(std::log(scaled / best))) best = rate;
+constexpr double kReferenceMpcRate = 25.0;    // [Hz]
+double calcRateFactor(const RobotScale& scale) {
+  const double scaled = std::pow(kReferenceLegLength / scale.leg_length, 2.0);
+  double best = 1.0;
+  for (double f : {1.0, 2.0, 4.0}) {
+    if (std::abs(std::log(scaled / f)) < std::abs(std::log(scaled / best))) best = f;
   }
   return best;
 }
@@ -74,8 +77,10 @@ double calcValue(const Law& law, const RobotScale& scale) {
 
 std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale) {
   std::vector<ScaledDefault> out;
-  out.push_back({"control_rate", "Hz", kReferenceTaskRate, calcTaskRate(scale),
-                 "1 / L, to the nearest of 250, 500, 1000 Hz"});
+  out.push_back({"control_rate", "Hz", kReferenceTaskRate,
+                 kReferenceTaskRate * calcRateFactor(scale), "1 / L^2, nearest of x1, x2, x4"});
+  out.push_back({"mpc.rate", "Hz", kReferenceMpcRate, kReferenceMpcRate * calcRateFactor(scale),
+                 "1 / L^2, nearest of x1, x2, x4"});
   for (const Law& law : laws()) {
     out.push_back({law.key, law.unit, law.reference, calcValue(law, scale), law.law});
   }
@@ -83,7 +88,8 @@ std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale) {
 }
 
 void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s) {
-  if (isAuto(s.task_rate)) s.task_rate = calcTaskRate(scale);
+  if (isAuto(s.task_rate)) s.task_rate = kReferenceTaskRate * calcRateFactor(scale);
+  if (isAuto(s.mpc.rate)) s.mpc.rate = kReferenceMpcRate * calcRateFactor(scale);
   for (const Law& law : laws()) {
     double& v = law.field(s);
     if (isAuto(v)) v = calcValue(law, scale);

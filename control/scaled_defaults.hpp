@@ -4,8 +4,8 @@
 // Froude number: lengths scale as the leg length L, times as sqrt(L / g), forces as the
 // weight m g), rounded to 3 significant digits:
 //   value = value_HyQReal (m / m_HyQReal)^b (L / L_HyQReal)^a;
-// the control task rate (HyQReal's 250 Hz, as 1 / L) goes to the nearest of 250, 500 and
-// 1000 Hz instead.
+// the control and MPC rates (HyQReal's 250 and 25 Hz) are multiplied by the one of 1, 2, 4
+// nearest to (L_HyQReal / L)^2 instead.
 // The table of keys, reference values and exponents is written once, in scaled_defaults.cpp;
 // `trotlab robot check` prints it for a robot, and any key set to a number overrides it.
 #include <string>

@@ -488,6 +488,12 @@ TEST_ROBOTS = {
 }
 
 
+def collision_xml(geometry, z=0.0):
+    """A collision element at (0, 0, z) of the link frame."""
+    return ["    <collision>", f'      <origin xyz="0 0 {num(z)}" rpy="0 0 0"/>',
+            f"      <geometry>{geometry}</geometry>", "    </collision>"]
+
+
 def test_robot_urdf(name, rb):
     legs, jn, ln = rb["names"]["legs"], rb["names"]["joints"], rb["names"]["links"]
     trunk = rb["trunk_link"]
@@ -519,9 +525,7 @@ def test_robot_urdf(name, rb):
     if rb["dummy_root"]:
         link("base", 1e-6, (0, 0, 0), PLACEHOLDER)
         joint("floating_base", "fixed", "base", trunk, (0, 0, 0))
-    link(trunk, m_t, com_t, box_inertia(m_t, *dims),
-         ["    <collision>", '      <origin xyz="0 0 0" rpy="0 0 0"/>',
-          f'      <geometry><box size="{vec(dims)}"/></geometry>', "    </collision>"])
+    link(trunk, m_t, com_t, box_inertia(m_t, *dims), collision_xml(f'<box size="{vec(dims)}"/>'))
     for sensor in rb.get("sensors", ()):
         link(sensor, 1e-6, (0, 0, 0), PLACEHOLDER)
         joint(f"{sensor}_joint", "fixed", trunk, sensor, (0.25, 0.0, 0.05))
@@ -543,25 +547,20 @@ def test_robot_urdf(name, rb):
         joint(j_kfe, "revolute", up, low, (0.0, 0.0, -rb["upper"]), rb["kfe_axis"],
               (*limits[2], rb["effort"][2]))
         extra = []
+        sphere = f'<sphere radius="{num(radius)}"/>'
         if kind == "sphere":
-            extra = ["    <collision>", f'      <origin xyz="0 0 {num(-rb["lower"])}" rpy="0 0 0"/>',
-                     f'      <geometry><sphere radius="{num(radius)}"/></geometry>', "    </collision>"]
+            extra = collision_xml(sphere, -rb["lower"])
         elif kind == "separate":  # a box along the calf, the foot sphere on its own link
-            extra = ["    <collision>", f'      <origin xyz="0 0 {num(-0.5 * rb["lower"])}" rpy="0 0 0"/>',
-                     f'      <geometry><box size="0.016 0.016 {num(rb["lower"])}"/></geometry>',
-                     "    </collision>"]
+            extra = collision_xml(f'<box size="0.016 0.016 {num(rb["lower"])}"/>', -0.5 * rb["lower"])
         link(low, m_low, (0.0, 0.0, -0.5 * rb["lower"]), rod_inertia(m_low, rb["lower"], 0.015), extra)
         if kind == "separate":
             joint(f"{leg}_foot_fixed", "fixed", low, f"{leg}_foot", (0.0, 0.0, -rb["lower"]))
             link(f"{leg}_foot", m_foot, (0, 0, 0), box_inertia(m_foot, 0.04, 0.04, 0.04),
-                 ["    <collision>", '      <origin xyz="0 0 0" rpy="0 0 0"/>',
-                  f'      <geometry><sphere radius="{num(radius)}"/></geometry>', "    </collision>"])
+                 collision_xml(sphere))
         elif kind == "mesh":
             joint(f"{leg}_SHANK_TO_FOOT", "fixed", low, f"{leg}_FOOT", (0.0, 0.0, -rb["lower"]))
             link(f"{leg}_FOOT", None, None, None,
-                 ["    <collision>", '      <origin xyz="0 0 0" rpy="0 0 0"/>',
-                  f'      <geometry><mesh filename="package://{name}/meshes/foot.dae"/></geometry>',
-                  "    </collision>"])
+                 collision_xml(f'<mesh filename="package://{name}/meshes/foot.dae"/>'))
         if rb.get("extra") == "ros":
             for j in (j_haa, j_hfe, j_kfe):
                 out += [f'  <transmission name="{j}_tran">',

@@ -30,7 +30,8 @@ check "quad12: 12 kg" contains "$T/quad12.check" '^mass: 12\.0000'
 check "quad12: Unitree joint names in trotlab's order" contains "$T/quad12.check" 'HAA: {urdf: "RL_hip_joint"'
 check "quad12: the dummy root and the trunk are one body" contains "$T/quad12.check" 'fixed_links: \["trunk"\]'
 check "quad12: the foot sphere on the separate foot link" contains "$T/quad12.check" 'foot: {link: "FL_foot", radius: 0.0200, centre: \[0.0000, 0.0000, -0.2000\], found: "sphere collision"}'
-check "quad12: a light robot gets a faster control rate" contains "$T/quad12.check" '^  control_rate: 500 '
+check "quad12: a light robot gets faster control and MPC rates" contains "$T/quad12.check" '^  control_rate: 1000 '
+check "quad12: MPC rate" contains "$T/quad12.check" '^  mpc.rate: 100 '
 check "quad12: and a shorter plant step" contains "$T/quad12.check" '^  plant.time_step: 0.000639'
 expect_exit 0 "$TROTLAB" robot check "$T/robots/quad30.urdf"
 cp "$LAST_OUT" "$T/quad30.check"
@@ -42,8 +43,7 @@ check "quad50: sensor links folded into the trunk" contains "$T/quad50.check" 'f
 check "quad50: feet on the lower legs" contains "$T/quad50.check" 'foot: {link: "FL_lower_leg", radius: 0.0250'
 
 # Stand 5 s, then trot 10 s at the Froude-scaled speed, on defaults only.
-# (quad12 under C5 still falls while standing: see the README's robot section.)
-for rc in quad12:C1 quad30:C1 quad30:C5 quad50:C1 quad50:C5; do
+for rc in quad12:C1 quad12:C5 quad30:C1 quad30:C5 quad50:C1 quad50:C5; do
   r=${rc%%:*}
   c=${rc##*:}
   v=$(awk '/^froude_speed:/ {print $2}' "$T/$r.check")

@@ -442,6 +442,7 @@ namespace {
 TEST(ScaledDefaults, ReferenceRobotKeepsItsValuesOthersScaleByDynamicSimilarity) {
   const ControllerSettings ref = test::settingsFor(*test::robot("hyqreal"));
   EXPECT_EQ(ref.task_rate, 250.0);
+  EXPECT_EQ(ref.mpc.rate, 25.0);
   EXPECT_EQ(ref.gait.step_frequency, 1.4);
   EXPECT_EQ(ref.gait.step_height, 0.10);
   EXPECT_EQ(ref.legs.swing_frequency, 40.0);
@@ -474,7 +475,8 @@ TEST(ScaledDefaults, ReferenceRobotKeepsItsValuesOthersScaleByDynamicSimilarity)
   EXPECT_EQ(s.mapper.f_min, scaled(10, 1, 0));
   EXPECT_EQ(s.mapper.f_max, scaled(2000, 1, 0));
   EXPECT_EQ(s.mpc.weight_input, scaled(1e-9, -2, 0));
-  EXPECT_EQ(s.task_rate, 250.0);  // 250 Hz x 0.74 / 0.691 is nearest to 250 of 250, 500, 1000
+  EXPECT_EQ(s.task_rate, 250.0);  // (0.74 / 0.691)^2 = 1.15 is nearest to 1 of 1, 2, 4
+  EXPECT_EQ(s.mpc.rate, 25.0);
   // The swing PD keeps its frequency ratio to the stepping: both scale as sqrt(g / L).
   EXPECT_NEAR(s.legs.swing_frequency / s.gait.step_frequency, 40.0 / 1.4, 0.02 * 40.0 / 1.4);
 }

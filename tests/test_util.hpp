@@ -58,6 +58,7 @@ inline TorqueMapperSettings mapperSettingsFor(const Model& model) {
 inline MpcSettings mpcSettingsFor(const Model& model, MpcSettings s = {}) {
   const ControllerSettings cs = settingsFor(model);
   if (isAuto(s.weight_input)) s.weight_input = cs.mpc.weight_input;
+  if (isAuto(s.rate)) s.rate = cs.mpc.rate;
   if (isAuto(s.f_min)) s.f_min = cs.mapper.f_min;
   if (isAuto(s.f_max)) s.f_max = cs.mapper.f_max;
   return s;
