@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "analysis/margin_study.hpp"
+#include "control/scaled_defaults.hpp"
 #include "control/terrain_awareness.hpp"
 #include "terrain/scenario.hpp"
 
@@ -105,6 +106,7 @@ void BM_FootholdAdjuster(benchmark::State& st) {
                    "scenario_beams.yaml");
   ControllerSettings cs;
   cs.gait.step_height = 0.15;
+  resolveScaledDefaults(calcRobotScale(*model), cs);  // the stride below reads f_s
   SwingReachSettings reach;
   reach.reach_samples = static_cast<int>(st.range(0));
   FootholdEvaluationSettings fs;

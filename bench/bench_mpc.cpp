@@ -7,6 +7,7 @@
 #include <random>
 
 #include "control/locomotion_controller.hpp"
+#include "control/scaled_defaults.hpp"
 #include "sim/rollout.hpp"
 #include "sim/simbody_plant.hpp"
 
@@ -21,6 +22,7 @@ struct Fixture {
   MpcInput in;
   explicit Fixture(int N) {
     cs.mpc.samples = N;
+    resolveScaledDefaults(calcRobotScale(*model), cs);  // the MPC below takes cs.mpc directly
     ctrl = std::make_unique<LocomotionController>(model, findConfiguration("C5"), cs,
                                                   findGaitSequence("trot"));
     // A trotting situation: LF and RH in stance, moving forward.

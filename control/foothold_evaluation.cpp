@@ -191,6 +191,9 @@ FootholdEvaluator::FootholdEvaluator(const Model& model, int leg,
   require(leg >= 0 && leg < kNumLegs, "foothold evaluation: leg index " + std::to_string(leg) +
                                           " not in 0..3");
   checkSettings(s_, "footholds.");
+  require(std::isfinite(s_.step_height) && s_.step_height >= 0.0,
+          "foothold evaluation: step height " + fmt(s_.step_height) +
+              " m (an unresolved auto gait.step_height?)");
   require(s_.cells % 2 == 1, "footholds.cells = " + std::to_string(s_.cells) +
                                  " must be odd (the nominal foothold is the centre cell)");
   require(s_.margin <= (s_.cells - 1) / 2,
