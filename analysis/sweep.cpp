@@ -395,6 +395,16 @@ SweepSpec loadSweepSpec(const fs::path& given, const std::vector<std::string>& s
 
 std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
   std::vector<SweepRun> runs;
+  // A run's key hashes its settings with the `auto` keys resolved for its robot, so that a
+  // journal of a version whose scaled defaults differed is not taken for this one.
+  std::map<std::string, std::shared_ptr<const Model>> models;
+  auto keyOf = [&](const Settings& s) {
+    auto& model = models[s.robot];
+    if (!model) model = Model::load(s.robot);
+    Settings resolved = s;
+    resolveRobotDefaults(*model, resolved);
+    return calcSha256(writeSettingsYaml(resolved, kRolloutSections)).substr(0, 16);
+  };
   for (std::size_t p = 0; p < spec.points.size(); ++p) {
     for (std::size_t sc = 0; sc < spec.scenarios.size(); ++sc) {
       for (std::size_t r = 0; r < spec.robots.size(); ++r) {
@@ -413,7 +423,7 @@ std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
               setSetting(s, spec.keys[k] + "=" + spec.points[p][k], "parameter");
             }
             applySeedOffset(s, seed, spec.offset_y, spec.offset_yaw);
-            run.key = calcSha256(writeSettingsYaml(s, kRolloutSections)).substr(0, 16);
+            run.key = keyOf(s);
             runs.push_back(std::move(run));
           }
         }

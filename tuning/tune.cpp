@@ -302,6 +302,7 @@ struct PointRuns {
 PointRuns pointRuns(const TuneSpec& spec, const std::vector<double>& values,
                     const std::vector<SpecScenario>& scenarios, const std::vector<int>& seeds) {
   PointRuns r;
+  const std::shared_ptr<const Model> model = Model::load(spec.base.robot);
   for (const auto& sc : scenarios) {
     for (int seed : seeds) {
       Settings s = spec.base;
@@ -313,7 +314,11 @@ PointRuns pointRuns(const TuneSpec& spec, const std::vector<double>& values,
       }
       applySeedOffset(s, seed, spec.offset_y, spec.offset_yaw);
       r.labels.push_back(sc.name + "/" + std::to_string(seed));
-      r.keys.push_back(calcSha256(writeSettingsYaml(s, kRolloutSections)).substr(0, 16));
+      // The key hashes the settings with the `auto` keys resolved (a cache written with other
+      // scaled defaults is not taken for these).
+      Settings resolved = s;
+      resolveRobotDefaults(*model, resolved);
+      r.keys.push_back(calcSha256(writeSettingsYaml(resolved, kRolloutSections)).substr(0, 16));
       r.settings.push_back(std::move(s));
     }
   }
