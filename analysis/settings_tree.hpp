@@ -126,8 +126,8 @@ struct Settings {
     v.text("scenario", scenario, "terrain scenario YAML (\"\": flat ground)");
     v.choice("leg", leg, {"LF", "RF", "LH", "RH"}, "leg of the foothold tools and margin study");
     v.field("control_rate", control.task_rate, "Hz", Range::closed(10.0, 10000.0).orAuto(),
-            "controller task rate (torques held in between; the MPC rate divides it); auto: "
-            "250 on HyQReal, times the one of 1, 2, 4 nearest to (0.74 m / L)^2");
+            "controller task rate (torques held in between; the MPC rate divides it); "
+            "auto: scaled with the robot (robot check prints the value and its law)");
     v.list("pushes", pushes,
            "rollout pushes FORCE@START+DURATION [N@s+s], optionally @body:x,y,z or @world:x,y,z");
     v.list("switches", switches, "configuration switches CONFIG@TIME [s], e.g. C2@3.0");

@@ -30,10 +30,10 @@ struct GaitSettings {
   void visit(V& v) {
     v.choice("sequence", sequence, gaitSequenceNames(), "gait sequence G");
     v.field("step_frequency", step_frequency, "Hz", kStepFrequencyRange.orAuto(),
-            "f_s; auto: 1.4 on HyQReal, scaled as sqrt(g / L) (equal Froude number)");
+            "f_s; auto: scaled with the robot (robot check prints the value and its law)");
     v.field("duty_factor", duty_factor, "-", kDutyFactorRange, "D_f");
     v.field("step_height", step_height, "m", kStepHeightRange.orAuto(),
-            "h_s; auto: 0.10 on HyQReal, scaled as L");
+            "h_s; auto: scaled with the robot (robot check prints the value and its law)");
   }
 };
 

@@ -88,14 +88,14 @@ struct LegGainSettings {
   template <class V>
   void visit(V& v) {
     v.field("swing_frequency", swing_frequency, "rad/s", Range::closed(0, 200).orAuto(),
-            "swing PD natural frequency (gains = M_leg w^2, 2 zeta w M_leg); auto: 40 on "
-            "HyQReal, scaled as sqrt(g / L)");
+            "swing PD natural frequency (gains = M_leg w^2, 2 zeta w M_leg); "
+            "auto: scaled with the robot (robot check prints the value and its law)");
     v.field("swing_damping_ratio", swing_damping_ratio, "-", Range::closed(0, 5),
             "swing PD damping ratio");
     v.field("stance_kp", stance_kp, "N*m/rad", Range::closed(0, 1e5).orAuto(),
-            "LI stiffness; auto: 60 on HyQReal, scaled as m g L");
+            "LI stiffness; auto: scaled with the robot (robot check prints the value and its law)");
     v.field("stance_kd", stance_kd, "N*m*s/rad", Range::closed(0, 1e4).orAuto(),
-            "LI damping; auto: 4 on HyQReal, scaled as m g L sqrt(L / g)");
+            "LI damping; auto: scaled with the robot (robot check prints the value and its law)");
     v.field("touchdown_progress", touchdown_progress, "-", Range::closed(0, 1),
             "early touchdown accepted after this swing share");
     v.field("touchdown_height_tolerance", touchdown_height_tolerance, "m", Range::closed(0, 1),

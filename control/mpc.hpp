@@ -80,8 +80,7 @@ struct MpcSettings {
     v.field("sample_time", sample_time, "s", Range::closed(0, 100),
             "sampling time dt_s (0: horizon / N)");
     v.field("rate", rate, "Hz", Range::openLow(0.0, 1e4).orAuto(),
-            "MPC rate (divides the task rate); auto: 25 on HyQReal, scaled with the control "
-            "rate (1 / L^2, nearest of 25, 50, 100 Hz)");
+            "MPC rate (divides the task rate); auto: scaled with the robot (robot check prints the value and its law)");
     v.field("weight_orientation", weight_orientation, "1/rad^2", Range::closed(0, 1e9), "L_Theta");
     v.field("weight_position", weight_position, "1/m^2", Range::closed(0, 1e9), "L_r (x, y)");
     v.field("weight_height", weight_height, "1/m^2", Range::closed(0, 1e9), "L_r (z)");
@@ -89,7 +88,7 @@ struct MpcSettings {
             Range::closed(0, 1e9), "L_omega");
     v.field("weight_velocity", weight_velocity, "s^2/m^2", Range::closed(0, 1e9), "L_rdot");
     v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3).orAuto(),
-            "K (> 0); auto: 1e-9 on HyQReal, scaled as 1 / (m g)^2");
+            "K (> 0); auto: scaled with the robot (robot check prints the value and its law)");
     v.field("warm_start", warm_start, "-", Range::closed(0, 1),
             "1: warm starts across solves (active set / shifted primal)");
     // friction, f_min and f_max: the controller sets the mapper's (one pyramid, one key).

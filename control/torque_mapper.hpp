@@ -24,11 +24,11 @@ struct TorqueMapperSettings {
     v.field("friction", friction, "-", Range::openLow(0.0, 3.0),
             "friction coefficient mu of the pyramid (the mapper's and the MPC's)");
     v.field("f_min", f_min, "N", Range::closed(0.0, 1e4).orAuto(),
-            "minimum normal force of a stance foot (mapper and MPC); auto: 10 on HyQReal, "
-            "scaled as m g");
+            "minimum normal force of a stance foot (mapper and MPC); "
+            "auto: scaled with the robot (robot check prints the value and its law)");
     v.field("f_max", f_max, "N", Range::openLow(0.0, 1e5).orAuto(),
-            "maximum normal force of a stance foot (mapper and MPC); auto: 2000 on HyQReal, "
-            "scaled as m g");
+            "maximum normal force of a stance foot (mapper and MPC); "
+            "auto: scaled with the robot (robot check prints the value and its law)");
     v.field("weight_force", weight_force, "1/N^2", Range::closed(0.0, 1e6), "L (force rows)");
     v.field("weight_moment", weight_moment, "1/(N*m)^2", Range::closed(0.0, 1e6),
             "L (moment rows)");
