@@ -323,8 +323,10 @@ void SrbPlant::advance(double duration) {
     for (int i = 0; i < 3; ++i) y_rot[4 + i] = y_[10 + i];
     int flag = CVodeReInit(cv.mem, time_, cv.y);
     if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
-    // Start with the first step of the previous segment (it holds at the new one's order 1
-    // too): spares CVODE's estimate of an initial step, several right-hand sides each time.
+    // Start every segment with the first step CVODE estimated for the first whole hold after
+    // reset (CVodeGetActualInitStep returns the step it was given, so that estimate stays):
+    // spares a new estimate, several right-hand sides, at each hold; the first step may grow
+    // by 10^4, so a small one costs a step or two.
     if (flag == CV_SUCCESS && first_step_ > 0.0) flag = CVodeSetInitStep(cv.mem, first_step_);
     if (flag != CV_SUCCESS) fail(flag);
     realtype t = time_;

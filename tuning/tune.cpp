@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "analysis/batch.hpp"
@@ -155,6 +156,7 @@ TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& set
     throw InputError(where + ": parameters: expected a non-empty list of {key, min, max}");
   }
   std::set<std::string> tuned;
+  std::optional<Settings> robot_defaults;  // spec.base resolved for its robot, if needed
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const std::string w = where + ": parameters item " + std::to_string(i + 1);
     checkSpecKeys(ps[i], w, {"key", "keys", "min", "max", "scale", "init"});
@@ -197,9 +199,11 @@ TuneSpec loadTuneSpec(const fs::path& given, const std::vector<std::string>& set
       p.init = readSpecNumber(ps[i]["init"], w + ".init");
     } else {
       // The default; a key that scales with the robot starts from the robot's value.
-      Settings robot_defaults = spec.base;
-      resolveRobotDefaults(*Model::load(spec.base.robot), robot_defaults);
-      p.init = findSpecValue(robot_defaults, p.keys.front());
+      if (!robot_defaults) {
+        robot_defaults = spec.base;
+        resolveRobotDefaults(*Model::load(spec.base.robot), *robot_defaults);
+      }
+      p.init = findSpecValue(*robot_defaults, p.keys.front());
     }
     if (p.init < p.lo || p.init > p.hi) {
       throw InputError(w + ": the initial value " + fmt(p.init) + (ps[i]["init"] ? "" : " (the default)") +
@@ -299,10 +303,9 @@ struct PointRuns {
   std::vector<std::string> keys;
 };
 
-PointRuns pointRuns(const TuneSpec& spec, const std::vector<double>& values,
+PointRuns pointRuns(const TuneSpec& spec, const Model& model, const std::vector<double>& values,
                     const std::vector<SpecScenario>& scenarios, const std::vector<int>& seeds) {
   PointRuns r;
-  const std::shared_ptr<const Model> model = Model::load(spec.base.robot);
   for (const auto& sc : scenarios) {
     for (int seed : seeds) {
       Settings s = spec.base;
@@ -317,7 +320,7 @@ PointRuns pointRuns(const TuneSpec& spec, const std::vector<double>& values,
       // The key hashes the settings with the `auto` keys resolved (a cache written with other
       // scaled defaults is not taken for these).
       Settings resolved = s;
-      resolveRobotDefaults(*model, resolved);
+      resolveRobotDefaults(model, resolved);
       r.keys.push_back(calcSha256(writeSettingsYaml(resolved, kRolloutSections)).substr(0, 16));
       r.settings.push_back(std::move(s));
     }
@@ -474,6 +477,7 @@ std::string runTuning(const TuneSpec& spec, const fs::path& dir, const TuneOptio
   const auto t0 = std::chrono::steady_clock::now();
   ensureOutputDirectory(dir);
   RunCache cache(dir, "trotlab tune cache v1,spec=" + spec.hash, o.resume);
+  const std::shared_ptr<const Model> model = Model::load(spec.base.robot);  // for the run keys
   Objective objective(spec);
   struct Logged {
     TuneStep step;
@@ -484,7 +488,7 @@ std::string runTuning(const TuneSpec& spec, const fs::path& dir, const TuneOptio
   const bool tty = ::isatty(2) == 1;
   long rollouts = 0;
   auto evaluate = [&](const std::vector<double>& values) {
-    const PointRuns pr = pointRuns(spec, values, spec.scenarios, spec.seeds);
+    const PointRuns pr = pointRuns(spec, *model, values, spec.scenarios, spec.seeds);
     const auto cells = evaluateRuns(pr, cache, o);
     rollouts += static_cast<long>(cells.size());
     log.push_back({TuneStep{}, pr.labels, cells});
@@ -559,8 +563,8 @@ std::string runTuning(const TuneSpec& spec, const fs::path& dir, const TuneOptio
                           writeSettingsYaml(tuned, sections));
   // Validation: initial and best on the held-out scenarios and seeds.
   Objective vobj(spec);
-  const PointRuns vi = pointRuns(spec, init.values, spec.validation_scenarios, spec.validation_seeds);
-  const PointRuns vb = pointRuns(spec, best.values, spec.validation_scenarios, spec.validation_seeds);
+  const PointRuns vi = pointRuns(spec, *model, init.values, spec.validation_scenarios, spec.validation_seeds);
+  const PointRuns vb = pointRuns(spec, *model, best.values, spec.validation_scenarios, spec.validation_seeds);
   const auto ci = evaluateRuns(vi, cache, o), cb = evaluateRuns(vb, cache, o);
   const double jv_init = vobj.value(ci, vi.settings).objective, jv_best = vobj.value(cb, vb.settings).objective;
   std::vector<std::string> vh{"scenario", "seed[-]", "status_initial", "status_best"};
