@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "control/scaled_defaults.hpp"
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
 #include "core/parse.hpp"

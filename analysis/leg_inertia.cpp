@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "control/swing.hpp"
+#include "control/gait/swing.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "core/settings.hpp"
 #include "models/model.hpp"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "control/foothold_evaluation.hpp"
+#include "control/footholds/foothold_evaluation.hpp"
 #include "terrain/heightmap.hpp"
 
 namespace trotlab {

@@ -11,9 +11,9 @@
 #include "analysis/replay.hpp"
 #include "analysis/studies.hpp"
 #include "control/configuration.hpp"
-#include "control/foothold_evaluation.hpp"
+#include "control/footholds/foothold_evaluation.hpp"
 #include "control/locomotion_controller.hpp"
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 #include "sim/plant.hpp"
 #include "sim/rollout.hpp"
 

@@ -17,7 +17,7 @@
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 #include "terrain/scenario.hpp"
 
 #include <random>

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "analysis/rollout_report.hpp"
-#include "control/foothold_evaluation.hpp"
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/foothold_evaluation.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 
 namespace trotlab {
 

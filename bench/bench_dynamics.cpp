@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "control/gait.hpp"
-#include "control/swing.hpp"
+#include "control/gait/gait.hpp"
+#include "control/gait/swing.hpp"
 #include "models/model.hpp"
 
 namespace {

@@ -12,7 +12,7 @@
 
 #include "analysis/margin_study.hpp"
 #include "control/scaled_defaults.hpp"
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 #include "terrain/scenario.hpp"
 
 namespace {

@@ -4,7 +4,7 @@
 
 #include "cli/common.hpp"
 #include "cli/settings_cli.hpp"
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "control/foothold_evaluation.hpp"
-#include "control/swing.hpp"
-#include "control/terrain_awareness.hpp"
-#include "control/workspace.hpp"
+#include "control/footholds/foothold_evaluation.hpp"
+#include "control/gait/swing.hpp"
+#include "control/footholds/terrain_awareness.hpp"
+#include "control/trunk/workspace.hpp"
 #include "core/error.hpp"
 #include "terrain/scenario.hpp"
 #include <yaml-cpp/yaml.h>

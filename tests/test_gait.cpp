@@ -1,5 +1,5 @@
-// Gait timing (control/gait.hpp) against the thesis' Tables 5.1/5.2, and the swing and
-// joint references (control/swing.hpp) against finite differences and the documented
+// Gait timing (control/gait/gait.hpp) against the thesis' Tables 5.1/5.2, and the swing and
+// joint references (control/gait/swing.hpp) against finite differences and the documented
 // formulas.
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "control/locomotion_controller.hpp"
-#include "control/swing.hpp"
+#include "control/gait/swing.hpp"
 #include "core/error.hpp"
 #include "models/model.hpp"
 #include "test_util.hpp"
@@ -127,7 +127,7 @@ TEST(Gait, LegPhaseConsistencyAndBadInput) {
   EXPECT_THROW(findGaitSequence("Trot"), InputError);
 }
 
-// The documented swing formula (control/swing.hpp header), written out independently.
+// The documented swing formula (control/gait/swing.hpp header), written out independently.
 Vec3 swingFormula(const Vec3& p_nom, const Vec3& v, double T_sw, double T_st, double h_s,
                   double s) {
   const double sigma = 10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5);

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "control/locomotion_controller.hpp"
-#include "control/mpc.hpp"
+#include "control/trunk/mpc.hpp"
 #include "qp/riccati_qp.hpp"
 #include "sim/rollout.hpp"
 #include "sim/simbody_plant.hpp"

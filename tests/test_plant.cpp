@@ -16,7 +16,7 @@
 
 #include "control/configuration.hpp"
 #include "core/error.hpp"
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "control/locomotion_controller.hpp"
 #include "sim/simbody_plant.hpp"
 #include "sim/rollout.hpp"

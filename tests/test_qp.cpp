@@ -1,5 +1,5 @@
 // The dense Goldfarb-Idnani QP solver (qp/qp.hpp) and the torque mapper QP built on it
-// (control/torque_mapper.hpp). Problems come from fixed-seed std::mt19937, so every run sees
+// (control/distribution/torque_mapper.hpp). Problems come from fixed-seed std::mt19937, so every run sees
 // the same numbers. Optimality is judged independently of the solver: KKT residuals computed
 // here from the problem data, objective comparisons against feasible points (convexity) and,
 // for tiny problems, against a brute-force enumeration of all active sets. Tolerances are
@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "control/torque_mapper.hpp"
+#include "control/distribution/torque_mapper.hpp"
 #include "qp/qp.hpp"
 #include "test_util.hpp"
 

@@ -12,9 +12,9 @@
 
 #include "analysis/rollout_report.hpp"
 #include "control/configuration.hpp"
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "control/locomotion_controller.hpp"
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 #include "core/error.hpp"
 #include "sim/simbody_plant.hpp"
 #include "sim/rollout.hpp"

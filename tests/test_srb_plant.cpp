@@ -11,7 +11,7 @@
 #include <string>
 
 #include "control/configuration.hpp"
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "control/locomotion_controller.hpp"
 #include "core/error.hpp"
 #include "sim/rollout.hpp"

@@ -1,4 +1,4 @@
-#include "control/mpc.hpp"
+#include "control/trunk/mpc.hpp"
 
 #include <cmath>
 #include <type_traits>

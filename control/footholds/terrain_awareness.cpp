@@ -1,4 +1,4 @@
-#include "control/terrain_awareness.hpp"
+#include "control/footholds/terrain_awareness.hpp"
 
 #include "control/scaled_defaults.hpp"
 

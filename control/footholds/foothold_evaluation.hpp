@@ -28,7 +28,7 @@
 //    limits. Closed form (HFE and KFE axes parallel, checked at construction; otherwise the
 //    bounded numeric solveLegIk is used): same answer as solveLegIk (tests, every cell).
 //  - g_f foot frontal collision (bit 4): the swing path from the lift-off point to the
-//    candidate, a half ellipse in H (control/swing.hpp) with the step height h_s above the
+//    candidate, a half ellipse in H (control/gait/swing.hpp) with the step height h_s above the
 //    chord between the two foot centres: p(theta) = p_L + (p_T - p_L)(1 - cos theta)/2 +
 //    h_s sin(theta) z, sampled at theta_k = pi k / N, k = 1..N-1 (N = swing_samples; lift-off
 //    and touchdown excluded: resting contact is g_t's business). Collision if the foot

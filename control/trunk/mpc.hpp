@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "control/gait.hpp"
-#include "control/workspace.hpp"
+#include "control/gait/gait.hpp"
+#include "control/trunk/workspace.hpp"
 #include "core/settings.hpp"
 #include "core/types.hpp"
 #include <Eigen/Sparse>

@@ -15,7 +15,7 @@
 #include <array>
 #include <string>
 
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 #include "models/kinematics.hpp"
 #include "terrain/terrain.hpp"
 

@@ -1,4 +1,4 @@
-#include "control/gait.hpp"
+#include "control/gait/gait.hpp"
 
 #include <algorithm>
 #include <cmath>

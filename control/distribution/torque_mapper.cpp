@@ -1,4 +1,4 @@
-#include "control/torque_mapper.hpp"
+#include "control/distribution/torque_mapper.hpp"
 
 #include "core/error.hpp"
 

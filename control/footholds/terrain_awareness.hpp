@@ -3,7 +3,7 @@
 // terrain-aware contact sequence (5.3) on a known map.
 #include <memory>
 
-#include "control/foothold_evaluation.hpp"
+#include "control/footholds/foothold_evaluation.hpp"
 #include "control/locomotion_controller.hpp"
 
 namespace trotlab {

@@ -1,4 +1,4 @@
-#include "control/workspace.hpp"
+#include "control/trunk/workspace.hpp"
 
 #include <algorithm>
 

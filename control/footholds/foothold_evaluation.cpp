@@ -1,4 +1,4 @@
-#include "control/foothold_evaluation.hpp"
+#include "control/footholds/foothold_evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "control/swing.hpp"
+#include "control/gait/swing.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,0 +1,114 @@
+#include "control/trunk/mpc_trunk_controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace trotlab {
+
+MpcTrunkController::MpcTrunkController(std::unique_ptr<MpcController> mpc,
+                                       const MpcSettings& settings, double task_rate,
+                                       PdTrunkController& fallback)
+    : mpc_(std::move(mpc)), rate_(settings.rate), task_rate_(task_rate), fallback_(fallback) {
+  ticks_per_solve_ = std::max(1, static_cast<int>(std::lround(task_rate / settings.rate)));
+  measured_latency_ = settings.latency == "measured";
+  fixed_latency_ = measured_latency_ ? 0.0 : std::stod(settings.latency);  // checked by the caller
+}
+
+void MpcTrunkController::reset() {
+  have_solution_ = false;
+  pending_.reset();
+  log_.clear();
+  w_mpc_ = Wrench{};
+}
+
+TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
+  const ControllerInput& in = *c.in;
+  const Data& data = *c.data;
+  TrunkCommand cmd;
+  const bool solve_now = !pending_ && (!have_solution_ || c.tick % ticks_per_solve_ == 0);
+  bool applied_now = false;
+  if (solve_now) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MpcInput mi;
+    mi.gait_time = in.gait_time;
+    mi.walking = in.walking;
+    const Mat3& R_WB = c.R_WB;
+    mi.rpy = Vec3(std::atan2(R_WB(2, 1), R_WB(2, 2)), std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0)),
+                  std::atan2(R_WB(1, 0), R_WB(0, 0)));
+    mi.p_WC = data.p_WC;
+    mi.v_WC = data.v_WC;
+    mi.w_WB = in.x.u.head<3>();
+    mi.v_WB = in.x.u.segment<3>(3);
+    mi.p_WB = in.x.p_WB;
+    mi.stance = c.stance;
+    mi.p_contact = c.p_contact;
+    mi.next_foothold = c.next_foothold;
+    mi.has_next_foothold = in.walking;
+    mi.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
+    mi.yaw_rate = in.walking ? in.command.yaw_rate : 0.0;
+    const MpcProblem pb = mpc_->buildProblem(mi);
+    MpcResult r = mpc_->solve(pb);
+    cmd.mpc_solved = true;
+    MpcSolveRecord rec;
+    rec.t = in.t;
+    rec.status = r.status;
+    rec.variables = r.qp_variables;
+    rec.iterations = r.qp_iterations;
+    rec.dt = pb.dt;
+    rec.solve_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (logging_) {
+      rec.x_ref = pb.x_ref;
+      rec.x_pred = r.status == QpStatus::Solved ? r.x_pred
+                   : have_solution_            ? last_.x_pred
+                                               : std::vector<MpcState>{};
+    }
+    if (r.status == QpStatus::Solved) {
+      const double latency = measured_latency_ ? rec.solve_time : fixed_latency_;
+      pending_ = PendingPlan{std::move(r), in.t, in.t + latency, latency};
+    } else {
+      rec.fallback = true;
+    }
+    log_.push_back(std::move(rec));
+  }
+  if (pending_ && in.t + 1e-9 >= pending_->t_apply) {
+    // The plan's latency has passed: it replaces the one in use, indexed from the time of
+    // the state it was solved from.
+    last_ = std::move(pending_->result);
+    t_solution_ = pending_->t_state;
+    plan_latency_ = pending_->latency;
+    have_solution_ = true;
+    applied_now = true;
+    pending_.reset();
+  }
+  // (5.23) from the input in force now: the newest solution's first input, or, after a
+  // failed solve, the last good solution shifted to the current time.
+  std::array<Vec3, kNumLegs> F;
+  F.fill(Vec3::Zero());
+  cmd.source = 1;
+  bool ok = have_solution_;
+  if (ok) {
+    const int j = static_cast<int>(std::floor((in.t - t_solution_) / mpc_->getSamplingTime() + 1e-9));
+    // An open-loop plan goes stale: it is used for two MPC periods at most.
+    const double age = in.t - t_solution_;
+    if (j >= static_cast<int>(last_.forces.size()) || age > 2.0 / rate_ + plan_latency_ + 1e-9) {
+      ok = false;
+    } else {
+      F = last_.forces[j];
+      if (j > 0 || (solve_now && log_.back().fallback)) cmd.source = 2;
+    }
+  }
+  if (!ok) {
+    // No usable MPC solution: the baseline PD trunk controller with gravity compensation.
+    w_mpc_ = fallback_.calcWrench(c, 1.0 / task_rate_, true);
+    cmd.source = 3;
+  } else if (solve_now || applied_now || cmd.source == 2) {
+    // Held (zero-order hold) until the next solve: w_MPC about the CoM at solve time.
+    w_mpc_ = calcMpcWrench(F, c.p_contact, data.p_WC);
+  }
+  cmd.w_d = w_mpc_;
+  return cmd;
+}
+
+}  // namespace trotlab

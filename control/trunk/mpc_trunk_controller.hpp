@@ -1,0 +1,62 @@
+#pragma once
+// The MPC as a trunk controller (5.22)-(5.23): solves at mpc.rate, holds the plan's first
+// input (optionally after a latency), falls back to the last plan shifted and then to the PD
+// trunk controller with gravity compensation.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "control/trunk/mpc.hpp"
+#include "control/trunk/pd_trunk_controller.hpp"
+
+namespace trotlab {
+
+/// One MPC solve, for logs (Fig. 5.4) and statistics.
+struct MpcSolveRecord {
+  double t = 0.0;
+  QpStatus status = QpStatus::Solved;
+  int variables = 0, iterations = 0;
+  double solve_time = 0.0;  ///< [s] wall clock of build + solve
+  double dt = 0.0;          ///< sampling time [s]
+  std::vector<MpcState> x_ref, x_pred;
+  bool fallback = false;    ///< the controller used a fallback after this solve
+};
+
+class MpcTrunkController final : public TrunkController {
+ public:
+  /// `fallback`: the PD controller used when no plan is usable (it must outlive this).
+  /// task_rate [Hz]: control ticks per second (settings.rate divides it).
+  MpcTrunkController(std::unique_ptr<MpcController> mpc, const MpcSettings& settings,
+                     double task_rate, PdTrunkController& fallback);
+  void reset();
+  TrunkCommand calcCommand(const TrunkContext& c) override;
+  /// The MPC wrench in use (5.23), held between solves [N, N m].
+  const Wrench& getHeldWrench() const { return w_mpc_; }
+  MpcController& mpc() { return *mpc_; }
+  const std::vector<MpcSolveRecord>& getLog() const { return log_; }
+  void setLogging(bool on) { logging_ = on; }
+
+ private:
+  std::unique_ptr<MpcController> mpc_;
+  double rate_, task_rate_;
+  PdTrunkController& fallback_;
+  int ticks_per_solve_ = 10;
+  bool measured_latency_ = false;
+  double fixed_latency_ = 0.0;  ///< [s]
+  bool have_solution_ = false;
+  double t_solution_ = 0.0;     ///< [s] time of the state the plan in use was solved from
+  double plan_latency_ = 0.0;   ///< [s] latency of the plan in use
+  MpcResult last_;
+  /// A solved plan waiting for its latency to pass (mpc.latency); no new solve starts
+  /// while one is pending, as a solver busy on a robot.
+  struct PendingPlan {
+    MpcResult result;
+    double t_state = 0.0, t_apply = 0.0, latency = 0.0;
+  };
+  std::optional<PendingPlan> pending_;
+  Wrench w_mpc_;
+  bool logging_ = false;
+  std::vector<MpcSolveRecord> log_;
+};
+
+}  // namespace trotlab
