@@ -1,4 +1,4 @@
-add_library(trotlab_analysis STATIC leg_inertia.cpp plot.cpp rollout_report.cpp studies.cpp margin_study.cpp
+add_library(trotlab_analysis STATIC disturbance.cpp leg_inertia.cpp plot.cpp rollout_report.cpp studies.cpp margin_study.cpp
   settings_file.cpp rollout_metrics.cpp batch.cpp spec_reading.cpp sweep.cpp replay.cpp)
 target_link_libraries(trotlab_analysis PUBLIC trotlab_sim trotlab_control trotlab_models trotlab_core)
 # Provenance: the version and the commit the build came from (refreshed at each configure,

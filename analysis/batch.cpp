@@ -74,7 +74,7 @@ RolloutJob RolloutJobBuilder::build(const Settings& st, const std::string& label
     throw InputError(std::string(rs.log_mpc ? "--mpc-log (rollout.log_mpc)"
                                             : "--export-qp (rollout.export_qp_at)") +
                      " has no effect: controller " + st.controller +
-                     " and its switches do not run the MPC (C4-C6 do)");
+                     " and its switches do not run the MPC (C4-C7 do)");
   }
   if (rs.export_qp_at >= 0.0 && rs.export_qp_at > rs.settle + rs.duration) {
     throw InputError("--export-qp (rollout.export_qp_at) = " + fmt(rs.export_qp_at) +

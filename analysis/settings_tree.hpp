@@ -92,7 +92,7 @@ struct DatasetSettings {
 /// The top-level keys `trotlab rollout` takes (a study's per-run settings hold these).
 inline const std::vector<std::string> kRolloutSections{
     "robot", "controller", "scenario", "control_rate", "pushes", "switches", "command", "gait",
-    "trunk", "mapper", "legs", "ik", "mpc", "footholds", "swing_reach", "plant", "rollout"};
+    "trunk", "mapper", "legs", "ik", "mpc", "wbc", "footholds", "swing_reach", "plant", "rollout"};
 
 struct Settings {
   std::string robot = "hyqreal";
@@ -121,7 +121,7 @@ struct Settings {
   void visit(V& v) {
     v.text("robot", robot, "hyq, hyqreal or a URDF path (studies also: all)");
     v.choice("controller", controller, configurationNames(),
-             "configuration of a rollout (C1 = QP+LI+GC ... C6 = MPC)");
+             "configuration of a rollout (C1 = QP+LI+GC ... C6 = MPC, C7 = MPC+WBC, C8 = PD+GC+WBC)");
     v.list("controllers", controllers, "configurations a study compares (terrain, push)");
     v.text("scenario", scenario, "terrain scenario YAML (\"\": flat ground)");
     v.choice("leg", leg, {"LF", "RF", "LH", "RH"}, "leg of the foothold tools and margin study");
@@ -138,6 +138,7 @@ struct Settings {
     v.section("legs", control.legs);
     v.section("ik", control.ik);
     v.section("mpc", control.mpc);
+    v.section("wbc", control.wbc);
     v.section("footholds", footholds);
     v.section("swing_reach", swing_reach);
     v.section("plant", plant);

@@ -30,7 +30,7 @@ void runRolloutCommand(const Settings& st, const std::map<std::string, std::stri
       if (key.rfind("mpc.", 0) == 0) {
         std::fprintf(stderr,
                      "trotlab: warning: %s (%s) has no effect: controller %s and its switches "
-                     "do not run the MPC (C4-C6 do)\n",
+                     "do not run the MPC (C4-C7 do)\n",
                      where.c_str(), key.c_str(), st.controller.c_str());
       }
     }
@@ -63,7 +63,7 @@ void addRolloutCommand(CLI::App& app) {
   opts->shorthand("--robot", "robot", "hyq, hyqreal or a path to a URDF quadruped");
   opts->shorthand("--controller", "controller",
                   "C1 = QP+LI+GC, C2 = QP+LI+GC+IC, C3 = QP+LI+IC, C4 = LI+IC+MPC, C5 = IC+MPC, "
-                  "C6 = MPC");
+                  "C6 = MPC, C7 = MPC+WBC, C8 = PD+GC+WBC (whole-body control)");
   opts->shorthand("--gait", "gait.sequence", "gait sequence G");
   opts->shorthand("--vf", "command.vf", "forward velocity command V_f");
   opts->shorthand("--vy", "command.vy", "lateral velocity command");

@@ -5,5 +5,5 @@ add_library(trotlab_control STATIC
   footholds/foothold_evaluation.cpp footholds/terrain_awareness.cpp
   trunk/workspace.cpp trunk/trunk_reference.cpp trunk/pd_trunk_controller.cpp trunk/mpc.cpp
   trunk/mpc_trunk_controller.cpp
-  distribution/torque_mapper.cpp distribution/mapper_distribution.cpp)
+  distribution/torque_mapper.cpp distribution/mapper_distribution.cpp distribution/wbc.cpp)
 target_link_libraries(trotlab_control PUBLIC trotlab_models trotlab_qp trotlab_terrain trotlab_core)

@@ -1,6 +1,7 @@
 #pragma once
 // The locomotion controller's settings: one section per component.
 #include "control/distribution/torque_mapper.hpp"
+#include "control/distribution/wbc.hpp"
 #include "control/gait/gait.hpp"
 #include "control/leg_settings.hpp"
 #include "control/trunk/mpc.hpp"
@@ -16,6 +17,7 @@ struct ControllerSettings {
   LegGainSettings legs;
   IkSettings ik;
   MpcSettings mpc;
+  WbcSettings wbc;
   /// [Hz] control ticks per second (the MPC rate divides it); auto: scaled with the robot
   double task_rate = kAuto;
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "control/distribution/mapper_distribution.hpp"
+#include "control/distribution/wbc.hpp"
 #include "control/scaled_defaults.hpp"
 #include "control/trunk/workspace.hpp"
 #include "core/error.hpp"
@@ -34,6 +35,7 @@ std::string findControllerSettingsError(const ControllerSettings& s, const Contr
     checkSettings(t.legs, "legs.");
     checkSettings(t.ik, "ik.");
     checkSettings(t.mpc, "mpc.");
+    checkSettings(t.wbc, "wbc.");
     checkRange("task rate", t.task_rate, "Hz", Range::closed(1.0, 1e4).orAuto());
   } catch (const InputError& e) {
     return e.what();
@@ -123,6 +125,8 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
   mpc_controller->setHeightBounds(com_above_foot);
   mpc_trunk_ = std::make_unique<MpcTrunkController>(std::move(mpc_controller), mpc, s.task_rate, *pd_);
   mapper_ = std::make_unique<MapperDistribution>(model_, s.mapper, s.legs);
+  wbc_ = std::make_unique<WholeBodyController>(model_, s.mapper, s.legs, s.wbc,
+                                               model_->getTotalMass(), I_B_);
   reset(x);
 }
 
@@ -239,7 +243,7 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
   di.qd_d = out_.qd_d;
   di.qdd_d = out_.qdd_d;
   di.leg_impedance = config_.li;
-  mapper_->calcTorques(di, out_);
+  (config_.wbc ? wbc_ : mapper_)->calcTorques(di, out_);
   return out_;
 }
 

@@ -8,7 +8,7 @@
 //   the trunk controller (control/trunk): PD (2.15)-(2.16) or MPC (5.22)-(5.23), a desired
 //     wrench; leg inertia compensation (5.26)-(5.27) where the configuration has IC;
 //   the wrench distribution (control/distribution): torque mapper and leg control
-//     (5.2)-(5.3), joint torques.
+//     (5.2)-(5.3), or whole-body control (C7, C8); joint torques.
 #include <array>
 #include <memory>
 #include <vector>
@@ -93,7 +93,8 @@ class LocomotionController {
   TouchdownRecorder touchdowns_;
   std::unique_ptr<PdTrunkController> pd_;
   std::unique_ptr<MpcTrunkController> mpc_trunk_;
-  std::unique_ptr<WrenchDistribution> mapper_;
+  std::unique_ptr<WrenchDistribution> mapper_;  ///< torque mapper + leg control
+  std::unique_ptr<WrenchDistribution> wbc_;     ///< whole-body control (C7, C8)
   double last_t_ = 0.0;
   long tick_ = 0;
   ControllerOutput out_;

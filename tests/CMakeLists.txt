@@ -1,7 +1,7 @@
 add_executable(trotlab_tests test_dynamics.cpp test_gait.cpp test_models.cpp test_qp.cpp
   test_plant.cpp test_rollout.cpp test_mpc.cpp test_terrain.cpp test_footholds.cpp test_sparse_qp.cpp
   test_output_files.cpp test_input_files.cpp test_parallel.cpp test_fuzz.cpp test_batch.cpp test_sweep.cpp test_tune.cpp
-  test_settings.cpp test_riccati_qp.cpp test_srb_plant.cpp)
+  test_settings.cpp test_riccati_qp.cpp test_srb_plant.cpp test_wbc.cpp)
 target_compile_definitions(trotlab_tests PRIVATE TROTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(trotlab_tests PRIVATE trotlab_lib GTest::gtest GTest::gtest_main)
 trotlab_uses_simbody(trotlab_tests)

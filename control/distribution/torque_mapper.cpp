@@ -18,6 +18,25 @@ void tangents(const Vec3& n, Vec3& t1, Vec3& t2) {
 }
 }  // namespace
 
+int addContactForceRows(const TorqueMapperSettings& s, const Vec3& normal, int col, int row,
+                        Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  const Vec3 nn = normal.normalized();
+  Vec3 t1, t2;
+  tangents(nn, t1, t2);
+  // Friction pyramid: mu F.n -+ F.t >= 0 for both tangents.
+  for (const Vec3& t : {t1, t2}) {
+    A.block<1, 3>(row, col) = (s.friction * nn - t).transpose();
+    b[row++] = 0.0;
+    A.block<1, 3>(row, col) = (s.friction * nn + t).transpose();
+    b[row++] = 0.0;
+  }
+  A.block<1, 3>(row, col) = nn.transpose();  // F.n >= F_min
+  b[row++] = s.f_min;
+  A.block<1, 3>(row, col) = -nn.transpose();  // -F.n >= -F_max
+  b[row++] = -s.f_max;
+  return row;
+}
+
 QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
                               const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
                               const std::array<bool, kNumLegs>& stance,
@@ -53,18 +72,7 @@ QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
   col = 0;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (!stance[leg]) continue;
-    const Vec3 nn = normals[leg].normalized();
-    Vec3 t1, t2;
-    tangents(nn, t1, t2);
-    // Friction pyramid: mu F.n -+ F.t >= 0 for both tangents.
-    for (const Vec3& t : {t1, t2}) {
-      qp.A_in.block<1, 3>(row++, col) = (s.friction * nn - t).transpose();
-      qp.A_in.block<1, 3>(row++, col) = (s.friction * nn + t).transpose();
-    }
-    qp.A_in.block<1, 3>(row, col) = nn.transpose();  // F.n >= F_min
-    qp.b_in[row++] = s.f_min;
-    qp.A_in.block<1, 3>(row, col) = -nn.transpose();  // -F.n >= -F_max
-    qp.b_in[row++] = -s.f_max;
+    row = addContactForceRows(s, normals[leg], col, row, qp.A_in, qp.b_in);
     if (limits) {
       // -tau_max <= -J^T F + bias <= tau_max, per joint.
       const Mat3 JT = limits->J[leg].transpose();

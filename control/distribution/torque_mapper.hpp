@@ -63,6 +63,12 @@ TorqueMapperResult solveTorqueMapper(const TorqueMapperSettings& s, const Wrench
                                      const std::array<Vec3, kNumLegs>& normals,
                                      const ActuatorLimits* limits = nullptr);
 
+/// Writes one stance foot's friction pyramid and normal-force bounds of (5.2) on its force
+/// F, the columns [col, col + 3) of A, as the 6 rows A x >= b from `row` on (A zero there
+/// already); returns the next row.
+int addContactForceRows(const TorqueMapperSettings& s, const Vec3& normal, int col, int row,
+                        Eigen::MatrixXd& A, Eigen::VectorXd& b);
+
 /// Builds the QP of (5.2) (for tests and export); variables are the stance feet's forces.
 QpProblem buildTorqueMapperQp(const TorqueMapperSettings& s, const Wrench& w_d,
                               const std::array<Vec3, kNumLegs>& p_WF, const Vec3& p_WC,
