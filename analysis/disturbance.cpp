@@ -68,10 +68,17 @@ std::vector<Vec6> calcTrunkDisturbanceAt(const Model& model, Data& data, const M
   return w;
 }
 
+double calcSupportLineMoment(const Vec6& w, const Vec3& p_WC, const Vec3& p_1, const Vec3& p_2) {
+  const Vec3 n = (p_2 - p_1).normalized();
+  // Moment about p_1: m_1 = m_C + (p_WC - p_1) x f; its component along the line.
+  return n.dot(w.tail<3>() + (p_WC - p_1).cross(w.head<3>()));
+}
+
 TrunkDisturbance calcTrunkDisturbance(const Model& model, const RolloutResult& r, double from,
                                       double to) {
   TrunkDisturbance d;
   std::vector<Vec6> sum2(kCount, Vec6::Zero());
+  std::array<double, 3> line2{0.0, 0.0, 0.0};
   Data data(model);
   // The MPC's single rigid body: total mass, composite inertia at the nominal pose.
   RobotState x0;
@@ -86,6 +93,25 @@ TrunkDisturbance calcTrunkDisturbance(const Model& model, const RolloutResult& r
     const std::vector<Vec6> w = calcTrunkDisturbanceAt(model, data, I_B, s, next);
     for (int i = 0; i < kCount; ++i) sum2[i] += w[i].cwiseAbs2();
     ++d.ticks;
+    std::vector<Vec3> feet;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (s.ctrl.stance[leg]) {
+        feet.push_back(s.ctrl.p_WF[leg] - model.description().legs[leg].foot_radius * Vec3::UnitZ());
+      }
+    }
+    if (feet.size() == 2) {
+      const double a = calcSupportLineMoment(w[kTrunk], data.p_WC, feet[0], feet[1]);
+      const double b = calcSupportLineMoment(w[kIc], data.p_WC, feet[0], feet[1]);
+      line2[0] += a * a;
+      line2[1] += b * b;
+      line2[2] += (a + b) * (a + b);
+      ++d.line_ticks;
+    }
+  }
+  if (d.line_ticks > 0) {
+    d.rms_line_trunk = std::sqrt(line2[0] / d.line_ticks);
+    d.rms_line_ic = std::sqrt(line2[1] / d.line_ticks);
+    d.rms_line_total = std::sqrt(line2[2] / d.line_ticks);
   }
   d.rms.assign(kCount, Vec6::Zero());
   if (d.ticks > 0) {
@@ -102,6 +128,9 @@ std::vector<std::string> disturbanceHeaders() {
       h.push_back("rms_" + q + "_" + comps[c] + (c < 3 ? "[N]" : "[N*m]"));
     }
   }
+  for (const char* q : {"w_trunk", "w_ic", "w_trunk_plus_ic"}) {
+    h.push_back(std::string("rms_support_line_moment_") + q + "[N*m]");
+  }
   return h;
 }
 
@@ -109,6 +138,9 @@ std::vector<std::string> disturbanceCells(const TrunkDisturbance& d) {
   std::vector<std::string> cells;
   for (const Vec6& v : d.rms) {
     for (int c = 0; c < 6; ++c) cells.push_back(formatNumber(v[c], 6));
+  }
+  for (double x : {d.rms_line_trunk, d.rms_line_ic, d.rms_line_total}) {
+    cells.push_back(formatNumber(x, 6));
   }
   return cells;
 }

@@ -35,6 +35,11 @@ struct TrunkDisturbance {
   /// the order of disturbanceQuantities() [N, N m].
   std::vector<Vec6> rms;
   long ticks = 0;
+  /// On ticks with two stance feet, the moment about the line through their contact points
+  /// that the wrench asks for: no contact force there can make it. RMS over those ticks of
+  /// w_trunk's, w_ic's and their sum's [N m], and the ticks.
+  double rms_line_trunk = 0.0, rms_line_ic = 0.0, rms_line_total = 0.0;
+  long line_ticks = 0;
   /// RMS of the force's and the moment's norm of quantity i [N], [N m].
   double rmsForce(int i) const;
   double rmsMoment(int i) const;
@@ -45,6 +50,9 @@ struct TrunkDisturbance {
 /// frame; data: scratch for `model`.
 std::vector<Vec6> calcTrunkDisturbanceAt(const Model& model, Data& data, const Mat3& I_B,
                                          const RolloutSample& s, const RolloutSample& next);
+
+/// The moment of wrench w (about p_WC) about the line through p_1 and p_2 [N m].
+double calcSupportLineMoment(const Vec6& w, const Vec3& p_WC, const Vec3& p_1, const Vec3& p_2);
 
 /// The decomposition over the ticks in [from, to] of a rollout on `model`.
 TrunkDisturbance calcTrunkDisturbance(const Model& model, const RolloutResult& r, double from,

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "analysis/batch.hpp"
+#include "analysis/disturbance.hpp"
 #include "analysis/plot.hpp"
 #include "analysis/replay.hpp"
 #include "analysis/rollout_report.hpp"
@@ -115,7 +116,7 @@ void executeAll(std::vector<Run>& runs, const StudySettings& s) {
 
 std::string tableRow(const char* fmt_, ...) __attribute__((format(printf, 1, 2)));
 std::string tableRow(const char* fmt_, ...) {
-  char buf[512];
+  char buf[1024];
   va_list ap;
   va_start(ap, fmt_);
   std::vsnprintf(buf, sizeof buf, fmt_, ap);
@@ -130,16 +131,17 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   const std::string started = nowUtc();
   const StudySettings& s = st.study;
   const std::vector<std::string> configs = configurationNames();
+  // The thesis' protocol: one continuous trot switching C1 -> C2 -> ... -> C6.
+  const std::vector<std::string> protocol(configs.begin(), configs.begin() + 6);
   RolloutJobBuilder builder;
   const Settings plain = plainRollout(st);
   std::vector<Run> runs;
   for (const auto& robot : robots) {
     for (const auto& c : configs) runs.push_back(makeRun(builder, plain, robot, c, c));
-    // The thesis' protocol: one continuous trot switching C1 -> C2 -> ... -> C6.
     Settings p = plain;
-    p.rollout.duration = s.segment * configs.size();
-    for (std::size_t i = 1; i < configs.size(); ++i) {
-      p.switches.push_back(configs[i] + "@" +
+    p.rollout.duration = s.segment * protocol.size();
+    for (std::size_t i = 1; i < protocol.size(); ++i) {
+      p.switches.push_back(protocol[i] + "@" +
                            formatShortestNumber(p.rollout.settle + s.segment * i));
     }
     runs.push_back(makeRun(builder, p, robot, "C1", "protocol"));
@@ -149,10 +151,18 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
   ensureOutputDirectory(dir);
   std::vector<std::string> header{"robot", "run", "configuration", "components"};
   for (const auto& h : metricHeaders(true, false)) header.push_back(h);
+  const std::size_t disturbance_col = header.size() + 1;  // 1-based
+  for (const auto& h : disturbanceHeaders()) header.push_back(h);
   CsvWriter csv(dir / "compensation_summary.csv", header);
   std::string text = tableRow("%-8s %-9s %-4s %-14s %-6s %9s %9s %9s %9s %9s %9s %9s\n",
                               "robot", "run", "cfg", "components", "status", "rmsVerr",
                               "maxVerr", "rmsRoll", "rmsPitch", "rms|wl|", "max|wl|", "meanVx");
+  std::string disturbance_text = tableRow(
+      "\ntrunk disturbance, RMS: horizontal force |f_xy| [N] | roll/pitch moment |m_xy| [N m]"
+      " | moment about the two-foot support line asked by w_trunk, w_ic, both [N m]\n"
+      "%-8s %-9s %-4s %8s %8s %8s %8s %8s %8s | %7s %7s %7s %7s %7s %7s | %7s %7s %7s\n",
+      "robot", "run", "cfg", "resid", "e_map", "w_li", "e_ic", "e_plant", "w_l_a", "resid",
+      "e_map", "w_li", "e_ic", "e_plant", "w_l_a", "trunk", "ic", "both");
   auto addRow = [&](const Run& run, const std::string& config, const std::string& kind,
                     double from, double to) {
     RolloutMetrics m = calcRolloutMetrics(run.result(), run.model().getNominalTrunkHeight(),
@@ -164,7 +174,19 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
     const std::string comp = findConfiguration(config).describe();
     std::vector<std::string> cells{run.robot, kind, config, comp};
     for (auto& c : metricCells(m, true, false)) cells.push_back(std::move(c));
+    const TrunkDisturbance d = calcTrunkDisturbance(run.model(), run.result(), from, to);
+    for (auto& c : disturbanceCells(d)) cells.push_back(std::move(c));
     csv.rowCells(cells);
+    // Horizontal force and roll/pitch moment, the components that move the velocity and
+    // the attitude.
+    auto fxy = [&](int q) { return d.rms[q].head<2>().norm(); };
+    auto mxy = [&](int q) { return d.rms[q].segment<2>(3).norm(); };
+    disturbance_text += tableRow(
+        "%-8s %-9s %-4s %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f"
+        " | %7.1f %7.1f %7.1f\n",
+        run.robot.c_str(), kind.c_str(), config.c_str(), fxy(10), fxy(7), fxy(5), fxy(8),
+        fxy(9), fxy(3), mxy(10), mxy(7), mxy(5), mxy(8), mxy(9), mxy(3), d.rms_line_trunk,
+        d.rms_line_ic, d.rms_line_total);
     text += tableRow("%-8s %-9s %-4s %-14s %-6s %9.4f %9.4f %9.5f %9.5f %9.2f %9.2f %9.4f\n",
                      run.robot.c_str(), kind.c_str(), config.c_str(), comp.c_str(),
                      toString(m.status), m.rms_verr, m.max_verr, m.rms_roll, m.rms_pitch,
@@ -175,10 +197,10 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
     if (run.job.switches.empty()) {
       addRow(run, run.config, "separate", run.result().metrics_start, rs.settle + rs.duration);
     } else {
-      for (std::size_t i = 0; i < configs.size(); ++i) {
+      for (std::size_t i = 0; i < protocol.size(); ++i) {
         const double t0 = rs.settle + s.segment * i +
                           (i == 0 ? std::max(rs.ramp, s.transition) : s.transition);
-        addRow(run, configs[i], "protocol", t0, rs.settle + s.segment * (i + 1) - 1e-6);
+        addRow(run, protocol[i], "protocol", t0, rs.settle + s.segment * (i + 1) - 1e-6);
       }
     }
   }
@@ -200,10 +222,25 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
                {{"csv", (dir / "compensation_summary.csv").string()}, {"robots", names},
                 {"vcol", col("rms_verr[m/s]")}, {"rcol", col("rms_roll[rad]")},
                 {"pcol", col("rms_pitch[rad]")},
-                {"title", "leg-inertia compensation: C1-C6, separate runs (" +
+                {"title", "leg-inertia compensation: C1-C8, separate runs (" +
                               formatNumber(st.rollout.duration, 4) + " s at " +
                               formatNumber(st.rollout.command.v_H.x(), 3) + " m/s)"}},
                dir / "compensation_bars.png");
+    // Where the trunk disturbance comes from, per configuration (the decomposition's
+    // horizontal force and roll/pitch moment).
+    const std::vector<std::string>& q = disturbanceQuantities();
+    auto qcol = [&](const std::string& name) {  // 1-based column of the quantity's fx
+      return std::to_string(disturbance_col +
+                            6 * (std::find(q.begin(), q.end(), name) - q.begin()));
+    };
+    renderPlot("compensation_disturbance.gp",
+               {{"csv", (dir / "compensation_summary.csv").string()}, {"robots", names},
+                {"cols", qcol("residual") + " " + qcol("e_map") + " " + qcol("w_li") + " " +
+                             qcol("e_ic") + " " + qcol("e_plant") + " " + qcol("w_l_a")},
+                {"title", "trunk disturbance by link of the chain, separate runs (RMS over " +
+                              formatNumber(st.rollout.duration, 4) + " s at " +
+                              formatNumber(st.rollout.command.v_H.x(), 3) + " m/s)"}},
+               dir / "compensation_disturbance.png");
   }
   for (const auto& robot : robots) {
     const std::string name = Model::load(robot)->name();
@@ -212,10 +249,10 @@ std::string runCompensationStudy(const std::vector<std::string>& robots, const S
         [&](const Run& r) { return r.robot == name && r.job.switches.empty(); });
     renderPlot("compensation.gp",
                {{"csvs", in.csvs}, {"names", in.names},
-                {"title", name + ": velocity error, C1-C6"}},
+                {"title", name + ": velocity error, C1-C8"}},
                dir / ("compensation_" + name + ".png"));
   }
-  return text;
+  return text + disturbance_text;
 }
 
 std::string runTerrainStudy(const std::vector<std::string>& robots, const Settings& st,

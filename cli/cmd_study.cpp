@@ -76,10 +76,12 @@ void addStudyCommand(CLI::App& app) {
   {
     CLI::App* comp = study->add_subcommand(
         "compensation",
-        "Leg-inertia compensation: trot on flat ground under every configuration C1-C6 "
+        "Leg-inertia compensation: trot on flat ground under every configuration C1-C8 "
         "(separate runs of equal length after settling) and the switching protocol C1 -> ... "
         "-> C6; per robot and configuration RMS/max velocity error, RMS roll/pitch, RMS/max "
-        "|w_l|; CSV and settings per run, a PNG of the velocity error per robot.");
+        "|w_l| and the trunk disturbance decomposed along the control chain "
+        "(compensation_summary.csv, compensation_disturbance.png); CSV and settings per run, "
+        "a PNG of the velocity error per robot.");
     Settings d;
     d.robot = "all";
     d.rollout.command.v_H.x() = 0.5;
@@ -176,7 +178,7 @@ void addStudyCommand(CLI::App& app) {
         "on both plants (mismatch_<robot>.png); CSV and settings per run.");
     Settings d;
     d.robot = "all";
-    d.controllers = configurationNames();
+    d.controllers = {"C1", "C2", "C3", "C4", "C5", "C6"};  // the thesis' configurations
     d.rollout.command.v_H.x() = 0.5;
     auto o = std::make_shared<SettingsOptions>(*mis, d, studySections({"controllers"}));
     o->shorthand("--robot", "robot", "hyq, hyqreal, all or a URDF path");

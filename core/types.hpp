@@ -32,6 +32,13 @@ enum Leg : int { LF = 0, RF = 1, LH = 2, RH = 3 };
 inline constexpr std::array<std::string_view, kNumLegs> kLegNames{"LF", "RF", "LH", "RH"};
 inline constexpr std::array<std::string_view, kJointsPerLeg> kJointNames{"HAA", "HFE", "KFE"};
 
+/// The cross-product matrix: skew(a) b = a x b.
+inline Mat3 skew(const Vec3& a) {
+  Mat3 S;
+  S << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return S;
+}
+
 inline constexpr bool isFront(int leg) { return leg == LF || leg == RF; }
 inline constexpr bool isLeft(int leg) { return leg == LF || leg == LH; }
 

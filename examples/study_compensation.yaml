@@ -1,5 +1,5 @@
 # Leg-inertia compensation study (thesis 5.5): HyQ and HyQReal trotting on flat ground at
-# 0.5 m/s, f_s = 1.4 Hz, D_f = 0.6, under C1-C6 (separate 10 s runs) and the switching
+# 0.5 m/s, f_s = 1.4 Hz, D_f = 0.6, under C1-C8 (separate 10 s runs) and the switching
 # protocol C1 -> C6 (5 s each):
 #   trotlab study compensation --config examples/study_compensation.yaml --out out/compensation
 robot: all

@@ -1,8 +1,8 @@
 # Push study (thesis 5.5): HyQReal trotting at 0.5 m/s, three pushes of 700 N for 0.1 s
-# along trunk x at 3, 5 and 7 s, C1 against C5:
+# along trunk x at 3, 5 and 7 s, under every configuration C1-C8:
 #   trotlab study push --config examples/study_push.yaml --out out/push
 robot: hyqreal
-controllers: [C1, C5]
+controllers: [C1, C2, C3, C4, C5, C6, C7, C8]
 command:
   vf: 0.5
 gait:

@@ -1,5 +1,5 @@
 # The compensation study's answer: RMS velocity error, roll and pitch of each configuration
-# C1-C6 (its separate run), one bar per robot.
+# C1-C8 (its separate run), one bar per robot.
 # Variables: csv (compensation_summary.csv), vcol, rcol, pcol (its rms_verr, rms_roll and
 # rms_pitch columns), robots (names), title, out (PNG).
 set datafile separator ','
@@ -10,8 +10,8 @@ set grid ytics
 set key outside right top
 set style fill solid 0.8 noborder
 set boxwidth 0.8 / words(robots)
-set xrange [0.4:6.6]
-set xtics ("C1\nQP+LI+GC" 1, "C2\nQP+LI+GC+IC" 2, "C3\nQP+LI+IC" 3, "C4\nLI+IC+MPC" 4, "C5\nIC+MPC" 5, "C6\nMPC" 6)
+set xrange [0.4:8.6]
+set xtics ("C1\nQP+LI+GC" 1, "C2\nQP+LI+GC+IC" 2, "C3\nQP+LI+IC" 3, "C4\nLI+IC+MPC" 4, "C5\nIC+MPC" 5, "C6\nMPC" 6, "C7\nMPC+WBC" 7, "C8\nPD+GC+WBC" 8)
 set yrange [0:*]
 set lmargin 12
 set rmargin 16

@@ -23,6 +23,7 @@ step "compensation study"
   --out "$OUT/compensation" >/dev/null
 keep "$OUT/compensation/compensation_bars.png" compensation_bars.png
 keep "$OUT/compensation/compensation_hyqreal.png" compensation_hyqreal.png
+keep "$OUT/compensation/compensation_disturbance.png" compensation_disturbance.png
 keep "$OUT/compensation/hyq_protocol_rollout.png" hyq_protocol_rollout.png
 
 step "push study"

@@ -463,7 +463,24 @@ expect_exit 0 "$TROTLAB" rollout --config "$S/ro/settings.yaml" --out "$S/ro_rep
 for f in rollout.csv touchdowns.csv; do
   check "rollout replayed from settings.yaml: $f identical" cmp -s "$S/ro/$f" "$S/ro_replay/$f"
 done
-expect_exit 0 "$TROTLAB" study compensation --robot hyq --duration 0.5 --segment 0.4 --out "$S/comp"
+expect_exit 0 "$TROTLAB" study compensation --robot hyq --duration 1.5 --segment 0.4 --out "$S/comp"
+check "compensation study: C1-C8 separate, C1-C6 in the protocol, the disturbance decomposed" python3 -c "
+import csv
+rows = list(csv.DictReader(open('$S/comp/compensation_summary.csv')))
+sep = [r['configuration'] for r in rows if r['run'] == 'separate']
+pro = [r['configuration'] for r in rows if r['run'] == 'protocol']
+assert sep == ['C1', 'C2', 'C3', 'C4', 'C5', 'C6', 'C7', 'C8'], sep
+assert pro == ['C1', 'C2', 'C3', 'C4', 'C5', 'C6'], pro
+for r in rows:
+    for q in ('residual', 'e_map', 'e_ic', 'e_plant', 'w_l_a', 'w_l_d'):
+        v = float(r['rms_' + q + '_fx[N]'])
+        assert v == v and v >= 0, (q, v)
+    assert float(r['rms_support_line_moment_w_trunk[N*m]']) >= 0
+c2 = [r for r in rows if r['run'] == 'separate' and r['configuration'] == 'C2'][0]
+c1 = [r for r in rows if r['run'] == 'separate' and r['configuration'] == 'C1'][0]
+assert float(c2['rms_w_ic_fz[N]']) > 0 and float(c1['rms_w_ic_fz[N]']) == 0
+"
+check "compensation study: the decomposition's figure" test -s "$S/comp/compensation_disturbance.png"
 expect_exit 0 "$TROTLAB" study push --robot hyq --duration 7.2 --set study.pushes=1 --out "$S/push"
 expect_exit 0 "$TROTLAB" study terrain --robot hyq --controllers C5 --trials 1 --duration 1 --out "$S/terr"
 # robot check: the shipped models and a URDF in the published style (dummy root and sensor

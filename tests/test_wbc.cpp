@@ -1,12 +1,14 @@
 // Whole-body control (control/distribution/wbc.hpp): the dynamics and contact equalities on
 // random states, the torque mapper recovered on a robot whose legs have no mass, swing
-// tracking, degradation when the tasks cannot all hold, and C7/C8 in closed loop.
+// tracking, degradation when the tasks cannot all hold, and C7/C8 in closed loop. And the
+// trunk-disturbance decomposition (analysis/disturbance.hpp) that compares them.
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "control/distribution/mapper_distribution.hpp"
 #include "control/distribution/wbc.hpp"
+#include "analysis/disturbance.hpp"
 #include "control/locomotion_controller.hpp"
 #include "models/composite_inertia.hpp"
 #include "sim/rollout.hpp"
@@ -269,6 +271,35 @@ TEST(Wbc, C7AndC8TrotAndSurvivePushesOnBothRobots) {
       EXPECT_EQ(p.status, RolloutStatus::Ok) << name << " " << config << " pushed: " << p.reason;
     }
   }
+}
+
+// The disturbance decomposition's "wrench that moves the trunk", w_net, against an
+// independent fact: standing still on the full plant it is the weight, [0, 0, m g, 0, 0, 0]
+// (1 % of the weight in force; the stand's sway leaves a few N m of moment).
+TEST(Disturbance, TheWrenchThatMovesAStandingTrunkIsTheWeight) {
+  const auto model = robot("hyqreal");
+  const double mg = model->getTotalMass() * kGravity;
+  LocomotionController ctrl(model, findConfiguration("C1"), ControllerSettings{},
+                            findGaitSequence("trot"));
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.settle = 2.0;
+  rs.duration = 0.004;
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const TrunkDisturbance d = calcTrunkDisturbance(*model, r, 1.0, 2.0);
+  const int net = 6;
+  ASSERT_EQ(disturbanceQuantities()[net], "w_net");
+  EXPECT_GT(d.ticks, 200);
+  EXPECT_NEAR(d.rms[net][2], mg, 0.01 * mg);
+  EXPECT_LT(d.rms[net].head<2>().norm(), 0.01 * mg);
+  EXPECT_LT(d.rms[net].tail<3>().norm(), 5.0);
+  // ... and the chain adds up: residual = e_map + w_li + e_ic + e_plant, component-wise RMS
+  // bounded by the triangle inequality.
+  const TrunkDisturbance t = calcTrunkDisturbance(*model, trot("hyqreal", "C2", false), 2.0, 8.0);
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_LE(t.rms[10][c], t.rms[7][c] + t.rms[5][c] + t.rms[8][c] + t.rms[9][c] + 1e-9);
+  }
+  EXPECT_GT(t.rms[1].head<3>().norm(), 10.0);  // C2 compensates: w_ic is not zero
 }
 
 }  // namespace

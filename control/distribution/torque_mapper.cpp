@@ -5,11 +5,6 @@
 namespace trotlab {
 
 namespace {
-Mat3 skew(const Vec3& v) {
-  Mat3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 // A tangent basis (t1, t2) of the plane normal to n.
 void tangents(const Vec3& n, Vec3& t1, Vec3& t2) {
   const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();

@@ -9,12 +9,6 @@ namespace trotlab {
 
 namespace {
 
-Mat3 skew(const Vec3& v) {
-  Mat3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
 // Adds w |A x - b|^2 to 1/2 x^T H x + g^T x (constant dropped).
 template <class DA, class Db>
 void addTask(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<Db>& b, double w,
