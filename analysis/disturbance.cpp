@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "control/configuration.hpp"
 #include "core/json_writer.hpp"
 #include "models/composite_inertia.hpp"
 
@@ -47,9 +48,13 @@ std::vector<Vec6> calcTrunkDisturbanceAt(const Model& model, Data& data, const M
   w[kTrunk] = stack(s.ctrl.w_d) - w[kIc];
   w[kLd] = stack(calcLegInertiaWrench(model, data, s.ctrl.qdd_d));  // (5.26)
   w[kLa] = stack(calcLegInertiaWrench(model, data, udot.tail<12>()));
+  // Where the distribution's forces act: the contact points for the torque mapper (5.2),
+  // the foot centres for the WBC (its forces enter through the foot-centre Jacobian J_c).
+  const bool at_centres = !s.configuration.empty() && findConfiguration(s.configuration).wbc;
   std::array<Vec3, kNumLegs> p_c, F_li;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    p_c[leg] = s.ctrl.p_WF[leg] - model.description().legs[leg].foot_radius * Vec3::UnitZ();
+    p_c[leg] = s.ctrl.p_WF[leg] -
+               (at_centres ? 0.0 : model.description().legs[leg].foot_radius) * Vec3::UnitZ();
     F_li[leg] = s.ctrl.F_c[leg] - s.ctrl.F_d[leg];
   }
   w[kF] = wrenchOf(s.ctrl.F_d, p_c, data.p_WC);
@@ -59,8 +64,10 @@ std::vector<Vec6> calcTrunkDisturbanceAt(const Model& model, Data& data, const M
   const Vec3 om = s.x.u.head<3>(), om_dot = udot.head<3>();
   const Vec3 rr = data.p_WC - s.x.p_WB;
   const Vec3 a_P = udot.segment<3>(3) + om_dot.cross(rr) + om.cross(om.cross(rr));
+  // A push acts at the trunk link's CoM.
+  const Vec3 p_push = s.x.p_WB + R_WB * model.description().trunk.com;
   w[kNet].head<3>() = m * (a_P + kGravity * Vec3::UnitZ()) - s.push_W;
-  w[kNet].tail<3>() = I_W * om_dot + om.cross(I_W * om);
+  w[kNet].tail<3>() = I_W * om_dot + om.cross(I_W * om) - (p_push - data.p_WC).cross(s.push_W);
   w[kEMap] = w[kF] - w[kTrunk] - w[kIc];
   w[kEIc] = w[kIc] - w[kLa];
   w[kEPlant] = w[kNet] - (w[kF] + w[kLi] - w[kLa]);

@@ -6,7 +6,8 @@
 //   w_ic     the compensation added to it, (5.26) w_l = M_ua qdd_d (zero without IC);
 //   w_l_d    M_ua qdd_d, whether or not the configuration adds it;
 //   w_l_a    M_ua qdd of the legs' actual accelerations over the hold;
-//   w_F      the wrench of the distribution's forces (mapper or WBC) at the contact points;
+//   w_F      the wrench of the distribution's forces: the mapper's at the contact points, the
+//            WBC's at the foot centres (where its Jacobian applies them);
 //   w_li     the share of the stance leg impedance (LI): the forces its torques add;
 //   w_net    the wrench that moves the trunk: m (a_P - g), I_W wdot + w x I_W w of the
 //            trunk's actual acceleration over the hold (P the trunk point at the CoM, I_W

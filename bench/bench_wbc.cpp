@@ -59,6 +59,10 @@ void BM_WbcTick(benchmark::State& st) {
       benchmark::DoNotOptimize(sol.tau.data());
     }
   }
+  if (times.empty()) {
+    st.SkipWithError("the rollout recorded no ticks");
+    return;
+  }
   std::sort(times.begin(), times.end());
   st.counters["ticks"] = static_cast<double>(times.size());
   st.counters["median_us"] = 1e6 * times[times.size() / 2];

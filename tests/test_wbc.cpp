@@ -275,7 +275,7 @@ TEST(Wbc, C7AndC8TrotAndSurvivePushesOnBothRobots) {
 
 // The disturbance decomposition's "wrench that moves the trunk", w_net, against an
 // independent fact: standing still on the full plant it is the weight, [0, 0, m g, 0, 0, 0]
-// (1 % of the weight in force; the stand's sway leaves a few N m of moment).
+// (to 1 % of the weight in force and 5 N m in moment).
 TEST(Disturbance, TheWrenchThatMovesAStandingTrunkIsTheWeight) {
   const auto model = robot("hyqreal");
   const double mg = model->getTotalMass() * kGravity;

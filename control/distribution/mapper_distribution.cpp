@@ -59,7 +59,7 @@ void MapperDistribution::calcTorques(const DistributionInput& d, ControllerOutpu
       }
     } else {
       // Swing: joint PD shaped by the leg's own inertia (so that one natural frequency suits
-      // light and heavy joints at the 250 Hz hold), plus the inertial feed-forward.
+      // light and heavy joints at the control tick's hold), plus the inertial feed-forward.
       const double wn = legs_.swing_frequency, zeta = legs_.swing_damping_ratio;
       tau = data.M.block<3, 3>(c, c) *
             (d.qdd_d.segment<3>(3 * leg) + wn * wn * e + 2.0 * zeta * wn * ed);

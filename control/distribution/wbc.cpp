@@ -142,6 +142,7 @@ QpProblem WholeBodyController::buildQp(const DistributionInput& d, bool torque_l
 WbcSolution WholeBodyController::solve(const DistributionInput& d) const {
   WbcSolution s;
   s.F.fill(Vec3::Zero());
+  s.torque_limited = mapper_.torque_limit > 0.0;
   // Swing accelerations and torque limits hard; where they cannot hold together with the
   // contacts and friction, the swing task weighted; then no torque limits for the tick.
   QpSolution sol = solveDenseQp(buildQp(d, true, true));

@@ -62,7 +62,8 @@ struct WbcSettings {
 struct WbcSolution {
   QpStatus status = QpStatus::Solved;
   bool swing_hard = true;      ///< swing accelerations as constraints (false: weighted)
-  bool torque_limited = true;  ///< solved with the torque limits (false: dropped this tick)
+  bool torque_limited = true;  ///< solved with the torque limits (false: none set, or
+                               ///< dropped this tick)
   Vec18 udot = Vec18::Zero();  ///< [rad/s^2, m/s^2]
   Vec12 tau = Vec12::Zero();   ///< [N m]
   std::array<Vec3, kNumLegs> F;  ///< contact forces on the feet, World [N] (zero in swing)
@@ -77,7 +78,8 @@ class WholeBodyController final : public WrenchDistribution {
                       const LegGainSettings& legs, const WbcSettings& wbc, double mass,
                       const Mat3& I_B);
   /// Fills out.tau, out.F_d = out.F_c (the WBC's forces) and out.mapper_status; if no
-  /// solution exists even without torque limits, the torque mapper's distribution.
+  /// solution exists even without torque limits, the torque mapper's distribution, with
+  /// out.mapper_status the WBC's failure (a rollout counts it in mapper_failures).
   void calcTorques(const DistributionInput& d, ControllerOutput& out) override;
   /// The QP of one tick: variables [udot (18); F of the stance feet, leg order].
   QpProblem buildQp(const DistributionInput& d, bool torque_limits, bool swing_hard) const;

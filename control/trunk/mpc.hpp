@@ -32,9 +32,9 @@ enum class MpcFormulation { Condensed, Sparse, Auto };
 /// "condensed" | "sparse" | "auto".
 MpcFormulation findMpcFormulation(const std::string& name);
 std::string toString(MpcFormulation f);
-/// Horizons up to this many samples solve faster condensed, longer ones sparse (the
-/// crossover measured by bench/trotlab_bench --benchmark_filter=QpSolvers, exported HyQReal
-/// C5 QPs); `auto` picks by it.
+/// Horizons up to this many samples solve faster condensed, longer ones sparse (where the
+/// two cross in bench/trotlab_bench --benchmark_filter=QpSolvers, exported HyQReal C5 QPs);
+/// `auto` picks by it.
 inline constexpr int kMpcCondensedMaxSamples = 30;
 /// Auto resolved for a horizon of `samples`; the others as they are.
 MpcFormulation resolveMpcFormulation(MpcFormulation f, int samples);

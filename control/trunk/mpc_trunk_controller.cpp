@@ -19,7 +19,6 @@ void MpcTrunkController::reset() {
   have_solution_ = false;
   pending_.reset();
   log_.clear();
-  w_mpc_ = Wrench{};
 }
 
 TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {

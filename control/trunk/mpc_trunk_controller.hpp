@@ -28,6 +28,7 @@ class MpcTrunkController final : public TrunkController {
   /// task_rate [Hz]: control ticks per second (settings.rate divides it).
   MpcTrunkController(std::unique_ptr<MpcController> mpc, const MpcSettings& settings,
                      double task_rate, PdTrunkController& fallback);
+  /// Forgets the plans and the log (the held wrench stays until the next solve).
   void reset();
   TrunkCommand calcCommand(const TrunkContext& c) override;
   /// The MPC wrench in use (5.23), held between solves [N, N m].
