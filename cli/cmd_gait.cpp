@@ -78,7 +78,7 @@ void runGait(const GaitArgs& a, const Settings& st) {
     }
     e.commit();
     s.commit();
-    writeSettingsFile(a.out, st, {"gait", "gait_table"}, started, {});
+    writeSettingsFile(a.out, st, {"robot", "gait", "gait_table"}, started, {});
   }
 }
 
@@ -91,8 +91,11 @@ void addGaitCommand(CLI::App& app) {
               "stance changes k with Delta t[k] (Table 5.2). LF and RH lift off at t = 0.");
   sub->add_option("--out", args->out,
                   "directory for gait_events.csv and stance_changes.csv (optional)");
-  auto o = std::make_shared<SettingsOptions>(*sub, Settings{},
-                                             std::vector<std::string>{"gait", "gait_table"});
+  auto o = std::make_shared<SettingsOptions>(
+      *sub, Settings{}, std::vector<std::string>{"robot", "gait", "gait_table"});
+  o->shorthand("--robot", "robot",
+               "hyq, hyqreal or a URDF path: the robot whose scaled defaults an auto "
+               "gait.step_frequency takes");
   o->shorthand("--cycles", "gait_table.cycles", "gait cycles to list");
   o->shorthand("--fs", "gait.step_frequency", "step frequency f_s");
   o->shorthand("--df", "gait.duty_factor", "duty factor D_f");

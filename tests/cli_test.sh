@@ -430,6 +430,12 @@ check "--version names the commit" contains "$LAST_OUT" "commit"
 expect_exit 0 "$TROTLAB" dynamics --set robot=hyq
 expect_exit 0 "$TROTLAB" gait --set gait.duty_factor=0.5
 check "gait --set gait.duty_factor applies" contains "$LAST_OUT" "D_f = 0.5"
+# Without --fs the step frequency is the robot's scaled default.
+expect_exit 0 "$TROTLAB" gait --robot hyq
+check "gait --robot hyq: HyQ's scaled step frequency" contains "$LAST_OUT" "f_s = 1.45 Hz"
+expect_exit 0 "$TROTLAB" gait
+check "gait: HyQReal's step frequency by default" contains "$LAST_OUT" "f_s = 1.4 Hz"
+expect_exit 2 "$TROTLAB" gait --robot nosuchrobot
 expect_exit 0 "$TROTLAB" leg-inertia --robot hyq --set leg_inertia.cycles=1 --set command.vf=0.3 --out "$S/li"
 expect_exit 0 "$TROTLAB" footholds --heightmap "$H/flat.csv" --set footholds.margin=2
 expect_exit 0 "$TROTLAB" heightmaps generate --n 3 --set footholds.margin=2 --out "$S/hm"
