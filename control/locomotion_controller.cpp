@@ -12,14 +12,6 @@
 namespace trotlab {
 
 namespace {
-
-Mat3 rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
-
-double yawOf(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
-}  // namespace
-
-namespace {
 ControllerSettings withScaledDefaults(const Model& model, ControllerSettings s) {
   resolveScaledDefaults(calcRobotScale(model), s);
   return s;
@@ -138,7 +130,7 @@ void LocomotionController::reset(const RobotState& x0) {
   last_t_ = -1.0;
   tick_ = 0;
   planner_->reset(*data_);
-  pd_->reset(data_->p_WC, yawOf(x0.quat_WB.toRotationMatrix()), planner_->getGround());
+  pd_->reset(data_->p_WC, calcYaw(x0.quat_WB.toRotationMatrix()), planner_->getGround());
   mpc_trunk_->reset();
   foot_motion_->reset(*data_);
   touchdowns_.reset();
@@ -176,7 +168,7 @@ const ControllerOutput& LocomotionController::update(const ControllerInput& in) 
   setState(model, data, in.x);
   calcDynamics(model, data);
   const Mat3 R_WB = in.x.quat_WB.normalized().toRotationMatrix();
-  const Mat3 R_WH = rotZ(yawOf(R_WB));
+  const Mat3 R_WH = calcYawRotation(calcYaw(R_WB));
   const Mat3 R_HB = R_WH.transpose() * R_WB;
   const Vec3 v_cmd_H = in.walking ? Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0)
                                   : Vec3::Zero();

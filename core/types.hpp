@@ -1,6 +1,7 @@
 #pragma once
 // Basic types shared by every layer: Eigen aliases, leg and joint names, wrenches.
 #include <array>
+#include <cmath>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -38,6 +39,14 @@ inline Mat3 skew(const Vec3& a) {
   S << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
   return S;
 }
+
+/// Rotation about World z by `yaw` (the horizontal frame H's R_WH).
+inline Mat3 calcYawRotation(double yaw) {
+  return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+}
+
+/// The heading of a rotation R_WB: the yaw of its ZYX angles [rad].
+inline double calcYaw(const Mat3& R_WB) { return std::atan2(R_WB(1, 0), R_WB(0, 0)); }
 
 inline constexpr bool isFront(int leg) { return leg == LF || leg == RF; }
 inline constexpr bool isLeft(int leg) { return leg == LF || leg == LH; }

@@ -355,14 +355,7 @@ TEST(Mpc, DefaultWeightsHoldTheRobotStanding) {
 TEST(Mpc, RobotsTrotUnderC5AndC6) {
   for (const char* robot : {"hyq", "hyqreal"}) {
     for (const char* config : {"C5", "C6"}) {
-      const auto model = Model::load(robot);
-      LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
-                                findGaitSequence("trot"));
-      SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-      RolloutSettings rs;
-      rs.command.v_H = Vec3(0.5, 0, 0);
-      rs.duration = 10.0;
-      const RolloutResult r = runRollout(plant, ctrl, rs);
+      const RolloutResult r = test::trotOnFlatGround(robot, config);
       EXPECT_EQ(r.status, RolloutStatus::Ok) << robot << " " << config << ": " << r.reason;
     }
   }
@@ -370,15 +363,7 @@ TEST(Mpc, RobotsTrotUnderC5AndC6) {
 
 // Acceptance: HyQReal survives the push study under C5.
 TEST(Mpc, HyQRealSurvivesPushesUnderC5) {
-  const auto model = hyqreal();
-  LocomotionController ctrl(model, findConfiguration("C5"), ControllerSettings{},
-                            findGaitSequence("trot"));
-  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  RolloutSettings rs;
-  rs.command.v_H = Vec3(0.5, 0, 0);
-  rs.duration = 10.0;
-  for (double t : {3.0, 5.0, 7.0}) rs.pushes.push_back({700.0, t, 0.1, Vec3::UnitX(), true});
-  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const RolloutResult r = test::trotOnFlatGround("hyqreal", "C5", true);
   EXPECT_EQ(r.status, RolloutStatus::Ok) << r.reason;
 }
 

@@ -14,8 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "control/locomotion_controller.hpp"
 #include "control/scaled_defaults.hpp"
 #include "models/model.hpp"
+#include "sim/rollout.hpp"
+#include "sim/simbody_plant.hpp"
 
 namespace trotlab::test {
 
@@ -39,6 +42,24 @@ inline std::shared_ptr<const Model> robot(const std::string& name) {
   auto it = cache.find(name);
   if (it == cache.end()) it = cache.emplace(name, Model::load(name)).first;
   return it->second;
+}
+
+/// A 10 s trot at 0.5 m/s on flat ground on the full plant with default settings under
+/// configuration `config`; with `pushes`, the push study's three 700 N pushes of 0.1 s along
+/// trunk x at 3, 5 and 7 s.
+inline RolloutResult trotOnFlatGround(const std::string& robot_name, const std::string& config,
+                                      bool pushes = false) {
+  const auto model = Model::load(robot_name);
+  LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
+                            findGaitSequence("trot"));
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.command.v_H = Vec3(0.5, 0, 0);
+  rs.duration = 10.0;
+  if (pushes) {
+    for (double t : {3.0, 5.0, 7.0}) rs.pushes.push_back({700.0, t, 0.1, Vec3::UnitX(), true});
+  }
+  return runRollout(plant, ctrl, rs);
 }
 
 /// The controller's settings with their `auto` keys resolved for `model`, as a

@@ -233,26 +233,12 @@ TEST(Wbc, InfeasibleTasksDegradeByWeight) {
   EXPECT_LT((s.udot - free_fall).cwiseAbs().maxCoeff(), 1e-8);
 }
 
-RolloutResult trot(const std::string& robot_name, const std::string& config, bool pushes) {
-  const auto model = Model::load(robot_name);
-  LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
-                            findGaitSequence("trot"));
-  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  RolloutSettings rs;
-  rs.command.v_H = Vec3(0.5, 0, 0);
-  rs.duration = 10.0;
-  if (pushes) {
-    for (double t : {3.0, 5.0, 7.0}) rs.pushes.push_back({700.0, t, 0.1, Vec3::UnitX(), true});
-  }
-  return runRollout(plant, ctrl, rs);
-}
-
 // Acceptance: C7 and C8 trot 10 s on both robots, and survive the push study's three 700 N
 // pushes; the swing legs track their joint references.
 TEST(Wbc, C7AndC8TrotAndSurvivePushesOnBothRobots) {
   for (const auto& name : test::robotNames()) {
     for (const char* config : {"C7", "C8"}) {
-      const RolloutResult r = trot(name, config, false);
+      const RolloutResult r = test::trotOnFlatGround(name, config);
       EXPECT_EQ(r.status, RolloutStatus::Ok) << name << " " << config << ": " << r.reason;
       double sum = 0.0;
       long n = 0;
@@ -267,7 +253,7 @@ TEST(Wbc, C7AndC8TrotAndSurvivePushesOnBothRobots) {
       ASSERT_GT(n, 0);
       const double rms = std::sqrt(sum / n);
       EXPECT_LT(rms, 0.03) << name << " " << config << ": RMS swing joint error " << rms << " rad";
-      const RolloutResult p = trot(name, config, true);
+      const RolloutResult p = test::trotOnFlatGround(name, config, true);
       EXPECT_EQ(p.status, RolloutStatus::Ok) << name << " " << config << " pushed: " << p.reason;
     }
   }
@@ -295,7 +281,7 @@ TEST(Disturbance, TheWrenchThatMovesAStandingTrunkIsTheWeight) {
   EXPECT_LT(d.rms[net].tail<3>().norm(), 5.0);
   // ... and the chain adds up: residual = e_map + w_li + e_ic + e_plant, component-wise RMS
   // bounded by the triangle inequality.
-  const TrunkDisturbance t = calcTrunkDisturbance(*model, trot("hyqreal", "C2", false), 2.0, 8.0);
+  const TrunkDisturbance t = calcTrunkDisturbance(*model, test::trotOnFlatGround("hyqreal", "C2"), 2.0, 8.0);
   for (int c = 0; c < 6; ++c) {
     EXPECT_LE(t.rms[10][c], t.rms[7][c] + t.rms[5][c] + t.rms[8][c] + t.rms[9][c] + 1e-9);
   }

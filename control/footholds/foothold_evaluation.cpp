@@ -12,8 +12,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Mat3 yawRotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
-
 // Rodrigues: rotation of v about the unit axis a by the angle with cosine c and sine s.
 inline Vec3 rotate(const Vec3& a, double c, double s, const Vec3& v) {
   return v * c + a.cross(v) * s + a * (a.dot(v) * (1.0 - c));
@@ -136,10 +134,10 @@ Vec3 FootholdMap::cellPoint(int i, int j) const {
   return Vec3(centre.x() + (j - c) * resolution, centre.y() + (i - c) * resolution, height(i, j));
 }
 
-Vec3 FootholdMap::toWorld(const Vec3& p_hip) const { return p_W_hip + yawRotation(yaw) * p_hip; }
+Vec3 FootholdMap::toWorld(const Vec3& p_hip) const { return p_W_hip + calcYawRotation(yaw) * p_hip; }
 
 Vec3 FootholdMap::fromWorld(const Vec3& p_W) const {
-  return yawRotation(yaw).transpose() * (p_W - p_W_hip);
+  return calcYawRotation(yaw).transpose() * (p_W - p_W_hip);
 }
 
 FootholdMap extractFootholdMap(const Terrain& terrain, const Vec3& p_W_hip, double yaw,
@@ -176,7 +174,7 @@ Vec3 calcNominalHipPosition(const Model& model, int leg, const Vec3& p_W_foothol
   const Vec3 p_B_hip = model.legKinematics(leg).getHipPosition();
   const Vec3 p_B_foot = model.getNominalFootPositions()[leg];
   const double r = model.description().legs[leg].foot_radius;
-  return p_W_foothold + Vec3(0, 0, r) + yawRotation(yaw) * (p_B_hip - p_B_foot);
+  return p_W_foothold + Vec3(0, 0, r) + calcYawRotation(yaw) * (p_B_hip - p_B_foot);
 }
 
 int FootholdEvaluation::feasibleCount() const {

@@ -7,10 +7,6 @@
 
 namespace trotlab {
 
-namespace {
-double yawOf(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
-}  // namespace
-
 FootholdPlanner::FootholdPlanner(std::shared_ptr<const Model> model, const LegGainSettings& legs,
                                  double step_height, double com_height,
                                  const std::array<Vec2, kNumLegs>& com_above_foot)
@@ -59,7 +55,7 @@ Vec3 FootholdPlanner::findFoothold(int leg, const Vec3& p_nominal_W, bool curren
 void FootholdPlanner::update(const ControllerInput& in, const GaitSchedule& gait,
                              const std::array<LegPhase, kNumLegs>& phase, const Mat3& R_WH,
                              const std::array<bool, kNumLegs>& stance, const Data& data) {
-  yaw_now_ = yawOf(R_WH);
+  yaw_now_ = calcYaw(R_WH);
   if (!in.walking) return;
   const Model& model = *model_;
   const Vec3 v_cmd_W = R_WH * Vec3(in.command.v_H.x(), in.command.v_H.y(), 0.0);

@@ -6,8 +6,6 @@ namespace trotlab {
 
 namespace {
 
-Mat3 rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
-
 // [R_d R^T]x^-1 of (2.16), taken as the exact rotation vector of R_d R^T.
 Vec3 orientationError(const Mat3& R_d, const Mat3& R) {
   const Eigen::AngleAxisd aa(R_d * R.transpose());
@@ -44,7 +42,7 @@ Wrench PdTrunkController::calcWrench(const TrunkContext& c, double dt, bool grav
   const Vec3 rdd_H(s_.kp_xy * e_p.x() + s_.kd_xy * e_v.x(),
                    s_.kp_xy * e_p.y() + s_.kd_xy * e_v.y(),
                    s_.kp_z * e_p.z() + s_.kd_z * e_v.z());  // (2.15)
-  const Vec3 e_R = R_WH.transpose() * orientationError(rotZ(ref_.getYaw()), R_WB);
+  const Vec3 e_R = R_WH.transpose() * orientationError(calcYawRotation(ref_.getYaw()), R_WB);
   const Vec3 e_w = R_WH.transpose() * (Vec3(0, 0, yaw_rate) - in.x.u.head<3>());
   const Vec3 wd_H(s_.kp_rp * e_R.x() + s_.kd_rp * e_w.x(),
                   s_.kp_rp * e_R.y() + s_.kd_rp * e_w.y(),
