@@ -101,7 +101,7 @@ void writeMpcLog(const std::filesystem::path& path, const RolloutResult& r) {
   std::vector<double> row;
   for (const MpcSolveRecord& rec : r.mpc_solves) {
     for (std::size_t j = 0; j < rec.x_ref.size() && j < rec.x_pred.size(); ++j) {
-      row.assign({rec.t, double(j + 1), rec.t + (j + 1) * rec.dt});
+      row.assign({rec.t, double(j + 1), rec.t_origin + (j + 1) * rec.dt});
       for (int i = 0; i < 12; ++i) row.push_back(rec.x_ref[j][i]);
       for (int i = 0; i < 12; ++i) row.push_back(rec.x_pred[j][i]);
       csv.row(row);

@@ -46,6 +46,60 @@ struct BoundedSizes {
 };
 using MpcSizes = BoundedSizes<12, 12, 24>;
 
+/// The rows of a stage's constraint matrix C or D, compressed (the nonzeros of row i are
+/// entries start[i] .. start[i + 1] - 1): an MPC's constraint rows touch a few variables
+/// each (a friction pyramid row: one foot's three forces), so the products with them and
+/// the Gauss-Newton terms C^T W C, D^T W C, D^T W D cost their nonzeros, not nc x n.
+struct SparseRows {
+  std::vector<int> start, index;
+  std::vector<double> value;
+  template <class M>
+  void assign(const M& m, int rows) {
+    start.assign(1, 0);
+    index.clear();
+    value.clear();
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < m.cols() && m.rows() == rows; ++j) {
+        if (m(i, j) != 0.0) {
+          index.push_back(j);
+          value.push_back(m(i, j));
+        }
+      }
+      start.push_back(static_cast<int>(index.size()));
+    }
+  }
+  /// out += scale M x.
+  template <class VX, class VO>
+  void addProduct(const VX& x, VO& out, double scale = 1.0) const {
+    for (std::size_t i = 0; i + 1 < start.size(); ++i) {
+      double sum = 0.0;
+      for (int e = start[i]; e < start[i + 1]; ++e) sum += value[e] * x[index[e]];
+      out[i] += scale * sum;
+    }
+  }
+  /// out += scale M^T y.
+  template <class VY, class VO>
+  void addTransposeProduct(const VY& y, VO& out, double scale = 1.0) const {
+    for (std::size_t i = 0; i + 1 < start.size(); ++i) {
+      const double yi = scale * y[i];
+      for (int e = start[i]; e < start[i + 1]; ++e) out[index[e]] += value[e] * yi;
+    }
+  }
+};
+
+/// out += Ma^T diag(w) Mb, for rows of the same constraints.
+template <class VW, class MO>
+void addWeightedProduct(const SparseRows& Ma, const VW& w, const SparseRows& Mb, MO& out) {
+  for (std::size_t i = 0; i + 1 < Ma.start.size(); ++i) {
+    for (int a = Ma.start[i]; a < Ma.start[i + 1]; ++a) {
+      const double wa = w[i] * Ma.value[a];
+      for (int b = Mb.start[i]; b < Mb.start[i + 1]; ++b) {
+        out(Ma.index[a], Mb.index[b]) += wa * Mb.value[b];
+      }
+    }
+  }
+}
+
 /// One stage's data (copied), iterate, residuals and factorisation (kept between solves).
 template <class T>
 struct Work {
@@ -53,26 +107,24 @@ struct Work {
   using VecU = typename T::VecU;
   using VecC = typename T::VecC;
   int nx = 0, nu = 0, nc = 0, nx1 = 0;  // nx1 = nx of the next stage (0 at k = N)
-  typename T::MatXX A, Q;               // the stage's data
-  typename T::MatXU B;
-  typename T::MatUX S;
-  typename T::MatUU R;
-  typename T::MatCX C;
-  typename T::MatCU D;
-  VecX c, q;
-  VecU r;
-  VecC d;
+  const QpStage* data = nullptr;        // the stage's data (the problem outlives the solve)
+  const Eigen::MatrixXd& A() const { return data->A; }
+  const Eigen::MatrixXd& B() const { return data->B; }
+  const Eigen::MatrixXd& Q() const { return data->Q; }
+  const Eigen::MatrixXd& S() const { return data->S; }
+  const Eigen::MatrixXd& R() const { return data->R; }
+  const Eigen::VectorXd& c() const { return data->c; }
+  const Eigen::VectorXd& q() const { return data->q; }
+  const Eigen::VectorXd& r() const { return data->r; }
+  const Eigen::VectorXd& d() const { return data->d; }
+  SparseRows C, D;                      // the constraint rows (C x + D u >= d), compressed
   VecX x, lam;                          // lam: multiplier of x_{k+1} = A x + B u + c
   VecU u;
   VecC s, z;
   VecX rd, rx;                          // dynamics, stationarity in x
   VecU ru;                              // stationarity in u
   VecC rI, w;                           // inequalities, z / s
-  typename T::MatXX Qt, P;              // modified Q; the lower Cholesky factor of P_k
-  typename T::MatUX St, K;              // modified S; gain K_k
-  typename T::MatUU Rt, L11;            // modified R; factor of F_k
-  Eigen::LLT<typename T::MatMM> llt;
-  typename T::MatMM M;                  // the stage matrix
+  typename T::MatMM M;                  // the stage matrix, factorised in place
   typename T::MatXM LBA;                // [L^T B, L^T A]
   VecC e;                               // scratch
   VecX p, qt, Pc;                       // linear terms of one right-hand side
@@ -85,6 +137,17 @@ struct Work {
   VecC bI, bc;
   VecC ds_aff, dz_aff;
   VecC Cx_Du;                           // C x + D u
+  VecC rc;                              // complementarity right-hand side (s z + ...)
+  struct Iterate {
+    VecX x, lam;
+    VecU u;
+    VecC s, z;
+  } saved;                              // the last iterate that met the residual tests
+  // Blocks of the factorised stage matrix [L11 0; L21 L22] (lower triangles): the factor
+  // of F_k (nu x nu), L21 (nx x nu; k > 0) and the factor of P_k (nx x nx; k > 0).
+  auto factorF() const { return M.topLeftCorner(nu, nu); }
+  auto factorG() const { return M.bottomLeftCorner(nx, nu); }
+  auto factorP() const { return M.bottomRightCorner(nx, nx); }
 };
 
 template <class V>
@@ -96,8 +159,8 @@ double normInf(const V& v) {
 template <class W, class VX, class VU, class VC>
 void addProducts(const W& st, const VX& x, const VU& u, VC& out) {
   out.setZero(st.nc);
-  if (st.C.size()) out.noalias() += st.C * x;
-  if (st.D.size() && u.size()) out.noalias() += st.D * u;
+  if (x.size()) st.C.addProduct(x, out);
+  if (u.size()) st.D.addProduct(u, out);
 }
 
 template <class T>
@@ -136,7 +199,6 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   using VecX = typename T::VecX;
   using VecU = typename T::VecU;
   using VecC = typename T::VecC;
-  using MatUX = typename T::MatUX;
   const int N = p.horizon();
   W.resize(N + 1);
   int m = 0;  // inequalities in all
@@ -148,17 +210,9 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
     a.nc = st.nc();
     a.nx1 = k < N ? p.stages[k + 1].nx() : 0;
     m += a.nc;
-    a.A = st.A;
-    a.B = st.B;
-    a.c = st.c;
-    a.Q = st.Q;
-    a.S = st.S;
-    a.R = st.R;
-    a.q = st.q;
-    a.r = st.r;
-    a.C = st.C;
-    a.D = st.D;
-    a.d = st.d;
+    a.data = &st;
+    a.C.assign(st.C, a.nc);
+    a.D.assign(st.D, a.nc);
   }
 
   // Scales of the data, for the relative stopping tests.
@@ -181,13 +235,13 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   W[0].x = p.x0;
   for (int k = 0; k < N; ++k) {
     const Work<T>& st = W[k];
-    W[k + 1].x = st.A * W[k].x + st.c;
-    if (W[k].nu) W[k + 1].x.noalias() += st.B * W[k].u;
+    W[k + 1].x = st.A() * W[k].x + st.c();
+    if (W[k].nu) W[k + 1].x.noalias() += st.B() * W[k].u;
   }
   for (int k = 0; k <= N; ++k) {
     Work<T>& a = W[k];
     addProducts(W[k], a.x, a.u, a.Cx_Du);
-    a.s = (a.Cx_Du - a.d).cwiseMax(1.0);
+    a.s = (a.Cx_Du - a.d()).cwiseMax(1.0);
     a.z = VecC::Ones(a.nc);
     a.lam = VecX::Zero(a.nx1);
   }
@@ -214,33 +268,41 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   };
 
   // Residuals of the current iterate; returns the max-norms (primal, dual) and mu.
-  auto residuals = [&](double& primal, double& dual, double& mu, double& max_sz) {
-    primal = dual = 0.0;
+  // Also the objective, from the gradients' cost parts g_u = R u + S x + r and
+  // g_x = Q x + S^T u + q: 1/2 (u^T g_u + x^T g_x + r^T u + q^T x) per stage (at k = 0, x_0 is
+  // data: 1/2 (u^T g_u + r^T u + u^T S x_0)).
+  auto residuals = [&](double& primal, double& dual, double& mu, double& max_sz,
+                       double& objective) {
+    primal = dual = objective = 0.0;
     double sz = 0.0;
     max_sz = 0.0;
     for (int k = 0; k <= N; ++k) {
       Work<T>& a = W[k];
       const Work<T>& st = W[k];
       if (k < N) {
-        a.rd = st.A * a.x + st.c - W[k + 1].x;
-        if (a.nu) a.rd.noalias() += st.B * a.u;
+        a.rd = st.A() * a.x + st.c() - W[k + 1].x;
+        if (a.nu) a.rd.noalias() += st.B() * a.u;
         primal = std::max(primal, normInf(a.rd));
       }
       addProducts(st, a.x, a.u, a.Cx_Du);
-      a.rI = a.Cx_Du - st.d - a.s;
+      a.rI = a.Cx_Du - st.d() - a.s;
       primal = std::max(primal, normInf(a.rI));
       if (a.nu) {
-        a.ru = st.R * a.u + st.r;
-        if (st.S.size()) a.ru.noalias() += st.S * a.x;
-        if (k < N) a.ru.noalias() += st.B.transpose() * a.lam;
-        if (a.nc && st.D.size()) a.ru.noalias() -= st.D.transpose() * a.z;
+        a.ru = st.R() * a.u + st.r();
+        if (st.S().size()) a.ru.noalias() += st.S() * a.x;
+        objective += 0.5 * (a.u.dot(a.ru) + st.r().dot(a.u));
+        if (k == 0 && st.S().size()) objective += 0.5 * a.u.dot(st.S() * a.x);
+        if (k < N) a.ru.noalias() += st.B().transpose() * a.lam;
+        st.D.addTransposeProduct(a.z, a.ru, -1.0);
         dual = std::max(dual, normInf(a.ru));
       }
       if (k > 0) {
-        a.rx = st.Q * a.x + st.q - W[k - 1].lam;
-        if (a.nu && st.S.size()) a.rx.noalias() += st.S.transpose() * a.u;
-        if (k < N) a.rx.noalias() += st.A.transpose() * a.lam;
-        if (a.nc && st.C.size()) a.rx.noalias() -= st.C.transpose() * a.z;
+        a.rx = st.Q() * a.x + st.q();
+        if (a.nu && st.S().size()) a.rx.noalias() += st.S().transpose() * a.u;
+        objective += 0.5 * (a.x.dot(a.rx) + st.q().dot(a.x));
+        a.rx -= W[k - 1].lam;
+        if (k < N) a.rx.noalias() += st.A().transpose() * a.lam;
+        st.C.addTransposeProduct(a.z, a.rx, -1.0);
         dual = std::max(dual, normInf(a.rx));
       }
       if (a.nc) {
@@ -259,24 +321,24 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       const Work<T>& st = W[k];
       if (a.nu) {
         VecU g = VecU::Zero(a.nu);
-        if (k < N) g.noalias() -= st.B.transpose() * a.lam;
-        if (a.nc && st.D.size()) g.noalias() += st.D.transpose() * a.z;
+        if (k < N) g.noalias() -= st.B().transpose() * a.lam;
+        st.D.addTransposeProduct(a.z, g);
         v = std::max(v, normInf(g));
       }
       if (k > 0) {
         VecX g = W[k - 1].lam;
-        if (k < N) g.noalias() -= st.A.transpose() * a.lam;
-        if (a.nc && st.C.size()) g.noalias() += st.C.transpose() * a.z;
+        if (k < N) g.noalias() -= st.A().transpose() * a.lam;
+        st.C.addTransposeProduct(a.z, g);
         v = std::max(v, normInf(g));
       }
       if (k < N) {
-        by += st.c.dot(a.lam);
-        if (k == 0) by += (st.A * p.x0).dot(a.lam);
+        by += st.c().dot(a.lam);
+        if (k == 0) by += (st.A() * p.x0).dot(a.lam);
         scale = std::max(scale, normInf(a.lam));
       }
       if (a.nc) {
-        VecC d = st.d;
-        if (k == 0 && st.C.size()) d -= st.C * p.x0;
+        VecC d = st.d();
+        if (k == 0) st.C.addProduct(p.x0, d, -1.0);
         by += d.dot(a.z);
         scale = std::max(scale, normInf(a.z));
       }
@@ -285,84 +347,74 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   };
 
   // The Riccati factorisation at W = z / s; false if some F_k is not positive definite.
+  //
+  // Square-root form: with P_{k+1} = L L^T, the stage matrix
+  //   M_k = [R~ S~; S~^T Q~] + [L^T B, L^T A]^T [L^T B, L^T A],
+  //   R~ = R + D^T W D,  S~ = S + D^T W C,  Q~ = Q + C^T W C,
+  // is factorised once, in place, M_k = [L11 0; L21 L22] [L11 0; L21 L22]^T: L11 L11^T = F_k,
+  // K_k = -L11^{-T} L21^T (never formed: the solves apply it through L11 and L21) and
+  // L22 L22^T = P_k. P stays positive semidefinite by construction (the plain update
+  // subtracts and loses definiteness to rounding once z / s is large). A tiny diagonal shift
+  // keeps the factorisation defined where P_k is singular (unweighted states).
   double w_max = 0.0;  // the largest z_i / s_i of the last factorisation
-  auto factorize = [&]() {
-    w_max = 0.0;
-    for (int k = 0; k <= N; ++k) {
-      Work<T>& a = W[k];
-      const Work<T>& st = W[k];
-      a.w = a.z.cwiseQuotient(a.s);
-      if (a.nc) w_max = std::max(w_max, a.w.maxCoeff());
-      if (k > 0) {
-        a.Qt = st.Q;
-        if (a.nc && st.C.size()) a.Qt.noalias() += st.C.transpose() * a.w.asDiagonal() * st.C;
+  // M_k of stage k, lower triangle (all the Cholesky factorisation reads); nx = 0 at k = 0
+  // (P_0 is not needed).
+  auto formStageMatrix = [&](int k) {
+    Work<T>& a = W[k];
+    const int nu = a.nu, nx = k > 0 ? a.nx : 0;
+    auto& M = a.M;
+    M.resize(nu + nx, nu + nx);
+    if (nu) M.topLeftCorner(nu, nu) = a.R();
+    if (nx) M.bottomRightCorner(nx, nx) = a.Q();
+    if (nu && nx) {
+      if (a.S().size()) M.bottomLeftCorner(nx, nu) = a.S().transpose();
+      else M.bottomLeftCorner(nx, nu).setZero();
+    }
+    if (a.nc) {
+      if (nu) {
+        auto Mu = M.topLeftCorner(nu, nu);
+        addWeightedProduct(a.D, a.w, a.D, Mu);
       }
-      if (a.nu) {
-        a.Rt = st.R;
-        if (st.S.size()) a.St = st.S;
-        else a.St.setZero(a.nu, a.nx);
-        if (a.nc && st.D.size()) {
-          a.Rt.noalias() += st.D.transpose() * a.w.asDiagonal() * st.D;
-          if (st.C.size()) a.St.noalias() += st.D.transpose() * a.w.asDiagonal() * st.C;
+      if (nx) {
+        auto Mx = M.bottomRightCorner(nx, nx);
+        addWeightedProduct(a.C, a.w, a.C, Mx);
+        if (nu) {
+          auto Mxu = M.bottomLeftCorner(nx, nu);
+          addWeightedProduct(a.C, a.w, a.D, Mxu);
         }
       }
     }
-    // Square-root form: with P_{k+1} = L L^T, the stage matrix
-    //   M_k = [R~ S~; S~^T Q~] + [L^T B, L^T A]^T [L^T B, L^T A]
-    // is factorised once, M_k = [L11 0; L21 L22] [L11 0; L21 L22]^T: L11 L11^T = F_k,
-    // K_k = -L11^{-T} L21^T and L22 L22^T = P_k. P stays positive semidefinite by
-    // construction (the plain update subtracts and loses definiteness to rounding once
-    // z / s is large). A tiny diagonal shift keeps the factorisation defined where P_k is
-    // singular (unweighted states).
-    auto cholesky = [&](typename T::MatMM& M, Eigen::LLT<typename T::MatMM>& llt) {
-      M.diagonal().array() += set.regularization;
-      llt.compute(M);
-      if (llt.info() == Eigen::Success) return true;
-      // Rounding (z / s beyond ~1e12 near the solution): shifted relative to the diagonal.
-      const double scale = M.diagonal().cwiseAbs().maxCoeff();
-      for (double rel : {1e-14, 1e-11}) {
-        M.diagonal().array() += rel * scale;
-        llt.compute(M);
-        if (llt.info() == Eigen::Success) return true;
-      }
-      return false;
-    };
-    {
-      Work<T>& a = W[N];
-      a.M = a.Qt;
-      if (!cholesky(a.M, a.llt)) return false;
-      a.P = a.llt.matrixL();  // here: the factor L of P_N
-    }
-    for (int k = N - 1; k >= 0; --k) {
-      Work<T>& a = W[k];
-      const Work<T>& st = W[k];
-      const auto& L1 = W[k + 1].P;  // factor of P_{k+1}
-      const int nu = a.nu, nx = k > 0 ? a.nx : 0;  // P_0 is not needed
+    if (k < N) {
+      // + [L^T B, L^T A]^T [L^T B, L^T A]: L^T is upper triangular (half the products), and
+      // only the lower triangle is formed (a rank update).
+      const auto L1 = W[k + 1].factorP();
       auto& LBA = a.LBA;
       LBA.resize(a.nx1, nu + nx);
-      // L^T is upper triangular (half the products); M is symmetric and the Cholesky
-      // factorisation reads its lower triangle only, so only that is formed (a rank update).
-      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * st.B;
-      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * st.A;
-      auto& M = a.M;
-      M.resize(nu + nx, nu + nx);
-      if (nu) {
-        M.topLeftCorner(nu, nu) = a.Rt;
-        if (nx) M.bottomLeftCorner(nx, nu) = a.St.transpose();
-      }
-      if (nx) M.bottomRightCorner(nx, nx) = a.Qt;
+      if (nu) LBA.leftCols(nu).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * a.B();
+      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * a.A();
       M.template selfadjointView<Eigen::Lower>().rankUpdate(LBA.transpose());
-      auto& llt = a.llt;
-      if (!cholesky(M, llt)) return false;
-      const auto& L = llt.matrixLLT();  // lower triangle: the factor (upper: stale)
-      if (nu) {
-        a.L11 = L.topLeftCorner(nu, nu).template triangularView<Eigen::Lower>();
-        if (nx) {  // K_0 is not needed: dx_0 = 0
-          a.K = -a.L11.transpose().template triangularView<Eigen::Upper>().solve(
-              MatUX(L.bottomLeftCorner(nx, nu).transpose()));
-        }
+    }
+  };
+  auto factorize = [&]() {
+    w_max = 0.0;
+    for (Work<T>& a : W) {
+      a.w = a.z.cwiseQuotient(a.s);
+      if (a.nc) w_max = std::max(w_max, a.w.maxCoeff());
+    }
+    for (int k = N; k >= 0; --k) {
+      Work<T>& a = W[k];
+      formStageMatrix(k);
+      a.M.diagonal().array() += set.regularization;
+      if (Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(a.M).info() == Eigen::Success) continue;
+      // Rounding (z / s beyond ~1e12 near the solution): shifted relative to the diagonal.
+      bool ok = false;
+      for (double rel : {1e-14, 1e-11}) {
+        formStageMatrix(k);
+        const double scale = a.M.diagonal().cwiseAbs().maxCoeff();
+        a.M.diagonal().array() += set.regularization + rel * scale;
+        if ((ok = Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(a.M).info() == Eigen::Success)) break;
       }
-      if (nx) a.P = L.bottomRightCorner(nx, nx).template triangularView<Eigen::Lower>();
+      if (!ok) return false;
     }
     return true;
   };
@@ -375,50 +427,55 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   auto solveNewton = [&]() {
     for (int k = 0; k <= N; ++k) {
       Work<T>& a = W[k];
-      const Work<T>& st = W[k];
       VecC& e = a.e;  // S^{-1} bc + W bI
       if (a.nc) e = a.bc.cwiseQuotient(a.s) + a.w.cwiseProduct(a.bI);
       if (a.nu) {
         a.rt = a.bu;
-        if (a.nc && st.D.size()) a.rt.noalias() += st.D.transpose() * e;
+        if (a.nc) a.D.addTransposeProduct(e, a.rt);
       }
       if (k > 0) {
         a.qt = a.bx;
-        if (a.nc && st.C.size()) a.qt.noalias() += st.C.transpose() * e;
+        if (a.nc) a.C.addTransposeProduct(e, a.qt);
       }
     }
+    // Backward: h_k = r~_k + B^T (P_{k+1} c_k + p_{k+1}), y_k = L11^{-1} h_k (k_k = -F^{-1} h_k
+    // = -L11^{-T} y_k), p_k = q~_k + A^T (P_{k+1} c_k + p_{k+1}) - L21 y_k (K_k^T h_k = -L21 y_k).
     W[N].p = W[N].qt;
     for (int k = N - 1; k >= 0; --k) {
       Work<T>& a = W[k];
-      const Work<T>& st = W[k];
-      const auto& L1 = W[k + 1].P;
-      a.Pc = L1 * (L1.transpose() * a.bd) + W[k + 1].p;
+      const auto L1 = W[k + 1].factorP();
+      a.Pc = L1.template triangularView<Eigen::Lower>() *
+             (L1.transpose().template triangularView<Eigen::Upper>() * a.bd);
+      a.Pc += W[k + 1].p;
       if (a.nu) {
         a.h = a.rt;
-        a.h.noalias() += st.B.transpose() * a.Pc;
-        a.kff = -a.L11.transpose().template triangularView<Eigen::Upper>().solve(
-            a.L11.template triangularView<Eigen::Lower>().solve(a.h));
+        a.h.noalias() += a.B().transpose() * a.Pc;
+        a.kff = a.factorF().template triangularView<Eigen::Lower>().solve(a.h);
       }
       if (k > 0) {
         a.p = a.qt;
-        a.p.noalias() += st.A.transpose() * a.Pc;
-        if (a.nu) a.p.noalias() += a.K.transpose() * a.h;
+        a.p.noalias() += a.A().transpose() * a.Pc;
+        if (a.nu) a.p.noalias() -= a.factorG() * a.kff;
       }
     }
+    // Forward: du_k = K_k dx_k + k_k = -L11^{-T} (L21^T dx_k + y_k).
     W[0].dx = VecX::Zero(W[0].nx);
     for (int k = 0; k < N; ++k) {
       Work<T>& a = W[k];
-      const Work<T>& st = W[k];
       if (a.nu) {
         a.du = a.kff;
-        if (k > 0) a.du.noalias() += a.K * a.dx;
+        if (k > 0) a.du.noalias() += a.factorG().transpose() * a.dx;
+        a.factorF().transpose().template triangularView<Eigen::Upper>().solveInPlace(a.du);
+        a.du = -a.du;
       } else {
         a.du.resize(0);
       }
-      W[k + 1].dx = st.A * a.dx + a.bd;
-      if (a.nu) W[k + 1].dx.noalias() += st.B * a.du;
-      const auto& L1 = W[k + 1].P;
-      a.dl = L1 * (L1.transpose() * W[k + 1].dx) + W[k + 1].p;
+      W[k + 1].dx = a.A() * a.dx + a.bd;
+      if (a.nu) W[k + 1].dx.noalias() += a.B() * a.du;
+      const auto L1 = W[k + 1].factorP();
+      a.dl = L1.template triangularView<Eigen::Lower>() *
+             (L1.transpose().template triangularView<Eigen::Upper>() * W[k + 1].dx);
+      a.dl += W[k + 1].p;
     }
     W[N].du.resize(0);
     W[N].dl.resize(0);
@@ -442,23 +499,23 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       Work<T>& a = W[k];
       const Work<T>& st = W[k];
       if (a.nu) {
-        a.bu.noalias() += st.R * a.du;
-        if (st.S.size() && k > 0) a.bu.noalias() += st.S * a.dx;
-        if (k < N) a.bu.noalias() += st.B.transpose() * a.dl;
-        if (a.nc && st.D.size()) a.bu.noalias() -= st.D.transpose() * a.dz;
+        a.bu.noalias() += st.R() * a.du;
+        if (st.S().size() && k > 0) a.bu.noalias() += st.S() * a.dx;
+        if (k < N) a.bu.noalias() += st.B().transpose() * a.dl;
+        if (a.nc) st.D.addTransposeProduct(a.dz, a.bu, -1.0);
         r = std::max(r, normInf(a.bu));
       }
       if (k > 0) {
-        a.bx.noalias() += st.Q * a.dx;
+        a.bx.noalias() += st.Q() * a.dx;
         a.bx -= W[k - 1].dl;
-        if (a.nu && st.S.size()) a.bx.noalias() += st.S.transpose() * a.du;
-        if (k < N) a.bx.noalias() += st.A.transpose() * a.dl;
-        if (a.nc && st.C.size()) a.bx.noalias() -= st.C.transpose() * a.dz;
+        if (a.nu && st.S().size()) a.bx.noalias() += st.S().transpose() * a.du;
+        if (k < N) a.bx.noalias() += st.A().transpose() * a.dl;
+        if (a.nc) st.C.addTransposeProduct(a.dz, a.bx, -1.0);
         r = std::max(r, normInf(a.bx));
       }
       if (k < N) {
-        a.bd.noalias() += st.A * a.dx;
-        if (a.nu) a.bd.noalias() += st.B * a.du;
+        a.bd.noalias() += st.A() * a.dx;
+        if (a.nu) a.bd.noalias() += st.B() * a.du;
         a.bd -= W[k + 1].dx;
         r = std::max(r, normInf(a.bd));
       }
@@ -471,11 +528,10 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
     }
     return r;
   };
-  // One Newton direction for the complementarity right-hand side rc[k] (s z + corrector
+  // One Newton direction for the complementarity right-hand side rc (s z + corrector
   // terms - sigma mu), refined on the unreduced equations: large z / s near the solution
   // costs the reduced (Riccati) solve accuracy in the multipliers, which the refinement
   // gives back.
-  std::vector<VecC> rc(N + 1);
   double mu_now = 0.0;  // the iterate's mean complementarity (a residual scale)
   auto direction = [&]() {
     auto setRhs = [&]() {
@@ -485,7 +541,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
         a.bx = a.rx;
         a.bd = a.rd;
         a.bI = a.rI;
-        a.bc = rc[k];
+        a.bc = a.rc;
       }
     };
     setRhs();
@@ -532,40 +588,69 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   };
 
   // The last iterate that met the residual tests: x, u, lambda, s, z per stage.
-  struct Iterate {
-    VecX x, lam;
-    VecU u;
-    VecC s, z;
-  };
-  std::vector<Iterate> saved(N + 1);
   int saved_at = -1, first_met = -1;
   auto save = [&]() {
-    for (int k = 0; k <= N; ++k) saved[k] = {W[k].x, W[k].lam, W[k].u, W[k].s, W[k].z};
+    for (Work<T>& a : W) a.saved = {a.x, a.lam, a.u, a.s, a.z};
   };
   auto restoreSaved = [&]() {
     if (saved_at < 0) return false;
-    for (int k = 0; k <= N; ++k) {
-      W[k].x = saved[k].x;
-      W[k].u = saved[k].u;
-      W[k].lam = saved[k].lam;
-      W[k].s = saved[k].s;
-      W[k].z = saved[k].z;
+    for (Work<T>& a : W) {
+      a.x = a.saved.x;
+      a.u = a.saved.u;
+      a.lam = a.saved.lam;
+      a.s = a.saved.s;
+      a.z = a.saved.z;
     }
     return true;
   };
-  for (int it = 0; it <= set.max_iterations; ++it) {
-    double primal, dual, mu, max_sz;
-    residuals(primal, dual, mu, max_sz);
-    double objective = 0.0;
-    for (int k = 0; k <= N; ++k) {
-      const Work<T>& a = W[k];
-      const Work<T>& st = W[k];
-      if (a.nu) {
-        objective += 0.5 * a.u.dot(st.R * a.u) + st.r.dot(a.u);
-        if (st.S.size()) objective += a.u.dot(st.S * a.x);
+  // Mehrotra's starting point for the slacks and multipliers (Nocedal & Wright, 2nd ed.,
+  // Sec. 14.2, there for LPs): the affine-scaling step from the interior point above, moved
+  // into the positive orthant (by 1.5 times the most negative component) and balanced so
+  // that no product s_i z_i starts far from the others. The primal guess is kept.
+  if (m > 0) {
+    double primal, dual, mu, max_sz, objective;
+    residuals(primal, dual, mu, max_sz, objective);
+    mu_now = mu;
+    if (factorize()) {
+      for (Work<T>& a : W) a.rc = a.s.cwiseProduct(a.z);
+      direction();
+      double min_s = 0.0, min_z = 0.0;
+      for (Work<T>& a : W) {
+        if (!a.nc) continue;
+        a.s += a.ds;
+        a.z += a.dz;
+        min_s = std::min(min_s, a.s.minCoeff());
+        min_z = std::min(min_z, a.z.minCoeff());
       }
-      if (k > 0) objective += 0.5 * a.x.dot(st.Q * a.x) + st.q.dot(a.x);
+      const double shift_s = -1.5 * min_s, shift_z = -1.5 * min_z;
+      double sz = 0.0, sum_s = 0.0, sum_z = 0.0;
+      for (Work<T>& a : W) {
+        if (!a.nc) continue;
+        a.s.array() += shift_s;
+        a.z.array() += shift_z;
+        sz += a.s.dot(a.z);
+        sum_s += a.s.sum();
+        sum_z += a.z.sum();
+      }
+      const double bal_s = sum_z > 0.0 ? 0.5 * sz / sum_z : 1.0;
+      const double bal_z = sum_s > 0.0 ? 0.5 * sz / sum_s : 1.0;
+      for (Work<T>& a : W) {
+        if (!a.nc) continue;
+        // Strictly positive whatever the step (a degenerate guess: both shifts zero).
+        a.s = (a.s.array() + bal_s).cwiseMax(1e-8);
+        a.z = (a.z.array() + bal_z).cwiseMax(1e-8);
+      }
+    } else {
+      for (Work<T>& a : W) {  // back to the interior point above
+        addProducts(a, a.x, a.u, a.Cx_Du);
+        a.s = (a.Cx_Du - a.d()).cwiseMax(1.0);
+        a.z = VecC::Ones(a.nc);
+      }
     }
+  }
+  for (int it = 0; it <= set.max_iterations; ++it) {
+    double primal, dual, mu, max_sz, objective;
+    residuals(primal, dual, mu, max_sz, objective);
     // Every pair decided as well: min(s_i, z_i) <= tol (1 + max(s_i, z_i)), so that a
     // weakly active constraint does not leave the inputs off by ~tol / z_i where the cost
     // barely sees them (an MPC's input weight is tiny).
@@ -602,7 +687,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       return finish(QpStatus::NotConvex, it);
     }
     // Predictor (affine scaling).
-    for (int k = 0; k <= N; ++k) rc[k] = W[k].s.cwiseProduct(W[k].z);
+    for (Work<T>& a : W) a.rc = a.s.cwiseProduct(a.z);
     direction();
     const double alpha_aff = std::min(1.0, maxStep());
     double mu_aff = 0.0;
@@ -618,7 +703,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
     for (int k = 0; k <= N; ++k) {
       Work<T>& a = W[k];
       if (!a.nc) continue;
-      rc[k] = a.s.cwiseProduct(a.z) + a.ds_aff.cwiseProduct(a.dz_aff) -
+      a.rc = a.s.cwiseProduct(a.z) + a.ds_aff.cwiseProduct(a.dz_aff) -
               VecC::Constant(a.nc, sigma * mu);
     }
     direction();

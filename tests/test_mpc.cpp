@@ -540,3 +540,102 @@ TEST(Mpc, LatencyLongerThanThePeriodSkipsSolves) {
 
 }  // namespace
 }  // namespace trotlab
+
+namespace trotlab {
+namespace {
+
+// Delay compensation: the input a delayed solve starts from is the MPC's model integrated
+// over the latency with the held forces. From a level trunk (T = I, R = I) one piece has
+// the closed form of a rigid body under constant forces: r = r0 + v0 h + a h^2 / 2,
+// v = v0 + a h with a = sum F / m + g; omega = omega0 + I^-1 tau h, Theta = omega0 h +
+// I^-1 tau h^2 / 2 with tau = sum (p_i - r0) x F_i (tolerance 1e-12 relative). The gait
+// moves on by h, and legs whose phase ends within h switch (a touchdown at its foothold).
+TEST(Mpc, DelayedInputIsTheModelIntegratedOverTheLatency) {
+  const Model& model = *hyqreal();
+  MpcController mpc = makeMpc(model, MpcFormulation::Sparse);
+  ControllerSettings cs;
+  LocomotionController lc(hyqreal(), findConfiguration("C5"), cs, findGaitSequence("trot"));
+  const Mat3 I = lc.getCentroidalInertia();
+  const double m = model.getTotalMass();
+  const GaitSchedule gait(findGaitSequence("trot"), 1.4, 0.6);
+  std::mt19937 rng(9);
+  MpcInput in = trotInput(model, 0.2, rng, 1.0);
+  in.rpy = Vec3::Zero();
+  in.has_next_foothold = true;
+  for (int leg = 0; leg < kNumLegs; ++leg) in.next_foothold[leg] = in.p_contact[leg] + Vec3(0.1, 0, 0);
+  HeldForces held;
+  held.duration = 0.02;
+  Vec3 F_sum = Vec3::Zero(), tau = Vec3::Zero();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (!in.stance[leg]) continue;
+    held.forces[leg] = Vec3(15.0 * (leg + 1), -8.0 * leg, 600.0 + 40.0 * leg);
+    F_sum += held.forces[leg];
+    tau += (in.p_contact[leg] - in.p_WC).cross(held.forces[leg]);
+  }
+  const double h = held.duration;
+  const MpcInput out = mpc.calcDelayedInput(in, {held});
+  const Vec3 a = F_sum / m + Vec3(0, 0, -kGravity);
+  const Vec3 alpha = I.inverse() * tau;
+  auto near = [](const Vec3& x, const Vec3& y) { return (x - y).norm() <= 1e-12 * (1.0 + y.norm()); };
+  EXPECT_TRUE(near(out.p_WC, in.p_WC + h * in.v_WC + 0.5 * h * h * a)) << out.p_WC.transpose();
+  EXPECT_TRUE(near(out.v_WC, in.v_WC + h * a)) << out.v_WC.transpose();
+  EXPECT_TRUE(near(out.w_WB, in.w_WB + h * alpha)) << out.w_WB.transpose();
+  EXPECT_TRUE(near(out.rpy, h * in.w_WB + 0.5 * h * h * alpha)) << out.rpy.transpose();
+  EXPECT_TRUE(near(out.p_WB, in.p_WB + (out.p_WC - in.p_WC)));
+  EXPECT_DOUBLE_EQ(out.gait_time, in.gait_time + h);
+  // No leg changes phase in 20 ms here; over a latency that ends 4 ms after the next
+  // change, exactly the legs changing switch, a landing one onto its foothold.
+  double next = 1.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) next = std::min(next, gait.findLegPhase(leg, in.gait_time).remaining);
+  ASSERT_GT(next, h);
+  for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_EQ(out.stance[leg], in.stance[leg]) << leg;
+  held.duration = next + 0.004;
+  const MpcInput late = mpc.calcDelayedInput(in, {held});
+  int switched = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const bool changes = gait.findLegPhase(leg, in.gait_time).remaining <= held.duration;
+    EXPECT_EQ(late.stance[leg], changes ? !in.stance[leg] : in.stance[leg]) << leg;
+    if (changes && late.stance[leg]) {
+      EXPECT_EQ(late.p_contact[leg], in.next_foothold[leg]) << leg;
+    }
+    switched += changes;
+  }
+  EXPECT_GE(switched, 2);  // a trot's diagonal pair changes together
+  // No latency: the input itself.
+  const MpcInput same = mpc.calcDelayedInput(in, {});
+  EXPECT_EQ(same.p_WC, in.p_WC);
+  EXPECT_EQ(same.gait_time, in.gait_time);
+}
+
+// A long horizon's fine sampling makes the MPC a high-gain controller (it nears the
+// continuous LQR of its weights): with a 20 ms latency, HyQReal C5 at N = 80 falls within
+// 4 s when each plan is solved from the measured state (the latency's samples skipped), and
+// trots with a level trunk when it is solved from the state predicted for when it acts.
+TEST(Mpc, DelayCompensationKeepsAFineSampledMpcStableUnderLatency) {
+  auto run = [](int compensate) {
+    const auto model = Model::load("hyqreal");
+    ControllerSettings cs;
+    cs.mpc.samples = 80;
+    cs.mpc.formulation = "sparse";
+    cs.mpc.latency = "0.02";
+    cs.mpc.delay_compensation = compensate;
+    LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
+    SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+    RolloutSettings rs;
+    rs.command.v_H = Vec3(0.5, 0, 0);
+    rs.duration = 4.0;
+    return runRollout(plant, ctrl, rs);
+  };
+  const RolloutResult without = run(0);
+  EXPECT_EQ(without.status, RolloutStatus::Fell);
+  const RolloutResult with = run(1);
+  ASSERT_EQ(with.status, RolloutStatus::Ok) << with.reason;
+  double max_tilt = 0.0;
+  for (const RolloutSample& s : with.samples) {
+    if (s.t > 1.0) max_tilt = std::max({max_tilt, std::abs(s.rpy.x()), std::abs(s.rpy.y())});
+  }
+  EXPECT_LT(max_tilt, 0.08);  // [rad]
+}
+
+}  // namespace
+}  // namespace trotlab

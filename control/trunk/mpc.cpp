@@ -206,6 +206,48 @@ double MpcController::getSamplingTime() const {
   return s_.horizon_cycles * gait_.getPeriod() / s_.samples;
 }
 
+MpcInput MpcController::calcDelayedInput(const MpcInput& in,
+                                         const std::vector<HeldForces>& held) const {
+  MpcInput out = in;
+  MpcState x;
+  x << in.rpy, in.p_WC, in.w_WB, in.v_WC, 0.0, 0.0, -kGravity;
+  double delay = 0.0;
+  for (const HeldForces& piece : held) {
+    if (!(piece.duration > 0.0)) continue;
+    delay += piece.duration;
+    std::array<Vec3, kNumLegs> p_rel;
+    Eigen::Matrix<double, kMpcInputs, 1> u;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      // A leg without force has no lever arm (its contact point may be undefined in swing).
+      const bool acts = piece.forces[leg].squaredNorm() > 0.0;
+      p_rel[leg] = acts ? Vec3(in.p_contact[leg] - x.segment<3>(kPos)) : Vec3::Zero();
+      u.segment<3>(3 * leg) = acts ? piece.forces[leg] : Vec3::Zero();
+    }
+    MpcA Ac, Ad;
+    MpcB Bc, Bd;
+    calcMpcContinuousModel(mass_, I_B_, x.segment<3>(kTheta), p_rel, Ac, Bc);
+    discretizeMpcModel(Ac, Bc, piece.duration, Ad, Bd);  // (5.20)
+    x = Ad * x + Bd * u;
+  }
+  out.rpy = x.segment<3>(kTheta);
+  out.p_WC = x.segment<3>(kPos);
+  out.w_WB = x.segment<3>(kOmega);
+  out.v_WC = x.segment<3>(kVel);
+  out.p_WB = in.p_WB + (out.p_WC - in.p_WC);
+  out.v_WB = in.v_WB + (out.v_WC - in.v_WC);
+  out.gait_time = in.gait_time + delay;
+  if (in.walking) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const LegPhase now = gait_.findLegPhase(leg, in.gait_time);
+      if (now.remaining > delay) continue;  // no change of this leg within the latency
+      const bool stance = !gait_.findLegPhase(leg, out.gait_time).swing;
+      if (stance && !in.stance[leg] && in.has_next_foothold) out.p_contact[leg] = in.next_foothold[leg];
+      out.stance[leg] = stance;
+    }
+  }
+  return out;
+}
+
 MpcProblem MpcController::buildProblem(const MpcInput& in) const {
   MpcProblem pb;
   const int N = s_.samples;

@@ -68,6 +68,7 @@ struct MpcSettings {
   /// [s] a solve's result is applied this long after the state it was solved from (the
   /// previous plan is held until then), or "measured": the solve's own compute time.
   std::string latency = "0";
+  int delay_compensation = 1;  ///< 1: solve from the state predicted at the plan's start
   template <class V>
   void visit(V& v) {
     v.choice("formulation", formulation, {"condensed", "sparse", "auto"},
@@ -106,6 +107,11 @@ struct MpcSettings {
                "previous plan held until then, as on a robot; 'measured': the solve's own "
                "compute time (the run then depends on the machine's speed and load and is "
                "not reproducible byte for byte); 0 = at once");
+    v.field("delay_compensation", delay_compensation, "-", Range::closed(0, 1),
+            "with a latency: 1 = solve from the state predicted for the time the plan starts "
+            "to act (the plan in use integrated over the latency by the MPC's model) and "
+            "index the new plan from then; 0 = solve from the measured state and index the "
+            "plan from its time (the latency's first samples are skipped)");
     v.field("max_qp_iterations", max_qp_iterations, "-", Range::closed(1, 10000),
             "QP iterations per solve (beyond: failed solve, fallback)");
   }
@@ -145,6 +151,16 @@ struct MpcProblem {
   std::vector<std::array<Vec3, kNumLegs>> change_footholds;  ///< footholds after each change
 };
 
+/// Forces held over one piece of a latency: `forces` [N] for `duration` [s].
+struct HeldForces {
+  double duration = 0.0;
+  std::array<Vec3, kNumLegs> forces = [] {  // (Eigen leaves a Vec3 uninitialised)
+    std::array<Vec3, kNumLegs> f;
+    f.fill(Vec3::Zero());
+    return f;
+  }();
+};
+
 struct MpcResult {
   QpStatus status = QpStatus::Solved;
   std::vector<std::array<Vec3, kNumLegs>> forces;  ///< u*[0..N-1] per leg [N]
@@ -170,6 +186,13 @@ class MpcController {
 
   /// Builds the reference, contact schedule and the discretised models.
   MpcProblem buildProblem(const MpcInput& in) const;
+  /// `in` advanced by the latency the pieces of `held` add up to, the forces held over it
+  /// (the plan in use): the state integrated with the continuous model (5.18)-(5.19) at the
+  /// present attitude and contact points (exact zero-order hold per piece), the gait time
+  /// moved on, and each leg whose stance changes by the schedule within the latency
+  /// switched (a touchdown at its next foothold). The state the MPC solves from when its
+  /// plan can act only after the latency (delay compensation).
+  MpcInput calcDelayedInput(const MpcInput& in, const std::vector<HeldForces>& held) const;
   /// Solves the QP of `problem` (warm-started from the last solution).
   MpcResult solve(const MpcProblem& problem);
   /// The QP as solved by the condensed formulation (variables: stance forces only).

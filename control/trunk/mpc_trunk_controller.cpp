@@ -13,6 +13,35 @@ MpcTrunkController::MpcTrunkController(std::unique_ptr<MpcController> mpc,
   ticks_per_solve_ = std::max(1, static_cast<int>(std::lround(task_rate / settings.rate)));
   measured_latency_ = settings.latency == "measured";
   fixed_latency_ = measured_latency_ ? 0.0 : std::stod(settings.latency);  // checked by the caller
+  compensate_ = settings.delay_compensation != 0;
+}
+
+double MpcTrunkController::calcCompensatedDelay() const {
+  double latency = fixed_latency_;
+  if (measured_latency_) {
+    latency = 0.0;
+    const int n = std::min<int>(solves_, recent_solve_times_.size());
+    for (int i = 0; i < n; ++i) latency = std::max(latency, recent_solve_times_[i]);
+  }
+  // The plan acts from the first control tick at or after the latency.
+  return std::ceil(latency * task_rate_ - 1e-6) / task_rate_;
+}
+
+std::vector<HeldForces> MpcTrunkController::calcHeldForces(double t, double delay) const {
+  std::vector<HeldForces> held;
+  const double dt = mpc_->getSamplingTime();
+  const int n = static_cast<int>(last_.forces.size());
+  double tau = t;
+  const double t_end = t + delay;
+  while (tau < t_end - 1e-12 && n > 0) {
+    // The sample in force at tau (the index rule of calcCommand), to its end or t_end.
+    const int j = std::clamp(static_cast<int>(std::floor((tau - t_solution_) / dt + 1e-9)), 0, n - 1);
+    const double end = j == n - 1 ? t_end : std::min(t_end, t_solution_ + (j + 1) * dt);
+    held.push_back({std::max(end - tau, 0.0), last_.forces[j]});
+    if (!(end > tau)) break;
+    tau = end;
+  }
+  return held;
 }
 
 void MpcTrunkController::reset() {
@@ -46,11 +75,16 @@ TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
     mi.has_next_foothold = in.walking;
     mi.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
     mi.yaw_rate = in.walking ? in.command.yaw_rate : 0.0;
+    // Delay compensation: the plan will act only after the latency, with the plan in use
+    // held until then, so it is solved from the state predicted for then.
+    const double delay = compensate_ && have_solution_ ? calcCompensatedDelay() : 0.0;
+    if (delay > 0.0) mi = mpc_->calcDelayedInput(mi, calcHeldForces(in.t, delay));
     const MpcProblem pb = mpc_->buildProblem(mi);
     MpcResult r = mpc_->solve(pb);
     cmd.mpc_solved = true;
     MpcSolveRecord rec;
     rec.t = in.t;
+    rec.t_origin = in.t + delay;
     rec.status = r.status;
     rec.variables = r.qp_variables;
     rec.iterations = r.qp_iterations;
@@ -63,20 +97,22 @@ TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
                    : have_solution_            ? last_.x_pred
                                                : std::vector<MpcState>{};
     }
+    recent_solve_times_[solves_++ % recent_solve_times_.size()] = rec.solve_time;
     if (r.status == QpStatus::Solved) {
       const double latency = measured_latency_ ? rec.solve_time : fixed_latency_;
-      pending_ = PendingPlan{std::move(r), in.t, in.t + latency, latency};
+      // A compensated plan starts at its first sample, or when the solve is done if later.
+      pending_ = PendingPlan{std::move(r), rec.t_origin, in.t + std::max(latency, delay)};
     } else {
       rec.fallback = true;
     }
     log_.push_back(std::move(rec));
   }
   if (pending_ && in.t + 1e-9 >= pending_->t_apply) {
-    // The plan's latency has passed: it replaces the one in use, indexed from the time of
-    // the state it was solved from.
+    // The plan's latency has passed: it replaces the one in use, indexed from its first
+    // sample (the time of the state it was solved from, or the compensated delay later).
     last_ = std::move(pending_->result);
-    t_solution_ = pending_->t_state;
-    plan_latency_ = pending_->latency;
+    t_solution_ = pending_->t_origin;
+    plan_latency_ = std::max(0.0, pending_->t_apply - pending_->t_origin);
     have_solution_ = true;
     applied_now = true;
     pending_.reset();

@@ -2,6 +2,7 @@
 // The MPC as a trunk controller (5.22)-(5.23): solves at mpc.rate, holds the plan's first
 // input (optionally after a latency), falls back to the last plan shifted and then to the PD
 // trunk controller with gravity compensation.
+#include <array>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -13,7 +14,8 @@ namespace trotlab {
 
 /// One MPC solve, for logs (Fig. 5.4) and statistics.
 struct MpcSolveRecord {
-  double t = 0.0;
+  double t = 0.0;         ///< [s] time of the measured state the solve started from
+  double t_origin = 0.0;  ///< [s] time of the plan's first sample (t + the compensated delay)
   QpStatus status = QpStatus::Solved;
   int variables = 0, iterations = 0;
   double solve_time = 0.0;  ///< [s] wall clock of build + solve
@@ -38,23 +40,31 @@ class MpcTrunkController final : public TrunkController {
   void setLogging(bool on) { logging_ = on; }
 
  private:
+  /// The delay a solve started at the present is compensated for [s]: the latency (the
+  /// measured one: the longest of the recent solves), in whole control ticks.
+  double calcCompensatedDelay() const;
+  /// The forces the plan in use applies over [t, t + delay].
+  std::vector<HeldForces> calcHeldForces(double t, double delay) const;
   std::unique_ptr<MpcController> mpc_;
   double rate_, task_rate_;
   PdTrunkController& fallback_;
   int ticks_per_solve_ = 10;
   bool measured_latency_ = false;
   double fixed_latency_ = 0.0;  ///< [s]
+  bool compensate_ = true;      ///< mpc.delay_compensation
   bool have_solution_ = false;
-  double t_solution_ = 0.0;     ///< [s] time of the state the plan in use was solved from
-  double plan_latency_ = 0.0;   ///< [s] latency of the plan in use
+  double t_solution_ = 0.0;     ///< [s] time of the first sample of the plan in use
+  double plan_latency_ = 0.0;   ///< [s] how long after its first sample the plan took effect
   MpcResult last_;
   /// A solved plan waiting for its latency to pass (mpc.latency); no new solve starts
   /// while one is pending, as a solver busy on a robot.
   struct PendingPlan {
     MpcResult result;
-    double t_state = 0.0, t_apply = 0.0, latency = 0.0;
+    double t_origin = 0.0, t_apply = 0.0;
   };
   std::optional<PendingPlan> pending_;
+  std::array<double, 8> recent_solve_times_{};  ///< [s] ring of the last solves' times
+  int solves_ = 0;
   Wrench w_mpc_;
   bool logging_ = false;
   std::vector<MpcSolveRecord> log_;
