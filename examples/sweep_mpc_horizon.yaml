@@ -21,7 +21,7 @@ robots: [hyq, hyqreal]
 controllers: [C5]
 parameters:
   grid:
-    mpc.samples: [5, 10, 15, 20, 30, 40, 60, 80]
+    mpc.samples: [5, 10, 15, 20, 30, 40, 60, 80, 160]
     mpc.horizon_cycles: [1, 2, 3]
     mpc.rate: [25, 50, 125]
 plot:

@@ -19,9 +19,16 @@ MpcTrunkController::MpcTrunkController(std::unique_ptr<MpcController> mpc,
 double MpcTrunkController::calcCompensatedDelay() const {
   double latency = fixed_latency_;
   if (measured_latency_) {
+    // The median of the recent solves: a plan that takes longer arrives a little after its
+    // first sample and is indexed from there; planning for the slowest solve would delay
+    // every plan by more than most need (a fine-sampled MPC tracks worse for it).
     latency = 0.0;
     const int n = std::min<int>(solves_, recent_solve_times_.size());
-    for (int i = 0; i < n; ++i) latency = std::max(latency, recent_solve_times_[i]);
+    std::array<double, 8> recent = recent_solve_times_;
+    for (int i = 1; i < n; ++i) {  // insertion sort of the n recorded
+      for (int j = i; j > 0 && recent[j - 1] > recent[j]; --j) std::swap(recent[j - 1], recent[j]);
+    }
+    if (n) latency = recent[n / 2];
   }
   // The plan acts from the first control tick at or after the latency.
   return std::ceil(latency * task_rate_ - 1e-6) / task_rate_;

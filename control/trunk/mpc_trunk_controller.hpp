@@ -41,7 +41,7 @@ class MpcTrunkController final : public TrunkController {
 
  private:
   /// The delay a solve started at the present is compensated for [s]: the latency (the
-  /// measured one: the longest of the recent solves), in whole control ticks.
+  /// measured one: the median of the last solves), in whole control ticks.
   double calcCompensatedDelay() const;
   /// The forces the plan in use applies over [t, t + delay].
   std::vector<HeldForces> calcHeldForces(double t, double delay) const;
