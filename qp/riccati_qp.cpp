@@ -87,6 +87,74 @@ struct SparseRows {
   }
 };
 
+/// The dynamics matrix A_k, dense, or by columns where it is sparse (an MPC's discretised
+/// model is the identity plus a few integrator blocks): the products with it then cost its
+/// nonzeros.
+struct DynamicsMatrix {
+  const Eigen::MatrixXd* dense = nullptr;
+  bool sparse = false;
+  std::vector<int> start, row;  // column j: entries start[j] .. start[j + 1] - 1
+  std::vector<double> value;
+  void assign(const Eigen::MatrixXd& A) {
+    dense = &A;
+    start.assign(1, 0);
+    row.clear();
+    value.clear();
+    for (Eigen::Index j = 0; j < A.cols(); ++j) {
+      for (Eigen::Index i = 0; i < A.rows(); ++i) {
+        if (A(i, j) != 0.0) {
+          row.push_back(static_cast<int>(i));
+          value.push_back(A(i, j));
+        }
+      }
+      start.push_back(static_cast<int>(row.size()));
+    }
+    sparse = static_cast<double>(value.size()) <= 0.4 * static_cast<double>(A.size());
+  }
+  /// out = A x + c.
+  template <class VX, class VC, class VO>
+  void product(const VX& x, const VC& c, VO& out) const {
+    if (!sparse) {
+      out = *dense * x + c;
+      return;
+    }
+    out = c;
+    for (std::size_t j = 0; j + 1 < start.size(); ++j) {
+      const double xj = x[j];
+      for (int e = start[j]; e < start[j + 1]; ++e) out[row[e]] += value[e] * xj;
+    }
+  }
+  /// out += A^T y.
+  template <class VY, class VO>
+  void addTransposeProduct(const VY& y, VO& out) const {
+    if (!sparse) {
+      out.noalias() += dense->transpose() * y;
+      return;
+    }
+    for (std::size_t j = 0; j + 1 < start.size(); ++j) {
+      double sum = 0.0;
+      for (int e = start[j]; e < start[j + 1]; ++e) sum += value[e] * y[row[e]];
+      out[j] += sum;
+    }
+  }
+  /// out = L^T A for a lower triangular L (its strict upper part is not read).
+  template <class ML, class MO>
+  void leftTriangularProduct(const ML& L, MO&& out) const {
+    if (!sparse) {
+      out.noalias() = L.transpose().template triangularView<Eigen::Upper>() * *dense;
+      return;
+    }
+    out.setZero();
+    for (std::size_t j = 0; j + 1 < start.size(); ++j) {
+      for (int e = start[j]; e < start[j + 1]; ++e) {
+        const int i = row[e];
+        const double v = value[e];
+        for (int r = 0; r <= i; ++r) out(r, j) += v * L(i, r);  // (L^T)(r, i) = L(i, r)
+      }
+    }
+  }
+};
+
 /// out += Ma^T diag(w) Mb, for rows of the same constraints.
 template <class VW, class MO>
 void addWeightedProduct(const SparseRows& Ma, const VW& w, const SparseRows& Mb, MO& out) {
@@ -118,6 +186,7 @@ struct Work {
   const Eigen::VectorXd& r() const { return data->r; }
   const Eigen::VectorXd& d() const { return data->d; }
   SparseRows C, D;                      // the constraint rows (C x + D u >= d), compressed
+  DynamicsMatrix Ad;                    // A, for its products
   VecX x, lam;                          // lam: multiplier of x_{k+1} = A x + B u + c
   VecU u;
   VecC s, z;
@@ -213,6 +282,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
     a.data = &st;
     a.C.assign(st.C, a.nc);
     a.D.assign(st.D, a.nc);
+    a.Ad.assign(st.A);
   }
 
   // Scales of the data, for the relative stopping tests.
@@ -280,7 +350,8 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       Work<T>& a = W[k];
       const Work<T>& st = W[k];
       if (k < N) {
-        a.rd = st.A() * a.x + st.c() - W[k + 1].x;
+        st.Ad.product(a.x, st.c(), a.rd);
+        a.rd -= W[k + 1].x;
         if (a.nu) a.rd.noalias() += st.B() * a.u;
         primal = std::max(primal, normInf(a.rd));
       }
@@ -301,7 +372,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
         if (a.nu && st.S().size()) a.rx.noalias() += st.S().transpose() * a.u;
         objective += 0.5 * (a.x.dot(a.rx) + st.q().dot(a.x));
         a.rx -= W[k - 1].lam;
-        if (k < N) a.rx.noalias() += st.A().transpose() * a.lam;
+        if (k < N) st.Ad.addTransposeProduct(a.lam, a.rx);
         st.C.addTransposeProduct(a.z, a.rx, -1.0);
         dual = std::max(dual, normInf(a.rx));
       }
@@ -391,7 +462,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       auto& LBA = a.LBA;
       LBA.resize(a.nx1, nu + nx);
       if (nu) LBA.leftCols(nu).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * a.B();
-      if (nx) LBA.rightCols(nx).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * a.A();
+      if (nx) a.Ad.leftTriangularProduct(L1, LBA.rightCols(nx));
       M.template selfadjointView<Eigen::Lower>().rankUpdate(LBA.transpose());
     }
   };
@@ -454,7 +525,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       }
       if (k > 0) {
         a.p = a.qt;
-        a.p.noalias() += a.A().transpose() * a.Pc;
+        a.Ad.addTransposeProduct(a.Pc, a.p);
         if (a.nu) a.p.noalias() -= a.factorG() * a.kff;
       }
     }
@@ -470,7 +541,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       } else {
         a.du.resize(0);
       }
-      W[k + 1].dx = a.A() * a.dx + a.bd;
+      a.Ad.product(a.dx, a.bd, W[k + 1].dx);
       if (a.nu) W[k + 1].dx.noalias() += a.B() * a.du;
       const auto L1 = W[k + 1].factorP();
       a.dl = L1.template triangularView<Eigen::Lower>() *

@@ -24,8 +24,9 @@ Mat randomMatrix(std::mt19937& rng, int r, int c, double scale = 1.0) {
 }
 
 /// A random stage QP with a strictly feasible point: inputs of varying size (0 to 3),
-/// input boxes, polytopic state rows, cross terms. Its optimum is unique (R > 0, Q >= 0).
-StageQp randomStageQp(std::mt19937& rng, int N, int nx) {
+/// input boxes, polytopic state rows, cross terms; dense or sparse dynamics (the solver
+/// takes the products with a sparse A by its columns). Its optimum is unique (R > 0, Q >= 0).
+StageQp randomStageQp(std::mt19937& rng, int N, int nx, bool sparse_dynamics = false) {
   std::uniform_int_distribution<int> nu_of(0, 3);
   std::uniform_real_distribution<double> U(0.2, 1.0);
   StageQp p;
@@ -48,6 +49,12 @@ StageQp randomStageQp(std::mt19937& rng, int N, int nx) {
     if (k < N) {
       uf[k] = randomMatrix(rng, nu, 1, 0.3);
       s.A = Mat::Identity(nx, nx) + randomMatrix(rng, nx, nx, 0.2);
+      if (sparse_dynamics) {  // the identity and one integrator entry per row (the solver's
+                              // sparse-A path)
+        std::uniform_int_distribution<int> col(0, nx - 1);
+        s.A = Mat::Identity(nx, nx);
+        for (int i = 0; i < nx; ++i) s.A(i, col(rng)) += randomMatrix(rng, 1, 1, 0.3)(0, 0);
+      }
       s.B = randomMatrix(rng, nx, nu);
       s.c = randomMatrix(rng, nx, 1, 0.1);
       xf[k + 1] = s.A * xf[k] + s.B * uf[k] + s.c;
@@ -80,7 +87,7 @@ TEST(RiccatiQp, ReachesTheDenseOptimumOnRandomStageQps) {
   int active_seen = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const int N = 1 + trial % 12, nx = 2 + trial % 5;
-    const StageQp p = randomStageQp(rng, N, nx);
+    const StageQp p = randomStageQp(rng, N, nx, trial % 2 == 1);
     const StageQpSolution s = solver.solve(p);
     ASSERT_EQ(s.status, QpStatus::Solved) << "trial " << trial << ": " << toString(s.status)
                                           << " after " << s.iterations;
