@@ -1,5 +1,8 @@
 // The MPC's QP solvers on exported closed-loop QPs: HyQReal under C5 trotting at 0.5 m/s,
-// the QP solved first after 1 s of walking, for N in {10, 20, 40, 80, 160}. Each solver
+// the QP solved first after 1 s of walking, for N in {10, 20, 40, 80, 160}, with the
+// default input weight (weights:0; `auto`, raised where the sampling is finer than N = 20
+// over two cycles) and with the thesis' K = 1e-9 at every N (weights:1: the forces weighted
+// only by the tiny K, the harder, worse-conditioned QPs). Each solver
 // solves the same problem cold on one thread: dense Goldfarb-Idnani on the condensed QP,
 // the CHOLMOD interior point and the Riccati interior point on the stage QP (its general
 // sparse form and its stage form). Counters: median and p99 solve time, iterations, and the
@@ -15,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include "analysis/batch.hpp"
 #include "qp/qp_file.hpp"
@@ -25,9 +29,9 @@ namespace {
 using namespace trotlab;
 
 /// The exported QP of a short closed-loop rollout (generated once per N and formulation).
-const QpFile& exportedQp(int N, const std::string& formulation) {
-  static std::map<std::pair<int, std::string>, QpFile> cache;
-  const auto key = std::make_pair(N, formulation);
+const QpFile& exportedQp(int N, const std::string& formulation, bool thesis_weight) {
+  static std::map<std::tuple<int, std::string, bool>, QpFile> cache;
+  const auto key = std::make_tuple(N, formulation, thesis_weight);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   Settings st;
@@ -39,6 +43,7 @@ const QpFile& exportedQp(int N, const std::string& formulation) {
   st.rollout.export_qp_at = 1.3;
   st.control.mpc.samples = N;
   st.control.mpc.formulation = formulation;
+  if (thesis_weight) st.control.mpc.weight_input = 1e-9;
   RolloutJobBuilder builder;
   const RolloutOutcome out = runJob(builder.build(st, "bench"));
   const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
@@ -60,7 +65,7 @@ void BM_QpSolvers(benchmark::State& st) {
     }
     return;
   }
-  const QpFile& f = exportedQp(N, N > 80 ? "sparse" : "condensed");
+  const QpFile& f = exportedQp(N, N > 80 ? "sparse" : "condensed", st.range(2) == 1);
   const SparseQpProblem sparse_form = f.stages.toSparse();
   const QpProblem dense_form = solver == kDense ? f.flat.toDense() : QpProblem{};
   RiccatiQpSolver riccati;
@@ -99,8 +104,8 @@ void BM_QpSolvers(benchmark::State& st) {
 }
 
 BENCHMARK(BM_QpSolvers)
-    ->ArgsProduct({{10, 20, 40, 80, 160}, {kDense, kSparseIpm, kRiccati}})
-    ->ArgNames({"N", "solver"})
+    ->ArgsProduct({{10, 20, 40, 80, 160}, {kDense, kSparseIpm, kRiccati}, {0, 1}})
+    ->ArgNames({"N", "solver", "weights"})
     ->Iterations(30)
     ->Unit(benchmark::kMicrosecond);
 

@@ -37,7 +37,8 @@ const std::vector<Law>& laws() {
        [](ControllerSettings& s) -> double& { return s.mapper.f_min; }},
       {"mapper.f_max", "N", 2000.0, 1.0, 0.0, "m g",
        [](ControllerSettings& s) -> double& { return s.mapper.f_max; }},
-      {"mpc.weight_input", "1/N^2", 1e-9, -2.0, 0.0, "1 / (m g)^2",
+      {"mpc.weight_input", "1/N^2", 1e-9, -2.0, 0.0,
+       "1 / (m g)^2, x (dt_ref / dt_s)^2 where the MPC samples finer than dt_ref = 1 / (10 f_s)",
        [](ControllerSettings& s) -> double& { return s.mpc.weight_input; }},
   };
   return table;
@@ -87,13 +88,26 @@ std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale) {
   return out;
 }
 
+double calcInputWeightSamplingFactor(const ControllerSettings& s) {
+  const double f_s = s.gait.step_frequency;
+  if (isAuto(f_s) || !(f_s > 0.0) || s.mpc.samples < 1 || s.mpc.horizon_cycles < 1) return 1.0;
+  const double horizon = s.mpc.horizon_cycles / f_s;
+  const double n = s.mpc.sample_time > 0.0 ? std::max(1.0, std::round(horizon / s.mpc.sample_time))
+                                           : static_cast<double>(s.mpc.samples);
+  const double dt_s = horizon / n;
+  const double dt_ref = 2.0 / (20.0 * f_s);  // the thesis: N = 20 over two cycles
+  return dt_s < dt_ref ? (dt_ref / dt_s) * (dt_ref / dt_s) : 1.0;
+}
+
 void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s) {
+  const bool input_weight_auto = isAuto(s.mpc.weight_input);
   if (isAuto(s.task_rate)) s.task_rate = kReferenceTaskRate * calcRateFactor(scale);
   if (isAuto(s.mpc.rate)) s.mpc.rate = kReferenceMpcRate * calcRateFactor(scale);
   for (const Law& law : laws()) {
     double& v = law.field(s);
     if (isAuto(v)) v = calcValue(law, scale);
   }
+  if (input_weight_auto) s.mpc.weight_input *= calcInputWeightSamplingFactor(s);
 }
 
 double calcSimilarSpeed(const RobotScale& scale, double v_ref) {

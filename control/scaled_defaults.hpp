@@ -34,7 +34,16 @@ struct ScaledDefault {
 /// Every scaled key with its value for a robot of this size.
 std::vector<ScaledDefault> calcScaledDefaults(const RobotScale& scale);
 
-/// Sets every `auto` key of `s` to its value for this robot (numbers stay as given).
+/// The factor on an `auto` MPC input weight K for the sampling of `s` (its step frequency
+/// resolved): (dt_ref / dt_s)^2 where the MPC samples finer than the thesis' N = 20 over
+/// two gait cycles (dt_ref = 1 / (10 f_s)), else 1. The thesis' K was tuned at that sampling,
+/// whose holds limit the plan's bandwidth; sampled finer, the plan tends to the continuous
+/// LQR of its weights, whose attitude loop at that K is far faster than a 25 Hz MPC with a
+/// solve's latency can hold. The raised K keeps the loop near the reference sampling's.
+double calcInputWeightSamplingFactor(const ControllerSettings& s);
+
+/// Sets every `auto` key of `s` to its value for this robot (numbers stay as given); an
+/// `auto` input weight also takes calcInputWeightSamplingFactor.
 void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s);
 
 /// The forward speed of equal Froude number v^2 / (g L) as HyQReal's at `v_ref` [m/s].

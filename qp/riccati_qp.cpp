@@ -194,7 +194,6 @@ struct Work {
   VecU ru;                              // stationarity in u
   VecC rI, w;                           // inequalities, z / s
   typename T::MatMM M;                  // the stage matrix, factorised in place
-  typename T::MatXM LBA;                // [L^T B, L^T A]
   VecC e;                               // scratch
   VecX p, qt, Pc;                       // linear terms of one right-hand side
   VecU kff, rt, h;
@@ -430,6 +429,7 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
   double w_max = 0.0;  // the largest z_i / s_i of the last factorisation
   // M_k of stage k, lower triangle (all the Cholesky factorisation reads); nx = 0 at k = 0
   // (P_0 is not needed).
+  typename T::MatXM LBA;  // [L^T B, L^T A] of the stage being formed (scratch)
   auto formStageMatrix = [&](int k) {
     Work<T>& a = W[k];
     const int nu = a.nu, nx = k > 0 ? a.nx : 0;
@@ -459,7 +459,6 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
       // + [L^T B, L^T A]^T [L^T B, L^T A]: L^T is upper triangular (half the products), and
       // only the lower triangle is formed (a rank update).
       const auto L1 = W[k + 1].factorP();
-      auto& LBA = a.LBA;
       LBA.resize(a.nx1, nu + nx);
       if (nu) LBA.leftCols(nu).noalias() = L1.transpose().template triangularView<Eigen::Upper>() * a.B();
       if (nx) a.Ad.leftTriangularProduct(L1, LBA.rightCols(nx));

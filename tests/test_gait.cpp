@@ -481,5 +481,27 @@ TEST(ScaledDefaults, ReferenceRobotKeepsItsValuesOthersScaleByDynamicSimilarity)
   EXPECT_NEAR(s.legs.swing_frequency / s.gait.step_frequency, 40.0 / 1.4, 0.02 * 40.0 / 1.4);
 }
 
+// An `auto` input weight is raised as (dt_ref / dt_s)^2 where the MPC samples finer than the
+// thesis' N = 20 over two cycles (dt_ref = 1 / (10 f_s)); coarser sampling and a number keep it.
+TEST(ScaledDefaults, AutoInputWeightRisesWithFinerSampling) {
+  const Model& model = *test::robot("hyqreal");
+  auto weight = [&](int samples, int cycles, double sample_time = 0.0, double given = kAuto) {
+    ControllerSettings cs;
+    cs.mpc.samples = samples;
+    cs.mpc.horizon_cycles = cycles;
+    cs.mpc.sample_time = sample_time;
+    cs.mpc.weight_input = given;
+    return test::settingsFor(model, cs).mpc.weight_input;
+  };
+  EXPECT_EQ(weight(20, 2), 1e-9);
+  EXPECT_EQ(weight(10, 2), 1e-9);                 // coarser: unchanged
+  EXPECT_NEAR(weight(160, 2), 64e-9, 1e-21);      // 8 times finer
+  EXPECT_NEAR(weight(80, 3), 1e-9 * (80.0 / 30.0) * (80.0 / 30.0), 1e-21);
+  EXPECT_NEAR(weight(20, 1), 4e-9, 1e-21);        // half the horizon, same N
+  // mpc.sample_time: N = round(horizon / dt_s), dt_s = horizon / N (2 cycles at 1.4 Hz / 100).
+  EXPECT_NEAR(weight(20, 2, 2.0 / 1.4 / 100.0), 25e-9, 1e-21);
+  EXPECT_EQ(weight(160, 2, 0.0, 1e-9), 1e-9);     // a number stays
+}
+
 }  // namespace
 }  // namespace trotlab

@@ -607,10 +607,11 @@ TEST(Mpc, DelayedInputIsTheModelIntegratedOverTheLatency) {
   EXPECT_EQ(same.gait_time, in.gait_time);
 }
 
-// A long horizon's fine sampling makes the MPC a high-gain controller (it nears the
-// continuous LQR of its weights): with a 20 ms latency, HyQReal C5 at N = 80 falls within
-// 4 s when each plan is solved from the measured state (the latency's samples skipped), and
-// trots with a level trunk when it is solved from the state predicted for when it acts.
+// A long horizon's fine sampling with the thesis' input weight makes the MPC a high-gain
+// controller (it nears the continuous LQR of its weights): with a 20 ms latency, HyQReal C5
+// at N = 80 falls within 4 s when each plan is solved from the measured state (the
+// latency's samples skipped), and trots with a level trunk when it is solved from the state
+// predicted for when it acts.
 TEST(Mpc, DelayCompensationKeepsAFineSampledMpcStableUnderLatency) {
   auto run = [](int compensate) {
     const auto model = Model::load("hyqreal");
@@ -619,6 +620,7 @@ TEST(Mpc, DelayCompensationKeepsAFineSampledMpcStableUnderLatency) {
     cs.mpc.formulation = "sparse";
     cs.mpc.latency = "0.02";
     cs.mpc.delay_compensation = compensate;
+    cs.mpc.weight_input = 1e-9;  // the thesis' K, not raised for the finer sampling: high gain
     LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
     SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
     RolloutSettings rs;

@@ -32,9 +32,11 @@ enum class MpcFormulation { Condensed, Sparse, Auto };
 /// "condensed" | "sparse" | "auto".
 MpcFormulation findMpcFormulation(const std::string& name);
 std::string toString(MpcFormulation f);
-/// Horizons up to this many samples solve faster condensed, longer ones sparse (where the
-/// two cross in bench/trotlab_bench --benchmark_filter=QpSolvers, exported HyQReal C5 QPs);
-/// `auto` picks by it.
+/// Horizons up to this many samples solve faster condensed, longer ones sparse: where the
+/// two formulations' p99 solve times cross in the closed loop (HyQReal C5 rollouts, warm
+/// started; cold single QPs, bench/trotlab_bench --benchmark_filter=QpSolvers, cross at
+/// longer horizons, as the warm active set is fast on average but has slow solves). `auto`
+/// picks by it.
 inline constexpr int kMpcCondensedMaxSamples = 30;
 /// Auto resolved for a horizon of `samples`; the others as they are.
 MpcFormulation resolveMpcFormulation(MpcFormulation f, int samples);
@@ -89,7 +91,9 @@ struct MpcSettings {
             Range::closed(0, 1e9), "L_omega");
     v.field("weight_velocity", weight_velocity, "s^2/m^2", Range::closed(0, 1e9), "L_rdot");
     v.field("weight_input", weight_input, "1/N^2", Range::openLow(0, 1e3).orAuto(),
-            "K (> 0); auto: scaled with the robot (robot check prints the value and its law)");
+            "K (> 0); auto: scaled with the robot (robot check prints the value and its law) "
+            "and raised as (dt_ref / dt_s)^2 where the MPC samples finer than the thesis' "
+            "N = 20 over two gait cycles (dt_ref)");
     v.field("warm_start", warm_start, "-", Range::closed(0, 1),
             "1: warm starts across solves (active set / shifted primal)");
     // friction, f_min and f_max: the controller sets the mapper's (one pyramid, one key).
