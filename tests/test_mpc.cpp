@@ -639,5 +639,37 @@ TEST(Mpc, DelayCompensationKeepsAFineSampledMpcStableUnderLatency) {
   EXPECT_LT(max_tilt, 0.08);  // [rad]
 }
 
+// The longest horizon at the thesis' rate, as a robot would run it: HyQReal C5 with N = 160
+// (sparse) at 25 Hz and a 30 ms latency (a fixed one, for a reproducible test; most of the
+// 40 ms period) trots 10 s at 0.5 m/s with its trunk level within 0.05 rad, at the default
+// (sampling-raised) input weight.
+TEST(Mpc, TheLongestHorizonTrotsAt25HzWithALatency) {
+  const auto model = Model::load("hyqreal");
+  ControllerSettings cs;
+  cs.mpc.samples = kMaxMpcSamples;
+  cs.mpc.formulation = "sparse";
+  cs.mpc.latency = "0.03";
+  LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
+  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
+  RolloutSettings rs;
+  rs.command.v_H = Vec3(0.5, 0, 0);
+  rs.duration = 10.0;
+  const RolloutResult r = runRollout(plant, ctrl, rs);
+  ASSERT_EQ(r.status, RolloutStatus::Ok) << r.reason;
+  double max_tilt = 0.0, vx = 0.0;
+  int n = 0;
+  for (const RolloutSample& s : r.samples) {
+    if (s.t < 2.0) continue;
+    max_tilt = std::max({max_tilt, std::abs(s.rpy.x()), std::abs(s.rpy.y())});
+    vx += s.v_H.x();
+    ++n;
+  }
+  EXPECT_LT(max_tilt, 0.05);  // [rad]
+  EXPECT_NEAR(vx / n, 0.5, 0.05);  // [m/s] mean forward velocity after the ramp
+  int failures = 0;
+  for (const auto& rec : r.mpc_solves) failures += rec.fallback;
+  EXPECT_EQ(failures, 0);
+}
+
 }  // namespace
 }  // namespace trotlab
