@@ -372,16 +372,10 @@ TEST(Mpc, HyQRealSurvivesPushesUnderC5) {
 // and the torque change between ticks stays within twice that of a run without failures.
 TEST(Mpc, FailedSolvesFallBackSmoothly) {
   auto run = [](int max_iterations, double mu) {
-    const auto model = hyqreal();
     ControllerSettings cs;
     cs.mpc.max_qp_iterations = max_iterations;
     cs.mapper.friction = mu;  // the one pyramid of the mapper and the MPC
-    LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
-    SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-    RolloutSettings rs;
-    rs.command.v_H = Vec3(0.5, 0, 0);
-    rs.duration = 4.0;
-    return runRollout(plant, ctrl, rs);
+    return test::trotOnFlatGround("hyqreal", "C5", cs, 4.0);
   };
   const RolloutResult good = run(2000, 0.3), bad = run(1, 0.3);
   long failures = 0;
@@ -614,19 +608,13 @@ TEST(Mpc, DelayedInputIsTheModelIntegratedOverTheLatency) {
 // predicted for when it acts.
 TEST(Mpc, DelayCompensationKeepsAFineSampledMpcStableUnderLatency) {
   auto run = [](int compensate) {
-    const auto model = Model::load("hyqreal");
     ControllerSettings cs;
     cs.mpc.samples = 80;
     cs.mpc.formulation = "sparse";
     cs.mpc.latency = "0.02";
     cs.mpc.delay_compensation = compensate;
     cs.mpc.weight_input = 1e-9;  // the thesis' K, not raised for the finer sampling: high gain
-    LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
-    SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-    RolloutSettings rs;
-    rs.command.v_H = Vec3(0.5, 0, 0);
-    rs.duration = 4.0;
-    return runRollout(plant, ctrl, rs);
+    return test::trotOnFlatGround("hyqreal", "C5", cs, 4.0);
   };
   const RolloutResult without = run(0);
   EXPECT_EQ(without.status, RolloutStatus::Fell);
@@ -644,17 +632,11 @@ TEST(Mpc, DelayCompensationKeepsAFineSampledMpcStableUnderLatency) {
 // 40 ms period) trots 10 s at 0.5 m/s with its trunk level within 0.05 rad, at the default
 // (sampling-raised) input weight.
 TEST(Mpc, TheLongestHorizonTrotsAt25HzWithALatency) {
-  const auto model = Model::load("hyqreal");
   ControllerSettings cs;
   cs.mpc.samples = kMaxMpcSamples;
   cs.mpc.formulation = "sparse";
   cs.mpc.latency = "0.03";
-  LocomotionController ctrl(model, findConfiguration("C5"), cs, findGaitSequence("trot"));
-  SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
-  RolloutSettings rs;
-  rs.command.v_H = Vec3(0.5, 0, 0);
-  rs.duration = 10.0;
-  const RolloutResult r = runRollout(plant, ctrl, rs);
+  const RolloutResult r = test::trotOnFlatGround("hyqreal", "C5", cs, 10.0);
   ASSERT_EQ(r.status, RolloutStatus::Ok) << r.reason;
   double max_tilt = 0.0, vx = 0.0;
   int n = 0;

@@ -48,18 +48,22 @@ inline std::shared_ptr<const Model> robot(const std::string& name) {
 /// configuration `config`; with `pushes`, the push study's three 700 N pushes of 0.1 s along
 /// trunk x at 3, 5 and 7 s.
 inline RolloutResult trotOnFlatGround(const std::string& robot_name, const std::string& config,
+                                      const ControllerSettings& settings, double duration,
                                       bool pushes = false) {
   const auto model = Model::load(robot_name);
-  LocomotionController ctrl(model, findConfiguration(config), ControllerSettings{},
-                            findGaitSequence("trot"));
+  LocomotionController ctrl(model, findConfiguration(config), settings, findGaitSequence("trot"));
   SimbodyPlant plant(model, std::make_shared<FlatTerrain>(), PlantSettings{});
   RolloutSettings rs;
   rs.command.v_H = Vec3(0.5, 0, 0);
-  rs.duration = 10.0;
+  rs.duration = duration;
   if (pushes) {
     for (double t : {3.0, 5.0, 7.0}) rs.pushes.push_back({700.0, t, 0.1, Vec3::UnitX(), true});
   }
   return runRollout(plant, ctrl, rs);
+}
+inline RolloutResult trotOnFlatGround(const std::string& robot_name, const std::string& config,
+                                      bool pushes = false) {
+  return trotOnFlatGround(robot_name, config, ControllerSettings{}, 10.0, pushes);
 }
 
 /// The controller's settings with their `auto` keys resolved for `model`, as a
