@@ -96,7 +96,8 @@ double calcInputWeightSamplingFactor(const ControllerSettings& s) {
                                            : static_cast<double>(s.mpc.samples);
   const double dt_s = horizon / n;
   const double dt_ref = 2.0 / (20.0 * f_s);  // the thesis: N = 20 over two cycles
-  return dt_s < dt_ref ? (dt_ref / dt_s) * (dt_ref / dt_s) : 1.0;
+  // (The thesis sampling itself, computed two ways, must give exactly 1.)
+  return dt_s < dt_ref * (1.0 - 1e-9) ? (dt_ref / dt_s) * (dt_ref / dt_s) : 1.0;
 }
 
 void resolveScaledDefaults(const RobotScale& scale, ControllerSettings& s) {

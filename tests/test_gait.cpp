@@ -501,6 +501,11 @@ TEST(ScaledDefaults, AutoInputWeightRisesWithFinerSampling) {
   // mpc.sample_time: N = round(horizon / dt_s), dt_s = horizon / N (2 cycles at 1.4 Hz / 100).
   EXPECT_NEAR(weight(20, 2, 2.0 / 1.4 / 100.0), 25e-9, 1e-21);
   EXPECT_EQ(weight(160, 2, 0.0, 1e-9), 1e-9);     // a number stays
+  // The thesis sampling keeps every robot's scaled K exactly (HyQ: its own step frequency).
+  const Model& hyq = *test::robot("hyq");
+  ControllerSettings cs;
+  const ControllerSettings resolved = test::settingsFor(hyq, cs);
+  EXPECT_EQ(calcInputWeightSamplingFactor(resolved), 1.0);
 }
 
 }  // namespace
