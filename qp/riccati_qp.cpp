@@ -168,7 +168,7 @@ void addWeightedProduct(const SparseRows& Ma, const VW& w, const SparseRows& Mb,
   }
 }
 
-/// One stage's data (copied), iterate, residuals and factorisation (kept between solves).
+/// One stage's data (referenced), iterate, residuals and factorisation (kept between solves).
 template <class T>
 struct Work {
   using VecX = typename T::VecX;
@@ -353,6 +353,8 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
         a.rd -= W[k + 1].x;
         if (a.nu) a.rd.noalias() += st.B() * a.u;
         primal = std::max(primal, normInf(a.rd));
+      } else {
+        a.rd.resize(0);  // (none: a workspace kept from a longer horizon must not show one)
       }
       addProducts(st, a.x, a.u, a.Cx_Du);
       a.rI = a.Cx_Du - st.d() - a.s;
@@ -365,6 +367,8 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
         if (k < N) a.ru.noalias() += st.B().transpose() * a.lam;
         st.D.addTransposeProduct(a.z, a.ru, -1.0);
         dual = std::max(dual, normInf(a.ru));
+      } else {
+        a.ru.resize(0);
       }
       if (k > 0) {
         a.rx = st.Q() * a.x + st.q();
@@ -374,6 +378,8 @@ StageQpSolution solveStages(const StageQp& p, const RiccatiQpSettings& set,
         if (k < N) st.Ad.addTransposeProduct(a.lam, a.rx);
         st.C.addTransposeProduct(a.z, a.rx, -1.0);
         dual = std::max(dual, normInf(a.rx));
+      } else {
+        a.rx.resize(0);  // x_0 is data
       }
       if (a.nc) {
         sz += a.s.dot(a.z);

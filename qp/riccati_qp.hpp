@@ -18,7 +18,7 @@
 //   p_k = q~_k + A_k^T (P_{k+1} c_k + p_{k+1}) + K_k^T h_k,
 // then forward du_k = K_k dx_k + k_k, dx_{k+1} = A_k dx_k + B_k du_k + c_k, and the
 // dynamics' multiplier steps dlambda_k = P_{k+1} dx_{k+1} + p_{k+1}. One factorisation
-// (N Cholesky factorisations of (nu_k + nx) x (nu_k + nx), in place; K_k is applied
+// (N + 1 Cholesky factorisations of (nu_k + nx) x (nu_k + nx), in place; K_k is applied
 // through the factor's blocks, never formed) per iteration; near the solution the steps
 // are refined on the unreduced Newton equations. The slacks and multipliers start from
 // Mehrotra's heuristic (the affine-scaling step from the primal guess, shifted positive and

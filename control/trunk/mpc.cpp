@@ -218,9 +218,12 @@ MpcInput MpcController::calcDelayedInput(const MpcInput& in,
     std::array<Vec3, kNumLegs> p_rel;
     Eigen::Matrix<double, kMpcInputs, 1> u;
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      // A leg without force has no lever arm (its contact point may be undefined in swing).
+      // The force acts at the contact point; a leg in swing now that the plan gives a force
+      // lands within the latency, at its next foothold.
       const bool acts = piece.forces[leg].squaredNorm() > 0.0;
-      p_rel[leg] = acts ? Vec3(in.p_contact[leg] - x.segment<3>(kPos)) : Vec3::Zero();
+      const Vec3& p_c =
+          !in.stance[leg] && in.has_next_foothold ? in.next_foothold[leg] : in.p_contact[leg];
+      p_rel[leg] = acts ? Vec3(p_c - x.segment<3>(kPos)) : Vec3::Zero();
       u.segment<3>(3 * leg) = acts ? piece.forces[leg] : Vec3::Zero();
     }
     MpcA Ac, Ad;

@@ -191,8 +191,9 @@ class MpcController {
   /// Builds the reference, contact schedule and the discretised models.
   MpcProblem buildProblem(const MpcInput& in) const;
   /// `in` advanced by the latency the pieces of `held` add up to, the forces held over it
-  /// (the plan in use): the state integrated with the continuous model (5.18)-(5.19) at the
-  /// present attitude and contact points (exact zero-order hold per piece), the gait time
+  /// (the plan in use): the state integrated with the continuous model (5.18)-(5.19),
+  /// linearised at each piece's start (attitude, CoM; the contact points, a landing leg's at
+  /// its next foothold) with an exact zero-order hold per piece, the gait time
   /// moved on, and each leg whose stance changes by the schedule within the latency
   /// switched (a touchdown at its next foothold). The state the MPC solves from when its
   /// plan can act only after the latency (delay compensation).

@@ -41,20 +41,31 @@ std::vector<HeldForces> MpcTrunkController::calcHeldForces(double t, double dela
   double tau = t;
   const double t_end = t + delay;
   while (tau < t_end - 1e-12 && n > 0) {
-    // The sample in force at tau (the index rule of calcCommand), to its end or t_end.
+    // The sample in force at tau (the index rule of calcCommand), to its end or t_end (the
+    // pieces add up to the delay: a boundary that rounding puts at tau moves on a sample).
     const int j = std::clamp(static_cast<int>(std::floor((tau - t_solution_) / dt + 1e-9)), 0, n - 1);
-    const double end = j == n - 1 ? t_end : std::min(t_end, t_solution_ + (j + 1) * dt);
-    held.push_back({std::max(end - tau, 0.0), last_.forces[j]});
-    if (!(end > tau)) break;
+    double end = j == n - 1 ? t_end : std::min(t_end, t_solution_ + (j + 1) * dt);
+    if (!(end > tau)) end = std::min(t_end, tau + dt);
+    held.push_back({end - tau, last_.forces[j]});
     tau = end;
   }
   return held;
+}
+
+bool MpcTrunkController::isPlanUsable(double t) const {
+  // An open-loop plan goes stale: it is used for two MPC periods at most.
+  if (!have_solution_) return false;
+  const int j = static_cast<int>(std::floor((t - t_solution_) / mpc_->getSamplingTime() + 1e-9));
+  return j < static_cast<int>(last_.forces.size()) &&
+         t - t_solution_ <= 2.0 / rate_ + plan_latency_ + 1e-9;
 }
 
 void MpcTrunkController::reset() {
   have_solution_ = false;
   pending_.reset();
   log_.clear();
+  solves_ = 0;
+  recent_solve_times_.fill(0.0);
 }
 
 TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
@@ -83,8 +94,10 @@ TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
     mi.v_cmd_H = in.walking ? in.command.v_H : Vec3::Zero();
     mi.yaw_rate = in.walking ? in.command.yaw_rate : 0.0;
     // Delay compensation: the plan will act only after the latency, with the plan in use
-    // held until then, so it is solved from the state predicted for then.
-    const double delay = compensate_ && have_solution_ ? calcCompensatedDelay() : 0.0;
+    // held until then, so it is solved from the state predicted for then (not where the PD
+    // fallback acts meanwhile: its wrench is not the MPC's model).
+    double delay = compensate_ ? calcCompensatedDelay() : 0.0;
+    if (delay > 0.0 && !isPlanUsable(in.t + delay)) delay = 0.0;
     if (delay > 0.0) mi = mpc_->calcDelayedInput(mi, calcHeldForces(in.t, delay));
     const MpcProblem pb = mpc_->buildProblem(mi);
     MpcResult r = mpc_->solve(pb);
@@ -103,6 +116,8 @@ TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
       rec.x_pred = r.status == QpStatus::Solved ? r.x_pred
                    : have_solution_            ? last_.x_pred
                                                : std::vector<MpcState>{};
+      // A failed solve logs the plan in use, whose first sample is its own.
+      if (r.status != QpStatus::Solved && have_solution_) rec.t_origin = t_solution_;
     }
     recent_solve_times_[solves_++ % recent_solve_times_.size()] = rec.solve_time;
     if (r.status == QpStatus::Solved) {
@@ -132,9 +147,7 @@ TrunkCommand MpcTrunkController::calcCommand(const TrunkContext& c) {
   bool ok = have_solution_;
   if (ok) {
     const int j = static_cast<int>(std::floor((in.t - t_solution_) / mpc_->getSamplingTime() + 1e-9));
-    // An open-loop plan goes stale: it is used for two MPC periods at most.
-    const double age = in.t - t_solution_;
-    if (j >= static_cast<int>(last_.forces.size()) || age > 2.0 / rate_ + plan_latency_ + 1e-9) {
+    if (!isPlanUsable(in.t)) {
       ok = false;
     } else {
       F = last_.forces[j];

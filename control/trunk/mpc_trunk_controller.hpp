@@ -30,7 +30,8 @@ class MpcTrunkController final : public TrunkController {
   /// task_rate [Hz]: control ticks per second (settings.rate divides it).
   MpcTrunkController(std::unique_ptr<MpcController> mpc, const MpcSettings& settings,
                      double task_rate, PdTrunkController& fallback);
-  /// Forgets the plans and the log (the held wrench stays until the next solve).
+  /// Forgets the plans, the log and the solve times (the held wrench stays until the next
+  /// solve).
   void reset();
   TrunkCommand calcCommand(const TrunkContext& c) override;
   /// The MPC wrench in use (5.23), held between solves [N, N m].
@@ -43,8 +44,10 @@ class MpcTrunkController final : public TrunkController {
   /// The delay a solve started at the present is compensated for [s]: the latency (the
   /// measured one: the median of the last solves), in whole control ticks.
   double calcCompensatedDelay() const;
-  /// The forces the plan in use applies over [t, t + delay].
+  /// The forces the plan in use applies over [t, t + delay] (pieces adding up to delay).
   std::vector<HeldForces> calcHeldForces(double t, double delay) const;
+  /// Whether the plan in use still acts at time t (not past its samples, not stale).
+  bool isPlanUsable(double t) const;
   std::unique_ptr<MpcController> mpc_;
   double rate_, task_rate_;
   PdTrunkController& fallback_;
