@@ -92,9 +92,7 @@ double calcInputWeightSamplingFactor(const ControllerSettings& s) {
   const double f_s = s.gait.step_frequency;
   if (isAuto(f_s) || !(f_s > 0.0) || s.mpc.samples < 1 || s.mpc.horizon_cycles < 1) return 1.0;
   const double horizon = s.mpc.horizon_cycles / f_s;
-  const double n = s.mpc.sample_time > 0.0 ? std::max(1.0, std::round(horizon / s.mpc.sample_time))
-                                           : static_cast<double>(s.mpc.samples);
-  const double dt_s = horizon / n;
+  const double dt_s = horizon / std::max(1.0, findMpcSampleCount(s.mpc, horizon));
   const double dt_ref = 2.0 / (20.0 * f_s);  // the thesis: N = 20 over two cycles
   // (The thesis sampling itself, computed two ways, must give exactly 1.)
   return dt_s < dt_ref * (1.0 - 1e-9) ? (dt_ref / dt_s) * (dt_ref / dt_s) : 1.0;

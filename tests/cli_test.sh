@@ -130,7 +130,8 @@ expect_rejected "$N" "$TROTLAB" dynamics --robot hyq --qdd 1,2,3 --out "$N"
 # accepted now, so its checks are on the MPC options instead.)
 for bad in "--controller C9" "--controller C5 --mpc-samples 0" "--mpc-formulation nosuch" \
   "--rate 0" "--dt 0" "--push 700@20+0.1" "--push 700" "--vf 99" \
-  "--controller C8 --set wbc.weight_acceleration=0" "--set wbc.weight_swing=-1"; do
+  "--controller C8 --set wbc.weight_acceleration=0" "--set wbc.weight_swing=-1" \
+  "--controller C5 --set mpc.delay_compensation=2" "--controller C5 --set mpc.latency=fast"; do
   # shellcheck disable=SC2086
   expect_rejected "$N" "$TROTLAB" rollout --duration 1 $bad --out "$N"
 done

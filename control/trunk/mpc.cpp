@@ -193,13 +193,17 @@ MpcController::MpcController(double mass, const Mat3& I_B, double nominal_com_he
                        std::to_string(s_.horizon_cycles) + " gait cycles) is shorter than one "
                        "sample (mpc.sample_time = " + fmt(s_.sample_time) + " s)");
     }
-    const double n = std::round(horizon / s_.sample_time);
+    const double n = findMpcSampleCount(s_, horizon);
     checkRange("mpc samples (horizon " + fmt(horizon) + " s / mpc.sample_time " +
                    fmt(s_.sample_time) + " s)",
                n, "", Range::closed(1, kMaxMpcSamples));
     s_.samples = static_cast<int>(n);
   }
   formulation_ = resolveMpcFormulation(formulation_, s_.samples);
+}
+
+double findMpcSampleCount(const MpcSettings& s, double horizon) {
+  return s.sample_time > 0.0 ? std::round(horizon / s.sample_time) : static_cast<double>(s.samples);
 }
 
 double MpcController::getSamplingTime() const {

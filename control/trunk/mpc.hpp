@@ -173,6 +173,10 @@ struct MpcResult {
   double objective = 0.0;
 };
 
+/// N for a horizon [s] under `s`: mpc.samples, or round(horizon / mpc.sample_time) where a
+/// sampling time is set (unchecked: MpcController rejects an N out of range).
+double findMpcSampleCount(const MpcSettings& s, double horizon);
+
 /// The continuous model (5.18)/(5.19) at attitude Theta, footholds p (relative to r_ref).
 void calcMpcContinuousModel(double mass, const Mat3& I_B, const Vec3& rpy,
                             const std::array<Vec3, kNumLegs>& p_rel, MpcA& A, MpcB& B);
