@@ -158,6 +158,8 @@ RolloutMetrics calcRolloutMetrics(const RolloutResult& r, double nominal_height,
   m.mpc_solve_time_max = quantile(times, 1.0);
   m.wall_time = r.wall_time;
   m.real_time_factor = r.wall_time > 0.0 ? r.end_time / r.wall_time : 0.0;
+  m.plant_time = r.plant_time;
+  m.plant_real_time_factor = r.plant_time > 0.0 ? r.end_time / r.plant_time : 0.0;
   return m;
 }
 

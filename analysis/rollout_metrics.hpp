@@ -48,10 +48,11 @@ struct RolloutMetrics {
   double mean_feasible_footholds = 0.0;  ///< feasible cells per evaluation [-]
   long no_feasible_foothold = 0;    ///< evaluations without a feasible cell
   // Compute (this machine): the MPC's build + solve time per solve, solves longer than
-  // the MPC period, the rollout's wall time.
+  // the MPC period, the rollout's wall time and the plant's share of it.
   double mpc_solve_time_median = 0.0, mpc_solve_time_p99 = 0.0, mpc_solve_time_max = 0.0;
   long mpc_overruns = 0;
   double wall_time = 0.0, real_time_factor = 0.0;
+  double plant_time = 0.0, plant_real_time_factor = 0.0;
 
   bool fell() const { return status != RolloutStatus::Ok; }
 
@@ -130,6 +131,11 @@ struct RolloutMetrics {
     v.count("mpc_overruns", mpc_overruns, "MPC solves longer than the MPC period", C);
     v.number("wall_time", "s", wall_time, "the rollout's wall time", C, true);
     v.number("real_time_factor", "-", real_time_factor, "simulated time / wall time", C, true);
+    v.number("plant_time", "s", plant_time,
+             "wall time in the plant's advance (the rest is the controller and the loop)", C,
+             true);
+    v.number("plant_real_time_factor", "-", plant_real_time_factor,
+             "simulated time / plant time", C, true);
   }
 };
 

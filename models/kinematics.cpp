@@ -157,7 +157,9 @@ IkResult solveFrom(const LegKinematics& kin, const Vec3& target, const Vec3& see
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   r.q = Vec3(q[0], q[1], q[2]);
-  r.error = (kin.calcFootPosition(r.q) - target).norm();
+  Vec3 p;
+  kin.calcFootPositionAndJacobian(r.q, p, r.J);
+  r.error = (p - target).norm();
   r.success = r.error <= s.tolerance;
   return r;
 }
@@ -172,20 +174,20 @@ IkResult newtonFrom(const LegKinematics& kin, const Vec3& target, const Vec3& se
                     const IkSettings& s) {
   IkResult r;
   r.q = seed.cwiseMax(kin.lower()).cwiseMin(kin.upper());
+  Vec3 p;
   for (int it = 0; it < 8; ++it) {
-    Vec3 p;
-    Mat3 J;
-    kin.calcFootPositionAndJacobian(r.q, p, J);
+    kin.calcFootPositionAndJacobian(r.q, p, r.J);
     const Vec3 e = target - p;
     r.error = e.norm();
     if (r.error <= s.tolerance) {
       r.success = true;
       return r;
     }
-    const Mat3 A = J.transpose() * J + 1e-9 * Mat3::Identity();
-    r.q = (r.q + A.ldlt().solve(J.transpose() * e)).cwiseMax(kin.lower()).cwiseMin(kin.upper());
+    const Mat3 A = r.J.transpose() * r.J + 1e-9 * Mat3::Identity();
+    r.q = (r.q + A.ldlt().solve(r.J.transpose() * e)).cwiseMax(kin.lower()).cwiseMin(kin.upper());
   }
-  r.error = (target - kin.calcFootPosition(r.q)).norm();
+  kin.calcFootPositionAndJacobian(r.q, p, r.J);
+  r.error = (target - p).norm();
   r.success = r.error <= s.tolerance;
   return r;
 }

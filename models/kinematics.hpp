@@ -66,6 +66,7 @@ struct IkResult {
   Vec3 q = Vec3::Zero();
   double error = 0.0;  ///< |FK(q) - target| [m]
   bool success = false;
+  Mat3 J = Mat3::Zero();  ///< the foot Jacobian at q (computed with the error)
 };
 
 /// Bounded IK: argmin |FK(q) - p_BF|^2 s.t. lower <= q <= upper. A few projected Newton

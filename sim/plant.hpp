@@ -26,7 +26,7 @@ struct PlantSettings {
   ContactSettings contact;
   std::string cvode_method = "adams";  ///< srb plant: CVODE's Adams (the body is not stiff) or BDF
   double cvode_rel_tol = 1e-5;       ///< [-]
-  double cvode_abs_tol = 1e-7;       ///< [m, rad, m/s, rad/s]
+  double cvode_abs_tol = 1e-7;       ///< [-, N m s]: quaternion, angular momentum
   int cvode_max_steps = 20000;       ///< [-] internal steps per control tick
   template <class V>
   void visit(V& v) {
@@ -46,8 +46,9 @@ struct PlantSettings {
     v.field("cvode_rel_tol", cvode_rel_tol, "-", Range::closed(1e-12, 1e-2),
             "srb plant: CVODE relative tolerance");
     v.field("cvode_abs_tol", cvode_abs_tol, "SI", Range::closed(1e-14, 1e-2),
-            "srb plant: CVODE absolute tolerance (every attitude component: quaternion, "
-            "body rate in rad/s; the CoM's motion is exact)");
+            "srb plant: CVODE absolute tolerance (what it integrates: the quaternion and "
+            "the angular momentum in N m s; the CoM's motion and the contact forces' "
+            "angular impulse are exact)");
     v.field("cvode_max_steps", cvode_max_steps, "-", Range::closed(1, 10000000),
             "srb plant: CVODE internal steps allowed per control tick (more: diverged, "
             "CV_TOO_MUCH_WORK)");

@@ -20,12 +20,13 @@ namespace trotlab {
 
 namespace {
 constexpr int kN = 13;     // the body state: c (3), q_WB (w, x, y, z), v (3), w_B (3)
-constexpr int kNRot = 7;   // what CVODE integrates: q_WB (4), w_B (3)
+constexpr int kNRot = 7;   // what CVODE integrates: q_WB (4), L_W without the contact impulse (3)
 constexpr int kMaxEventsPerTick = 64;  // touchdowns and lift-offs within one hold
 constexpr int kMaxCenterOfMassPasses = 30;  // placing the trunk origin (updateOutputs)
 constexpr double kLinearPlacementStep = 1e-5;  // [m] placement steps below: linear in r
 constexpr double kReleaseGap = 1e-6;  // [m] a resting foot leaves when its reference is this high
 
+/// The body state's quaternion (y[3..6], w first), normalised.
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
 
 std::string flagName(int flag) {
@@ -64,6 +65,13 @@ struct SrbRhs {
     static_cast<const SrbPlant*>(self)->calcRoots(t, N_VGetArrayPointer(y), g);
     return 0;
   }
+  static int weights(N_Vector y, N_Vector w, void* self) {
+    const PlantSettings& ps = static_cast<const SrbPlant*>(self)->settings_;
+    const double* yv = N_VGetArrayPointer(y);
+    double* wv = N_VGetArrayPointer(w);
+    for (int i = 0; i < kNRot; ++i) wv[i] = 1.0 / (ps.cvode_rel_tol * std::abs(yv[i]) + ps.cvode_abs_tol);
+    return 0;
+  }
   static void error(int, const char*, const char* function, char* msg, void* self) {
     static_cast<SrbPlant::Cvode*>(self)->last_error = std::string(function) + ": " + msg;
   }
@@ -96,6 +104,8 @@ SrbPlant::SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Ter
   check(SUNContext_Create(nullptr, &cv.ctx) == 0, "SUNContext_Create");
   cv.y = N_VNew_Serial(kNRot, cv.ctx);
   check(cv.y != nullptr, "N_VNew_Serial");
+  // Fused vector operations: CVODE's Nordsieck updates as one pass each.
+  check(N_VEnableFusedOps_Serial(cv.y, SUNTRUE) == 0, "N_VEnableFusedOps_Serial");
   N_VConst(0.0, cv.y);
   N_VGetArrayPointer(cv.y)[0] = 1.0;
   const bool bdf = settings_.cvode_method == "bdf";
@@ -104,8 +114,8 @@ SrbPlant::SrbPlant(std::shared_ptr<const Model> model, std::shared_ptr<const Ter
   check(CVodeSetErrHandlerFn(cv.mem, &SrbRhs::error, &cv) == CV_SUCCESS, "error handler");
   check(CVodeInit(cv.mem, &SrbRhs::rhs, 0.0, cv.y) == CV_SUCCESS, "CVodeInit");
   check(CVodeSetUserData(cv.mem, this) == CV_SUCCESS, "CVodeSetUserData");
-  check(CVodeSStolerances(cv.mem, settings_.cvode_rel_tol, settings_.cvode_abs_tol) == CV_SUCCESS,
-        "CVodeSStolerances");
+  // The scalar tolerances' error weights w_i = 1 / (rtol |y_i| + atol), in one pass.
+  check(CVodeWFtolerances(cv.mem, &SrbRhs::weights) == CV_SUCCESS, "CVodeWFtolerances");
   check(CVodeSetMaxNumSteps(cv.mem, settings_.cvode_max_steps) == CV_SUCCESS, "max steps");
   if (bdf) {
     cv.A = SUNDenseMatrix(kNRot, kNRot, cv.ctx);
@@ -213,11 +223,13 @@ int SrbPlant::clipToEffortLimits(int leg) {
 }
 
 Vec3 SrbPlant::calcReferenceFootCentre(int leg, double t, const double* y) const {
+  return calcReferenceFootCentre(leg, t, Vec3(y[0], y[1], y[2]), quatOf(y).toRotationMatrix());
+}
+
+Vec3 SrbPlant::calcReferenceFootCentre(int leg, double t, const Vec3& c, const Mat3& R) const {
   const double s = t - t_hold_;
   const Vec3 q = q_ref_.segment<3>(3 * leg) + s * qd_ref_.segment<3>(3 * leg) +
                  0.5 * s * s * qdd_ref_.segment<3>(3 * leg);
-  const Mat3 R = quatOf(y).toRotationMatrix();
-  const Vec3 c(y[0], y[1], y[2]);
   return c + R * (model_->legKinematics(leg).calcFootPosition(q) - r_BC_);
 }
 
@@ -228,6 +240,9 @@ double SrbPlant::calcClearance(const Vec3& p, int leg) const {
 }
 
 void SrbPlant::calcBodyState(double t, const double* y_rot, double* y) const {
+  // The rate first: it reads the segment's initial state y_, which y may be.
+  const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
+  const Vec3 w_B = calcBodyRate(t, y_rot, R);
   // Within a segment the net force is constant (held contact forces, push, gravity): the
   // CoM moves with constant acceleration, c = c_0 + v_0 s + a s^2 / 2, exactly.
   const double s = t - time_;
@@ -236,7 +251,7 @@ void SrbPlant::calcBodyState(double t, const double* y_rot, double* y) const {
     y[7 + i] = y_[7 + i] + s * a_seg_[i];
   }
   for (int i = 0; i < 4; ++i) y[3 + i] = y_rot[i];
-  for (int i = 0; i < 3; ++i) y[10 + i] = y_rot[4 + i];
+  for (int i = 0; i < 3; ++i) y[10 + i] = w_B[i];
 }
 
 Vec3 SrbPlant::calcNetForce() const {
@@ -248,37 +263,50 @@ Vec3 SrbPlant::calcNetForce() const {
 }
 
 void SrbPlant::calcRoots(double t, const double* y_rot, double* g) const {
-  double y[kN];
-  calcBodyState(t, y_rot, y);
+  // The feet need the CoM and the attitude only (not the body rate).
+  const double s = t - time_;
+  const Vec3 c = Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + (0.5 * s * s) * a_seg_;
+  const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (foot_[leg] == Foot::Touching && stance_[leg]) {
       g[leg] = 1.0;  // held by the mapper's force: leaves only when the controller lets go
       continue;
     }
-    const double gap = calcClearance(calcReferenceFootCentre(leg, t, y), leg);
+    const double gap = calcClearance(calcReferenceFootCentre(leg, t, c, R), leg);
     // Positive until the foot switches: a free foot touches at gap 0, a resting one (no
     // force) leaves once its reference is kReleaseGap above the ground.
     g[leg] = foot_[leg] == Foot::Free ? gap : kReleaseGap - gap;
   }
 }
 
+Vec3 SrbPlant::calcContactAngularImpulse(double s) const {
+  // The feet in contact stay at a_i and their forces are held, the CoM moves as c(tau) =
+  // c_0 + v_0 tau + a tau^2 / 2: int_0^s sum_i (a_i - c) x F_i dtau
+  //   = s sum_i a_i x F_i - (c_0 s + v_0 s^2 / 2 + a s^3 / 6) x sum_i F_i.
+  const Vec3 c0(y_[0], y_[1], y_[2]), v0(y_[7], y_[8], y_[9]);
+  const Vec3 c_integral = s * c0 + (0.5 * s * s) * v0 + (s * s * s / 6.0) * a_seg_;
+  return s * n_seg_ - c_integral.cross(f_seg_);
+}
+
+Vec3 SrbPlant::calcBodyRate(double t, const double* y_rot, const Mat3& R) const {
+  // L_W = R I_B w_B: the CVODE part (the push's impulse added to the segment's initial
+  // momentum) plus the contact forces' impulse in closed form.
+  const Vec3 L_W = Vec3(y_rot[4], y_rot[5], y_rot[6]) + calcContactAngularImpulse(t - time_);
+  return I_B_inv_ * (R.transpose() * L_W);
+}
+
 void SrbPlant::calcAttitudeRhs(double t, const double* y_rot, double* ydot) const {
   const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
-  const double s = t - time_;
-  const Vec3 c = Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + 0.5 * s * s * a_seg_;
-  const Vec3 w_B(y_rot[4], y_rot[5], y_rot[6]);
-  Vec3 n_W = (R * (p_BT_ - r_BC_)).cross(f_ext_);
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    if (foot_[leg] == Foot::Touching) n_W += (anchor_W_[leg] - c).cross(F_W_[leg].force_W);
-  }
-  const Vec3 wd_B = I_B_inv_ * (R.transpose() * n_W - w_B.cross(I_B_ * w_B));
+  const Vec3 w_B = calcBodyRate(t, y_rot, R);
   // dq/dt = q (0, w_B) / 2 on the stored (not renormalised) quaternion.
   const double qw = y_rot[0], qx = y_rot[1], qy = y_rot[2], qz = y_rot[3];
   ydot[0] = 0.5 * (-qx * w_B.x() - qy * w_B.y() - qz * w_B.z());
   ydot[1] = 0.5 * (qw * w_B.x() + qy * w_B.z() - qz * w_B.y());
   ydot[2] = 0.5 * (qw * w_B.y() + qz * w_B.x() - qx * w_B.z());
   ydot[3] = 0.5 * (qw * w_B.z() + qx * w_B.y() - qy * w_B.x());
-  ydot[4] = wd_B.x(), ydot[5] = wd_B.y(), ydot[6] = wd_B.z();
+  // dL/dt of the push, which acts at the trunk link's CoM, R (p_BT - r_BC) from the body's.
+  const Vec3 n_push = (R * (p_BT_ - r_BC_)).cross(f_ext_);
+  ydot[4] = n_push.x(), ydot[5] = n_push.y(), ydot[6] = n_push.z();
 }
 
 void SrbPlant::updateFeet(double t, const double* y, bool only_roots, const int* roots) {
@@ -316,11 +344,20 @@ void SrbPlant::advance(double duration) {
       throw PlantError("CVODE " + flagName(flag) + " at t = " + fmt(time_) + " s" +
                        (cv.last_error.empty() ? "" : " (" + cv.last_error + ")"));
     };
-    // The segment's constant net force; CVODE integrates the attitude from the body state.
+    // The segment's constant net force and the contact forces' moment data; CVODE
+    // integrates the attitude and the push's angular impulse from the body state.
     a_seg_ = calcNetForce() / mass_;
+    n_seg_.setZero();
+    f_seg_.setZero();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (foot_[leg] != Foot::Touching) continue;
+      n_seg_ += anchor_W_[leg].cross(F_W_[leg].force_W);
+      f_seg_ += F_W_[leg].force_W;
+    }
     double* y_rot = N_VGetArrayPointer(cv.y);
     for (int i = 0; i < 4; ++i) y_rot[i] = y_[3 + i];
-    for (int i = 0; i < 3; ++i) y_rot[4 + i] = y_[10 + i];
+    const Vec3 L_W = quatOf(y_.data()) * (I_B_ * Vec3(y_[10], y_[11], y_[12]));
+    for (int i = 0; i < 3; ++i) y_rot[4 + i] = L_W[i];
     int flag = CVodeReInit(cv.mem, time_, cv.y);
     if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
     // Start every segment with the first step CVODE estimated for the first whole hold after
@@ -413,6 +450,7 @@ void SrbPlant::updateOutputs(bool joints) {
   const double since = time_ - t_outputs_;  // since the joint state was last computed
   const IkSettings ik;
   const MassProps& trunk = model_->description().trunk;
+  const Vec12 q_nominal = model_->getNominalJointAngles();
   RobotState x;
   x.quat_WB = Q;
   x.u.head<3>() = w_W;
@@ -431,31 +469,35 @@ void SrbPlant::updateOutputs(bool joints) {
   // (S_j: leg j's mass moment, J_j: its foot Jacobian; a foot fixed in World moves by +dr in
   // the trunk when r grows by dr, since p_Bf = R^T (a - c) + r).
   std::array<Mat3, kNumLegs> J_inv, dS;
+  // The trunk's and the free legs' mass moments do not depend on the placement.
+  Vec3 moment_fixed = trunk.mass * trunk.com;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (foot_[leg] == Foot::Touching) continue;
+    Vec3 S;
+    model_->legKinematics(leg).calcMassMoment(x.q.segment<3>(3 * leg), S, dS[leg]);
+    moment_fixed += S;
+  }
   Vec3 r = r_BC_ + since * v_BC_;  // predicted from the last placement
   Mat3 G = Mat3::Zero();
   for (int pass = 0; pass < kMaxCenterOfMassPasses; ++pass) {
     x.p_WB = c - R * r;
-    Vec3 moment = trunk.mass * trunk.com;
+    Vec3 moment = moment_fixed;
     G.setZero();
     for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (foot_[leg] != Foot::Touching) continue;
       const LegKinematics& kin = model_->legKinematics(leg);
-      Vec3 q = x.q.segment<3>(3 * leg);
-      if (foot_[leg] == Foot::Touching) {
-        q = solveLegIk(kin, R.transpose() * (anchor_W_[leg] - x.p_WB), q,
-                       model_->getNominalJointAngles().segment<3>(3 * leg), ik)
-                .q;
-        x.q.segment<3>(3 * leg) = q;
-      }
+      const IkResult sol = solveLegIk(kin, R.transpose() * (anchor_W_[leg] - x.p_WB),
+                                      x.q.segment<3>(3 * leg), q_nominal.segment<3>(3 * leg), ik);
+      x.q.segment<3>(3 * leg) = sol.q;
       Vec3 S;
-      kin.calcMassMoment(q, S, dS[leg]);
+      kin.calcMassMoment(sol.q, S, dS[leg]);
       moment += S;
-      if (foot_[leg] == Foot::Touching) {
-        J_inv[leg] = kin.calcFootJacobian(q).inverse();
-        if (!J_inv[leg].allFinite()) J_inv[leg].setZero();  // singular: no coupling
-        G += dS[leg] * J_inv[leg] / mass_;
-      }
+      J_inv[leg] = sol.J.inverse();
+      if (!J_inv[leg].allFinite()) J_inv[leg].setZero();  // singular: no coupling
+      G += dS[leg] * J_inv[leg] / mass_;
     }
-    const Vec3 step = (Mat3::Identity() - G).fullPivLu().solve(moment / mass_ - r);
+    // I - G is near the identity (G: the legs' share of the mass): its closed-form inverse.
+    const Vec3 step = (Mat3::Identity() - G).inverse() * (moment / mass_ - r);
     r += step.allFinite() ? step : Vec3(moment / mass_ - r);
     passes_ += 1;
     if (step.allFinite() && step.norm() < kLinearPlacementStep) {
@@ -483,7 +525,7 @@ void SrbPlant::updateOutputs(bool joints) {
       rhs += dS[leg] * x.u.segment<3>(6 + 3 * leg);
     }
   }
-  const Vec3 v_BC = (Mat3::Identity() - G).fullPivLu().solve(rhs / mass_);
+  const Vec3 v_BC = (Mat3::Identity() - G).inverse() * (rhs / mass_);
   v_BC_ = v_BC.allFinite() ? v_BC : Vec3::Zero();
   x.u.segment<3>(3) = v - w_W.cross(R * r) - R * v_BC_;
   for (int leg = 0; leg < kNumLegs; ++leg) {

@@ -25,9 +25,14 @@
 //   I_B dw_B/dt = R^T (sum_i (p_i - c) x F_i + (p_push - c) x f_ext) - w_B x I_B w_B
 //   dq/dt = q (0, w_B) / 2,  dc/dt = v
 // with p_i the foot sphere centres (where the full plant applies its contact forces too).
-// Between two events (a tick's start, a touchdown, a lift-off) the forces are constant, so
-// the CoM moves with constant acceleration and is computed in closed form; CVODE integrates
-// the attitude (q_WB, w_B), whose torque depends on c(t).
+// Between two events (a tick's start, a touchdown, a lift-off) the forces are constant and
+// the feet in contact stay, so two parts are closed form: the CoM, with constant
+// acceleration, and the contact forces' angular impulse about it, whose moment is
+// polynomial in time. CVODE integrates the rest: the attitude q_WB, driven by
+// w_B = I_B^-1 R^T L_W with L_W = R I_B w_B the angular momentum about the CoM (Euler's
+// equation above is dL_W/dt = the moment), and the push's angular impulse, whose arm turns
+// with the trunk. So CVODE sees a smooth right-hand side that a restart at each hold
+// integrates in a few steps.
 #include "sim/plant.hpp"
 
 namespace trotlab {
@@ -71,13 +76,21 @@ class SrbPlant final : public Plant {
   enum class Foot { Free, Touching };
   /// The reference foot centre of `leg` at time t for the body state y (13 values).
   Vec3 calcReferenceFootCentre(int leg, double t, const double* y) const;
+  /// The same for the CoM c and the attitude R.
+  Vec3 calcReferenceFootCentre(int leg, double t, const Vec3& c, const Mat3& R) const;
   /// Signed distance of a sphere bottom at centre c above the terrain under it [m].
   double calcClearance(const Vec3& c, int leg) const;
   /// The body state (13 values) at time t of the current segment from CVODE's attitude
-  /// state y_rot (q_WB, w_B) and the segment's closed-form translation.
+  /// state y_rot and the segment's closed-form parts.
   void calcBodyState(double t, const double* y_rot, double* y) const;
   /// Net force on the body: held contact forces, push and gravity [N].
   Vec3 calcNetForce() const;
+  /// The contact forces' angular impulse about the CoM over the first s seconds of the
+  /// current segment, in closed form [N m s].
+  Vec3 calcContactAngularImpulse(double s) const;
+  /// w_B at time t of the current segment from CVODE's state y_rot (q_WB, the angular
+  /// momentum without the contact impulse) and R = R(q_WB).
+  Vec3 calcBodyRate(double t, const double* y_rot, const Mat3& R) const;
   void calcAttitudeRhs(double t, const double* y_rot, double* ydot) const;
   void calcRoots(double t, const double* y_rot, double* g) const;
   /// Switches feet whose reference crossed the terrain at the state y (tick start or root).
@@ -104,6 +117,8 @@ class SrbPlant final : public Plant {
   double time_ = 0.0;  ///< start of the current segment (between advances: now)
   std::array<double, 13> y_{};  ///< body state at time_ (layout of calcBodyState)
   Vec3 a_seg_ = Vec3::Zero();   ///< CoM acceleration over the current segment [m/s^2]
+  /// Over the current segment: sum_i a_i x F_i [N m] and sum_i F_i [N] of the feet in contact.
+  Vec3 n_seg_ = Vec3::Zero(), f_seg_ = Vec3::Zero();
   Vec3 f_ext_ = Vec3::Zero();
   // Per foot: contact state, contact point (sphere centre) and its ground normal; the held
   // command of the tick.

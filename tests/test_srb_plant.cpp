@@ -122,6 +122,94 @@ TEST_P(SrbPlantTest, TorqueFreeRotationFollowsTheAnalyticSolution) {
   EXPECT_LE(max_dL, 1e-7 * h0.tail<3>().norm()) << "largest |L - L0| [kg m^2/s]";
 }
 
+// Held contact forces (the feet at their anchors, forces that change every hold and turn
+// the body) move the body as the Newton-Euler equations say: a classical RK4 integration
+// of c, v, q_WB and w_B written here (m dv/dt = sum F + m g, I_B dw_B/dt = R^T sum (a_i - c)
+// x F_i - w_B x I_B w_B, dq/dt = q (0, w_B) / 2) with 1e-5 s steps, whose error (~1e-14)
+// is far below the check. The plant runs at tolerance 1e-11; over 10 holds the state
+// agrees to 1e-9 (m, m/s, rad, rad/s), where a wrong moment arm, sign or frame gives
+// errors of 1e-4 and more.
+TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
+  SrbPlant plant(model_, std::make_shared<FlatTerrain>(), tight());
+  plant.reset(standingState(*model_));
+  const double m = plant.getMass();
+  const Mat3 I = plant.getInertia(), I_inv = I.inverse();
+  const double w = m * kGravity;
+  ControllerOutput out;
+  out.q_d = model_->getNominalJointAngles();
+  out.stance.fill(true);
+  // The reference: body state (c, v, q, w_B) after reset.
+  Vec3 c = plant.calcCenterOfMass(), v = plant.calcMomentum().head<3>() / m;
+  Quat q = plant.getState().quat_WB;
+  Vec3 w_B = plant.getBodyAngularVelocity();
+  struct Deriv {
+    Vec3 dc, dv;
+    Eigen::Vector4d dq;
+    Vec3 dw;
+  };
+  std::array<Vec3, kNumLegs> a, F;
+  auto deriv = [&](const Vec3& c_, const Vec3& v_, const Eigen::Vector4d& q_, const Vec3& w_) {
+    const Mat3 R = Quat(q_[0], q_[1], q_[2], q_[3]).normalized().toRotationMatrix();
+    Vec3 f = -m * kGravity * Vec3::UnitZ(), n = Vec3::Zero();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      f += F[leg];
+      n += (a[leg] - c_).cross(F[leg]);
+    }
+    Deriv d;
+    d.dc = v_;
+    d.dv = f / m;
+    d.dw = I_inv * (R.transpose() * n - w_.cross(I * w_));
+    d.dq << 0.5 * (-q_[1] * w_.x() - q_[2] * w_.y() - q_[3] * w_.z()),
+        0.5 * (q_[0] * w_.x() + q_[2] * w_.z() - q_[3] * w_.y()),
+        0.5 * (q_[0] * w_.y() + q_[3] * w_.x() - q_[1] * w_.z()),
+        0.5 * (q_[0] * w_.z() + q_[1] * w_.y() - q_[2] * w_.x());
+    return d;
+  };
+  double err_c = 0.0, err_v = 0.0, err_q = 0.0, err_w = 0.0, turned = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      // About a quarter of the weight each, unequal, with tangential parts inside the cone.
+      const double s = std::sin(1.3 * k + leg);
+      out.F_c[leg] = Vec3(0.05 * w * s, -0.04 * w * std::cos(0.7 * k + 2 * leg),
+                          w * (0.25 + 0.08 * s * (isFront(leg) ? 1.0 : -1.0)));
+    }
+    plant.applyControl(out);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const FootContact& fc = plant.getContacts()[leg];
+      ASSERT_TRUE(fc.active);
+      F[leg] = fc.force_W;
+      ASSERT_LE((F[leg] - out.F_c[leg]).norm(), 1e-9 * w) << "passed by the contact law";
+      a[leg] = fc.point_W + model_->description().legs[leg].foot_radius * Vec3::UnitZ();
+    }
+    plant.advance(0.004);
+    Eigen::Vector4d qv(q.w(), q.x(), q.y(), q.z());
+    const double h = 1e-5;
+    for (int i = 0; i < 400; ++i) {
+      const Deriv k1 = deriv(c, v, qv, w_B);
+      const Deriv k2 = deriv(c + 0.5 * h * k1.dc, v + 0.5 * h * k1.dv, qv + 0.5 * h * k1.dq,
+                             w_B + 0.5 * h * k1.dw);
+      const Deriv k3 = deriv(c + 0.5 * h * k2.dc, v + 0.5 * h * k2.dv, qv + 0.5 * h * k2.dq,
+                             w_B + 0.5 * h * k2.dw);
+      const Deriv k4 = deriv(c + h * k3.dc, v + h * k3.dv, qv + h * k3.dq, w_B + h * k3.dw);
+      c += h / 6.0 * (k1.dc + 2.0 * k2.dc + 2.0 * k3.dc + k4.dc);
+      v += h / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+      qv += h / 6.0 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+      w_B += h / 6.0 * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
+    }
+    q = Quat(qv[0], qv[1], qv[2], qv[3]).normalized();
+    err_c = std::max(err_c, (plant.calcCenterOfMass() - c).norm());
+    err_v = std::max(err_v, (plant.calcMomentum().head<3>() / m - v).norm());
+    err_q = std::max(err_q, plant.getState().quat_WB.angularDistance(q));
+    err_w = std::max(err_w, (plant.getBodyAngularVelocity() - w_B).norm());
+    turned = std::max(turned, w_B.norm());
+  }
+  EXPECT_GT(turned, 0.05) << "the forces turn the body [rad/s]";
+  EXPECT_LE(err_c, 1e-9) << "CoM [m]";
+  EXPECT_LE(err_v, 1e-9) << "CoM velocity [m/s]";
+  EXPECT_LE(err_q, 1e-9) << "attitude [rad]";
+  EXPECT_LE(err_w, 1e-9) << "body rate [rad/s]";
+}
+
 // Standing under the controller (C1 and C5, walking = false) on the reduced plant, then
 // the same on the full plant: at rest the feet carry the weight. On the reduced plant the
 // sum of the contact forces is the body's momentum rate plus m g exactly, so at rest it is m
