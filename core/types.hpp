@@ -27,6 +27,7 @@ inline constexpr int kJointsPerLeg = 3;
 inline constexpr int kNumJoints = kNumLegs * kJointsPerLeg;  // 12
 inline constexpr int kNumBaseDofs = 6;
 inline constexpr int kNumDofs = kNumBaseDofs + kNumJoints;  // 18
+inline constexpr int kNumBodies = 1 + kNumJoints;  // trunk and links: 13
 
 /// Legs in trotlab order (everywhere: arrays, CSV columns, joint vectors).
 enum Leg : int { LF = 0, RF = 1, LH = 2, RH = 3 };

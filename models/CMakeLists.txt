@@ -1,5 +1,5 @@
 add_library(trotlab_models STATIC robot_description.cpp kinematics.cpp model.cpp
-  composite_inertia.cpp robot_scale.cpp)
+  forward_kinematics.cpp crba.cpp rnea.cpp composite_inertia.cpp robot_scale.cpp)
 target_link_libraries(trotlab_models PUBLIC trotlab_core Ceres::ceres
   PRIVATE urdfdom::urdfdom_model yaml-cpp)
 trotlab_uses_simbody(trotlab_models)

@@ -33,11 +33,14 @@ class LegKinematics {
   const Vec3& upper() const { return upper_; }
   /// HAA joint position in B.
   Vec3 getHipPosition() const { return X_PJ_[0].translation(); }
-
- private:
   /// Joint k's rotation in its parent at angle q, R_PJ Rot(a, q) = R_PJ + sin q R_PJ [a]x +
   /// (1 - cos q) R_PJ [a]x^2 (Rodrigues), from the three constant terms below.
   Mat3 calcJointRotation(int k, double q) const;
+  /// Joint k's origin in its parent's frame [m] and its axis there (unit).
+  const Vec3& getJointOrigin(int k) const { return p_PJ_[k]; }
+  const Vec3& getJointAxisInParent(int k) const { return a_P_[k]; }
+
+ private:
 
   std::array<Eigen::Isometry3d, 3> X_PJ_;
   std::array<Mat3, 3> R_PJ_;  ///< X_PJ_ split into rotation and translation

@@ -183,44 +183,15 @@ Vec12 Model::getJointEffortLimits() const {
 
 Data::Data(const Model& model) : impl(std::make_unique<Impl>()) {
   impl->state = model.impl().system.getDefaultState();
-  impl->zero_u = SimTK::Vector(kNumDofs, 0.0);
-  impl->zero_forces_u = SimTK::Vector(kNumDofs, 0.0);
   p_WF.fill(Vec3::Zero());
 }
 
 Data::~Data() = default;
 
-void setState(const Model& model, Data& data, const RobotState& x) {
-  require(x.p_WB.allFinite() && x.q.allFinite() && x.u.allFinite() &&
-              x.quat_WB.coeffs().allFinite(),
-          "state has a non-finite value");
-  const double n = x.quat_WB.norm();
-  require(std::abs(n - 1.0) <= 1e-6,
-          "base quaternion has norm " + fmt(n) + " (must be unit within 1e-6)");
-  const Model::Impl& mi = model.impl();
-  setSimbodyState(x, data.impl->state);
-  mi.system.realize(data.impl->state, SimTK::Stage::Velocity);
-  data.p_WC = toEigen(mi.matter.calcSystemMassCenterLocationInGround(data.impl->state));
-  data.v_WC = toEigen(mi.matter.calcSystemMassCenterVelocityInGround(data.impl->state));
-  data.p_WB = x.p_WB;
-}
-
-void calcMassMatrix(const Model& model, Data& data) {
-  model.impl().matter.calcM(data.impl->state, data.impl->M);
-  const SimTK::Matrix& M = data.impl->M;
-  for (int c = 0; c < kNumDofs; ++c)
-    for (int r = 0; r < kNumDofs; ++r) data.M(r, c) = M(r, c);
-}
-
-void calcBiasForces(const Model& model, Data& data) {
-  const Model::Impl& mi = model.impl();
-  const SimTK::State& s = data.impl->state;
-  // Inverse dynamics at udot = 0 with gravity as the only applied force: M*0 + h - 0.
-  calcGravityBodyForces(mi.matter, s, kGravity, data.impl->gravity_forces);
-  mi.matter.calcResidualForceIgnoringConstraints(s, data.impl->zero_forces_u,
-                                                 data.impl->gravity_forces, data.impl->zero_u,
-                                                 data.impl->residual);
-  for (int i = 0; i < kNumDofs; ++i) data.h[i] = data.impl->residual[i];
+const SimTK::State& realizeSimbodyState(const Model& model, const Data& data) {
+  SimTK::State& s = data.impl->state;  // a cache of the state set: realising changes no value
+  model.impl().system.realize(s, SimTK::Stage::Velocity);
+  return s;
 }
 
 void calcFootKinematics(const Model& model, Data& data) {
@@ -228,16 +199,13 @@ void calcFootKinematics(const Model& model, Data& data) {
   // station Jacobian and bias in the tests): with r = R_WB p_BF(q),
   //   v_WF = v_WB + w x r + R_WB J q_dot,
   //   a_WF = [J_c udot] + w x (w x r) + 2 w x (R_WB J q_dot) + R_WB Jdot q_dot.
-  const SimTK::State& s = data.impl->state;
-  const SimTK::Vector& q = s.getQ();
-  const SimTK::Vector& u = s.getU();
-  const Mat3 R = Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  const Vec3 w(u[0], u[1], u[2]);
+  const Mat3& R = data.bodies[0].R_WL;
+  const Vec3 w = data.x.u.head<3>();
   data.J_c.setZero();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const LegKinematics& kin = model.legKinematics(leg);
-    const Vec3 q_leg(q[7 + 3 * leg], q[8 + 3 * leg], q[9 + 3 * leg]);
-    const Vec3 qd_leg(u[6 + 3 * leg], u[7 + 3 * leg], u[8 + 3 * leg]);
+    const Vec3 q_leg = data.x.q.segment<3>(3 * leg);
+    const Vec3 qd_leg = data.x.u.segment<3>(kNumBaseDofs + 3 * leg);
     std::array<Vec3, 3> o, a;
     Vec3 p_BF;
     kin.calcJointFrames(q_leg, o, a, p_BF);
@@ -271,7 +239,7 @@ Wrench calcLegInertiaWrench(const Model&, const Data& data, const Vec12& qdd) {
 }
 
 double calcKineticEnergy(const Model& model, const Data& data) {
-  return model.impl().matter.calcKineticEnergy(data.impl->state);
+  return model.impl().matter.calcKineticEnergy(realizeSimbodyState(model, data));
 }
 
 int findBodyHandleCount(const Model& model) {
@@ -282,32 +250,18 @@ int findBodyHandleCount(const Model& model) {
 }
 
 std::vector<BodyKinematics> calcBodyKinematics(const Model& model, const Data& data) {
-  const Model::Impl& mi = model.impl();
-  const SimTK::State& s = data.impl->state;
+  const RobotDescription& desc = model.description();
   std::vector<BodyKinematics> out;
-  // Pointers, not copies: MobilizedBody handles are reference-counted without atomics and
-  // belong to the Model that every worker thread shares.
-  std::vector<const SimTK::MobilizedBody*> mobods{&mi.bodies.trunk};
-  std::vector<std::string> names{model.description().trunk_link};
-  for (int j = 0; j < kNumJoints; ++j) {
-    mobods.push_back(&mi.bodies.links[j]);
-    names.push_back(model.description().legs[j / 3].links[j % 3]);
-  }
-  for (std::size_t i = 0; i < mobods.size(); ++i) {
-    const SimTK::MobilizedBody& b = *mobods[i];
-    const SimTK::MassProperties& mp = b.getBodyMassProperties(s);
+  out.reserve(kNumBodies);
+  for (int i = 0; i < kNumBodies; ++i) {
+    const BodyState& b = data.bodies[i];
     BodyKinematics k;
-    k.name = names[i];
-    k.mass = mp.getMass();
-    const SimTK::Vec3 com_B = mp.getMassCenter();
-    k.p_WBcm = toEigen(b.findStationLocationInGround(s, com_B));
-    k.v_WBcm = toEigen(b.findStationVelocityInGround(s, com_B));
-    k.w_WB = toEigen(b.getBodyAngularVelocity(s));
-    const SimTK::Mat33 I_B = mp.calcCentralInertia().toMat33();
-    const SimTK::Mat33 R = b.getBodyRotation(s).asMat33();
-    const SimTK::Mat33 I_W = R * I_B * ~R;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) k.I_Bcm_W(r, c) = I_W(r, c);
+    k.name = i == 0 ? desc.trunk_link : desc.legs[(i - 1) / 3].links[(i - 1) % 3];
+    k.mass = b.mass;
+    k.p_WBcm = b.p_WLcm;
+    k.v_WBcm = b.v_WLcm;
+    k.w_WB = b.w_WL;
+    k.I_Bcm_W = b.I_Lcm_W;
     out.push_back(k);
   }
   return out;

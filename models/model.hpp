@@ -81,6 +81,22 @@ struct BodyKinematics {
   Mat3 I_Bcm_W = Mat3::Zero();  ///< inertia about the CoM in World axes [kg m^2]
 };
 
+/// One body's motion in World at the state set (setState): its frame, CoM and velocities.
+struct BodyState {
+  Mat3 R_WL = Mat3::Identity();   ///< body frame L in World
+  Vec3 p_WL = Vec3::Zero();       ///< body frame origin (a link's: its joint's origin) [m]
+  Vec3 v_WL = Vec3::Zero();       ///< velocity of that origin [m/s]
+  Vec3 w_WL = Vec3::Zero();       ///< angular velocity [rad/s]
+  Vec3 axis_W = Vec3::Zero();     ///< a link's joint axis in World (unit; the trunk: zero)
+  double mass = 0.0;              ///< [kg]
+  Vec3 p_WLcm = Vec3::Zero();     ///< CoM [m]
+  Vec3 v_WLcm = Vec3::Zero();     ///< CoM velocity [m/s]
+  Mat3 I_Lcm_W = Mat3::Zero();    ///< inertia about the CoM in World axes [kg m^2]
+};
+
+/// Index of leg `leg`'s k-th link (0 HAA child ... 2 KFE child) in Data::bodies.
+constexpr int linkIndex(int leg, int k) { return 1 + kJointsPerLeg * leg + k; }
+
 /// Scratch data for one thread. Results of the calc* functions are stored here.
 class Data {
  public:
@@ -97,17 +113,21 @@ class Data {
   Vec3 p_WC = Vec3::Zero();         ///< robot CoM in World [m]
   Vec3 v_WC = Vec3::Zero();         ///< robot CoM velocity in World [m/s]
   Vec3 p_WB = Vec3::Zero();         ///< trunk origin in World [m]
+  RobotState x;                     ///< the state set
+  std::array<BodyState, kNumBodies> bodies;  ///< trunk, then links in trotlab joint order
 
-  struct Impl;  ///< the Simbody State
+  struct Impl;  ///< the Simbody State (realised on demand by the Simbody-backed queries)
   std::unique_ptr<Impl> impl;
 };
 
-/// Sets the state and realises Simbody through Velocity; computes p_WC, v_WC and p_WB.
-/// InputError if the quaternion is not unit (|norm - 1| > 1e-6) or a value is not finite.
+/// Sets the state and computes every body's motion (data.bodies: forward kinematics),
+/// p_WC, v_WC and p_WB (models/forward_kinematics.cpp). InputError if the quaternion is not
+/// unit (|norm - 1| > 1e-6) or a value is not finite.
 void setState(const Model& model, Data& data, const RobotState& x);
-/// data.M, 18x18.
+/// data.M, 18x18, by the composite-rigid-body algorithm (models/crba.cpp). After setState.
 void calcMassMatrix(const Model& model, Data& data);
-/// data.h = C(q, u) u + g(q): tau = M udot + h, computed as inverse dynamics at udot = 0.
+/// data.h = C(q, u) u + g(q): tau = M udot + h, by recursive Newton-Euler at udot = 0
+/// (models/rnea.cpp). After setState.
 void calcBiasForces(const Model& model, Data& data);
 /// data.p_WF, data.J_c and data.Jdot_u for the four foot centres (analytic; equal to
 /// Simbody's station Jacobian and its bias, see tests).
@@ -129,9 +149,9 @@ inline auto h_a(const Data& d) { return d.h.tail<12>(); }
 /// is shifted to the CoM: n_C = n_B - (p_WC - p_WB) x f.
 Wrench calcLegInertiaWrench(const Model& model, const Data& data, const Vec12& qdd);
 
-/// Kinetic energy from Simbody (0.5 u^T M u) [J].
+/// Kinetic energy from Simbody's own tree (0.5 u^T M u) [J]: a reference for the tests.
 double calcKineticEnergy(const Model& model, const Data& data);
-/// Per-body mass, CoM and velocities in World, at the state set.
+/// Per-body mass, CoM and velocities in World, at the state set (from data.bodies).
 std::vector<BodyKinematics> calcBodyKinematics(const Model& model, const Data& data);
 /// Forward dynamics with no contact: udot for joint torques tau (gravity as in the model,
 /// `gravity` false switches it off) — used by tests and the kinematic studies.

@@ -50,10 +50,11 @@ struct Model::Impl : RobotSystem {
 
 struct Data::Impl {
   SimTK::State state;
-  SimTK::Matrix M;
-  SimTK::Vector residual, zero_u, zero_forces_u;
-  SimTK::Vector_<SimTK::SpatialVec> gravity_forces;
 };
+
+/// The Simbody state of the state set (setState), realised through Velocity: for the
+/// Simbody-backed queries (kinetic energy, forward dynamics) and the tests' references.
+const SimTK::State& realizeSimbodyState(const Model& model, const Data& data);
 
 inline SimTK::Vec3 toSimTK(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Vec3 toEigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }

@@ -58,7 +58,7 @@ struct SimbodyFeet {
 
 SimbodyFeet simbodyFeet(const Model& m, const Data& d) {
   const Model::Impl& mi = m.impl();
-  const SimTK::State& s = d.impl->state;
+  const SimTK::State& s = realizeSimbodyState(m, d);
   SimbodyFeet f;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     f.p_WF[leg] = toEigen(mi.matter.getMobilizedBody(mi.foot_index[leg])
@@ -87,29 +87,69 @@ Mat12x18 footJacobian(const Model& m, Data& d, const RobotState& x) {
   return d.J_c;
 }
 
-// 1. M is symmetric and positive definite.
-TEST_P(Dynamics, MassMatrixSymmetricPositiveDefinite) {
+// Simbody's own M (calcM: M e_i column by column through its articulated tree) and h
+// (inverse dynamics at udot = 0 under gravity), references for trotlab's CRBA and RNEA.
+Mat18 simbodyMassMatrix(const Model& model, const Data& data) {
+  SimTK::Matrix M;
+  model.impl().matter.calcM(realizeSimbodyState(model, data), M);
+  Mat18 out;
+  for (int r = 0; r < kNumDofs; ++r)
+    for (int c = 0; c < kNumDofs; ++c) out(r, c) = M(r, c);
+  return out;
+}
+
+Vec18 simbodyBiasForces(const Model& model, const Data& data) {
+  const Model::Impl& mi = model.impl();
+  const SimTK::State& s = realizeSimbodyState(model, data);
+  SimTK::Vector_<SimTK::SpatialVec> gravity;
+  calcGravityBodyForces(mi.matter, s, kGravity, gravity);
+  SimTK::Vector residual;
+  mi.matter.calcResidualForceIgnoringConstraints(s, SimTK::Vector(kNumDofs, 0.0), gravity,
+                                                 SimTK::Vector(kNumDofs, 0.0), residual);
+  Vec18 out;
+  for (int i = 0; i < kNumDofs; ++i) out[i] = residual[i];
+  return out;
+}
+
+// 1. M (composite-rigid-body algorithm) equals Simbody's calcM and is positive definite.
+TEST_P(Dynamics, MassMatrixMatchesSimbodyAndIsPositiveDefinite) {
   std::mt19937 rng(101);
   for (int k = 0; k < kStates; ++k) {
     const RobotState x = test::randomState(model(), rng);
     setState(model(), data(), x);
     calcMassMatrix(model(), data());
     const Mat18& M = data().M;
-    // Symmetry: Simbody builds M column by column (M e_i), so the two triangles are
-    // computed by different operation orders; they agree to rounding, ~1e-15 of max|M|.
-    // 1e-12 leaves three orders of margin while any real asymmetry (a transposed block,
-    // a wrong sign) would be O(1) of max|M|.
-    const double scale = M.cwiseAbs().maxCoeff();
-    EXPECT_LE((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale) << "state " << k;
+    // Two algorithms summing the same ~13 bodies' inertias shifted by O(1 m): rounding
+    // ~1e-15 of max|M|. 1e-11 leaves margin; a wrong axis, point, sign or block is O(1).
+    const Mat18 M_ref = simbodyMassMatrix(model(), data());
+    const double scale = M_ref.cwiseAbs().maxCoeff();
+    EXPECT_LE((M - M_ref).cwiseAbs().maxCoeff(), 1e-11 * scale) << "state " << k;
+    EXPECT_EQ(M, M.transpose()) << "state " << k;  // filled symmetric
     // Positive definite: Cholesky must succeed and the smallest eigenvalue must be > 0.
     const Eigen::LLT<Mat18> llt(M);
     EXPECT_EQ(llt.info(), Eigen::Success) << "state " << k;
-    const Eigen::SelfAdjointEigenSolver<Mat18> eig(0.5 * (M + M.transpose()));
+    const Eigen::SelfAdjointEigenSolver<Mat18> eig(M);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << "state " << k;
     // Trace of the linear block = 3 x total mass (exact: the base linear speeds move every
     // body rigidly, so M_vv = m_total I). Rounding ~1e-14 relative.
     EXPECT_NEAR((M.block<3, 3>(3, 3).trace()), 3.0 * model().getTotalMass(),
                 1e-10 * model().getTotalMass());
+  }
+}
+
+// 1b. h (recursive Newton-Euler) equals Simbody's inverse dynamics at udot = 0, with speeds
+// (Coriolis and centrifugal terms) and under gravity.
+TEST_P(Dynamics, BiasForcesMatchSimbody) {
+  std::mt19937 rng(111);
+  for (int k = 0; k < kStates; ++k) {
+    const RobotState x = test::randomState(model(), rng);
+    setState(model(), data(), x);
+    calcBiasForces(model(), data());
+    const Vec18 h_ref = simbodyBiasForces(model(), data());
+    // Sums of O(m g) and O(m |u|^2) terms: rounding ~1e-14 of max|h|; 1e-11 catches any
+    // wrong velocity product (O(1) of the speed terms, which are O(10%) of h here).
+    EXPECT_LE((data().h - h_ref).cwiseAbs().maxCoeff(), 1e-11 * h_ref.cwiseAbs().maxCoeff())
+        << "state " << k << "\n" << data().h.transpose() << "\n" << h_ref.transpose();
   }
 }
 
@@ -148,12 +188,14 @@ TEST_P(Dynamics, CompositeInertiaMatchesSimbodysSystemInertia) {
     const RobotState x = test::randomState(model(), rng, false);
     setState(model(), data(), x);
     const CompositeInertia ci = calcCompositeInertia(model(), data());
-    const SimTK::Inertia I = mi.matter.calcSystemCentralInertiaInGround(data().impl->state);
+    const SimTK::Inertia I =
+        mi.matter.calcSystemCentralInertiaInGround(realizeSimbodyState(model(), data()));
     const SimTK::Mat33 I33 = I.toMat33();
     Mat3 I_ref;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) I_ref(r, c) = I33(r, c);
-    const SimTK::Vec3 c_ref = mi.matter.calcSystemMassCenterLocationInGround(data().impl->state);
+    const SimTK::Vec3 c_ref =
+        mi.matter.calcSystemMassCenterLocationInGround(realizeSimbodyState(model(), data()));
     EXPECT_LE((ci.I_C_W - I_ref).norm(), 1e-10 * I_ref.norm()) << "state " << k;
     EXPECT_LE((ci.p_WC - Vec3(c_ref[0], c_ref[1], c_ref[2])).norm(), 1e-12) << "state " << k;
     EXPECT_NEAR(ci.mass, model().getTotalMass(), 1e-9 * model().getTotalMass());
@@ -245,7 +287,7 @@ TEST_P(Dynamics, BiasForcesAtRestAreGravity) {
 Vec18 simbodyForwardDynamics(const Model& model, const Data& data, const Vec12& tau,
                              bool gravity) {
   const Model::Impl& mi = model.impl();
-  SimTK::State s = data.impl->state;  // a copy: the Data stays as it was
+  SimTK::State s = realizeSimbodyState(model, data);  // a copy: the Data stays as it was
   mi.system.realize(s, SimTK::Stage::Dynamics);
   SimTK::Vector f(kNumDofs, 0.0);
   for (int j = 0; j < kNumJoints; ++j) f[6 + j] = tau[j];
