@@ -85,9 +85,7 @@ LocomotionController::LocomotionController(std::shared_ptr<const Model> model,
   std::array<Vec2, kNumLegs> com_above_foot;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     auto reachOf = [&](const FootLoad* load) {
-      return calcVerticalReach(model_->legKinematics(leg), model_->getNominalFootPositions()[leg],
-                               x.q.segment<3>(3 * leg), settings_.trunk.workspace_stride,
-                               settings_.ik, load);
+      return findVerticalReach(*model_, leg, settings_.trunk.workspace_stride, settings_.ik, load);
     };
     const Vec2 reach = reachOf(nullptr);
     // A foot on a beam flexes its knee: no higher than where it can still push its share of

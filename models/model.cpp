@@ -1,5 +1,6 @@
 #include "models/model.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -81,6 +82,8 @@ std::shared_ptr<const Model> Model::load(const std::string& name_or_path) {
 }
 
 Model::Model(RobotDescription desc) : desc_(std::move(desc)) {
+  static std::atomic<std::uint64_t> next_id{1};
+  instance_id_ = next_id++;
   for (int leg = 0; leg < kNumLegs; ++leg) legs_[leg] = LegKinematics(desc_.legs[leg]);
   total_mass_ = desc_.totalMass();
 

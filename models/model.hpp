@@ -3,6 +3,7 @@
 // thread), after Pinocchio: algorithms are free functions f(model, data, ...).
 // Simbody stays behind Impl so that no public header includes it.
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,8 +47,11 @@ class Model {
 
   struct Impl;  ///< Simbody system and indices (models/multibody.hpp)
   const Impl& impl() const { return *impl_; }
+  /// A number no other Model of this process has had: a key for results memoised per model.
+  std::uint64_t getInstanceId() const { return instance_id_; }
 
  private:
+  std::uint64_t instance_id_ = 0;
   RobotDescription desc_;
   std::array<LegKinematics, kNumLegs> legs_;
   std::array<Vec3, kNumLegs> p_BF_nominal_;

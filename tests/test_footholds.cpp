@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "control/footholds/foothold_evaluation.hpp"
 #include "control/gait/swing.hpp"
@@ -524,6 +525,34 @@ TEST(Workspace, VerticalReachAgreesWithTheClosedFormReach) {
       EXPECT_FALSE(all(-reach.y() - 1e-3)) << name << " leg " << leg;
     }
   }
+}
+
+// The memoised reach is calcVerticalReach's value bit for bit, for each argument set (a
+// second call, a load, another stride) and for another instance of the same robot, also
+// when threads ask for it at the same time.
+TEST(Workspace, MemoisedReachIsTheComputedOne) {
+  const auto a = robot("hyqreal");
+  const auto b = Model::load("hyqreal");  // another instance: its own entries
+  ASSERT_NE(a->getInstanceId(), b->getInstanceId());
+  FootLoad load;
+  load.f_z = 0.5 * a->getTotalMass() * kGravity;
+  load.tau_max = 0.95 * a->getJointEffortLimits().head<3>();
+  for (const double stride : {0.2, 0.3}) {
+    for (const FootLoad* l : {static_cast<const FootLoad*>(nullptr), static_cast<const FootLoad*>(&load)}) {
+      const Vec2 ref = calcVerticalReach(a->legKinematics(LF), a->getNominalFootPositions()[LF],
+                                         a->getNominalJointAngles().head<3>(), stride, {}, l);
+      std::vector<Vec2> got(4);
+      std::vector<std::thread> threads;
+      for (int t = 0; t < 4; ++t) {
+        threads.emplace_back([&, t] { got[t] = findVerticalReach(t % 2 ? *b : *a, LF, stride, {}, l); });
+      }
+      for (auto& t : threads) t.join();
+      for (const Vec2& g : got) EXPECT_EQ(g, ref) << "stride " << stride;
+      EXPECT_EQ(findVerticalReach(*a, LF, stride, {}, l), ref);
+    }
+  }
+  // Different arguments are different entries.
+  EXPECT_NE(findVerticalReach(*a, LF, 0.2, {}, &load), findVerticalReach(*a, LF, 0.2));
 }
 
 // Height bounds by hand: CoM 0.4-0.7 m above each foot; feet at 0, 0, 0.2, 0 m give

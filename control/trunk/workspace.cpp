@@ -1,6 +1,9 @@
 #include "control/trunk/workspace.hpp"
 
 #include <algorithm>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 namespace trotlab {
 
@@ -34,6 +37,29 @@ Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const
     out[dir] = lo;
   }
   return out;
+}
+
+Vec2 findVerticalReach(const Model& model, int leg, double stride, const IkSettings& ik,
+                       const FootLoad* load) {
+  using Key = std::tuple<std::uint64_t, int, double, double, int, bool, double, double, double,
+                         double>;
+  const Vec3 tau = load ? load->tau_max : Vec3::Zero();
+  const Key key(model.getInstanceId(), leg, stride, ik.tolerance, ik.max_iterations,
+                load != nullptr, load ? load->f_z : 0.0, tau.x(), tau.y(), tau.z());
+  static std::mutex mutex;
+  static std::map<Key, Vec2> memo;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = memo.find(key);
+    if (it != memo.end()) return it->second;
+  }
+  // Computed outside the lock (two threads may both compute it: the same value).
+  const Vec2 reach = calcVerticalReach(model.legKinematics(leg), model.getNominalFootPositions()[leg],
+                                       model.getNominalJointAngles().segment<3>(3 * leg), stride,
+                                       ik, load);
+  const std::lock_guard<std::mutex> lock(mutex);
+  memo.emplace(key, reach);
+  return reach;
 }
 
 void findHeightBounds(const std::array<double, kNumLegs>& z_feet,

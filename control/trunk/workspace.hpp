@@ -5,6 +5,7 @@
 
 #include "core/types.hpp"
 #include "models/kinematics.hpp"
+#include "models/model.hpp"
 
 namespace trotlab {
 
@@ -22,6 +23,12 @@ struct FootLoad {
 /// 1 m (the load is checked on the same grid; the feasible set is taken as an interval).
 Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const Vec3& q_nominal,
                        double stride, const IkSettings& ik = {}, const FootLoad* load = nullptr);
+
+/// calcVerticalReach of leg `leg` of `model` from its nominal pose, memoised per model
+/// instance and arguments (a pure function of them, so every controller set up on the same
+/// model in a process, on any thread, gets the same value and pays the IK once).
+Vec2 findVerticalReach(const Model& model, int leg, double stride, const IkSettings& ik = {},
+                       const FootLoad* load = nullptr);
 
 /// The CoM heights [lo, hi] that keep every foot reachable: foot contact heights z_feet and
 /// per leg the CoM height above the foot allowed (x = least, y = most).
