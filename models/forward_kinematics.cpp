@@ -27,8 +27,9 @@ void setState(const Model& model, Data& data, const RobotState& x) {
               x.quat_WB.coeffs().allFinite(),
           "state has a non-finite value");
   const double n = x.quat_WB.norm();
-  require(std::abs(n - 1.0) <= 1e-6,
-          "base quaternion has norm " + fmt(n) + " (must be unit within 1e-6)");
+  if (!(std::abs(n - 1.0) <= 1e-6)) {
+    throw InputError("base quaternion has norm " + fmt(n) + " (must be unit within 1e-6)");
+  }
   setSimbodyState(x, data.impl->state);
   data.x = x;
   const RobotDescription& desc = model.description();

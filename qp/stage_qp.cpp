@@ -5,7 +5,7 @@
 namespace trotlab {
 
 namespace {
-void require(bool ok, int k, const std::string& what) {
+void require(bool ok, int k, const char* what) {
   if (!ok) throw std::invalid_argument("StageQp: stage " + std::to_string(k) + ": " + what);
 }
 bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }

@@ -142,9 +142,11 @@ bool tryCalcJointReference(const LegKinematics& kin, int leg, const FootReferenc
     }
     return false;
   }
-  const Mat3 J = kin.calcFootJacobian(out.q);
-  // Smallest singular value of J, from the eigenvalues of J^T J.
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(J.transpose() * J, Eigen::EigenvaluesOnly);
+  const Mat3& J = sol.J;
+  // Smallest singular value of J, from the eigenvalues of J^T J (closed form for 3x3: its
+  // relative error ~1e-16 lambda_max / lambda_min, far below the threshold's margin).
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(J.transpose() * J, Eigen::EigenvaluesOnly);
   const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
   if (!(sigma_min > 1e-4)) {
     if (why) {
