@@ -85,6 +85,28 @@ BENCHMARK(BM_Rollout10s)
 
 namespace {
 
+// Setting up a controller (C1, HyQReal): with a fresh model instance (arg 0: the workspace
+// reach's IK is computed) and with the same instance again (arg 1: memoised, as in a sweep or
+// a tuning run, whose runs share one model per robot).
+void BM_ControllerSetUp(benchmark::State& st) {
+  const auto shared = Model::load("hyqreal");
+  const ControlConfiguration config = findConfiguration("C1");
+  for (auto _ : st) {
+    st.PauseTiming();
+    const auto model = st.range(0) == 0 ? Model::load("hyqreal") : shared;
+    st.ResumeTiming();
+    ControllerSettings cs;
+    LocomotionController controller(model, config, cs, findGaitSequence(cs.gait.sequence));
+    benchmark::DoNotOptimize(controller.getTaskRate());
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_ControllerSetUp)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+namespace {
+
 // The reduced plant alone: one simulated second of standing on four feet, each pushed with a
 // quarter of the weight plus a fore-aft force that changes every hold (front and hind feet
 // opposite, so that the body stays), 250 holds.

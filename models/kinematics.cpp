@@ -30,60 +30,80 @@ Mat3 LegKinematics::calcJointRotation(int k, double q) const {
   return R_PJ_[k] + s * R_PJ_K_[k] + (1.0 - c) * R_PJ_K2_[k];
 }
 
-void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
-                                    std::array<Vec3, 3>& a_B, Vec3& p_BF) const {
+LegFrames LegKinematics::calcLegFrames(const Vec3& q) const {
   // The chain X_B = X_PJ0 Rot(a0, q0) X_PJ1 Rot(a1, q1) X_PJ2 Rot(a2, q2), as rotation and
   // translation (one 3x3 product per joint, no 4x4 transforms).
-  o_B[0] = p_PJ_[0];
-  a_B[0] = a_P_[0];
-  Mat3 R = calcJointRotation(0, q[0]);
+  LegFrames f;
+  f.o_B[0] = p_PJ_[0];
+  f.a_B[0] = a_P_[0];
+  f.R_BL[0] = calcJointRotation(0, q[0]);
   for (int k = 1; k < 3; ++k) {
-    o_B[k] = o_B[k - 1] + R * p_PJ_[k];
-    a_B[k] = R * a_P_[k];
-    R = (R * calcJointRotation(k, q[k])).eval();
+    const Mat3& R = f.R_BL[k - 1];
+    f.o_B[k] = f.o_B[k - 1] + R * p_PJ_[k];
+    f.a_B[k] = R * a_P_[k];
+    f.R_BL[k] = R * calcJointRotation(k, q[k]);
   }
-  p_BF = R * p_LF_ + o_B[2];
+  f.p_BF = f.R_BL[2] * p_LF_ + f.o_B[2];
+  return f;
+}
+
+void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
+                                    std::array<Vec3, 3>& a_B, Vec3& p_BF) const {
+  const LegFrames f = calcLegFrames(q);
+  o_B = f.o_B;
+  a_B = f.a_B;
+  p_BF = f.p_BF;
 }
 
 void LegKinematics::calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const {
-  Mat3 R = Mat3::Identity();
-  std::array<Vec3, 3> o, a;
+  calcMassMoment(calcLegFrames(q), moment, jacobian);
+}
+
+void LegKinematics::calcMassMoment(const LegFrames& f, Vec3& moment, Mat3& jacobian) const {
   moment.setZero();
   jacobian.setZero();
   for (int k = 0; k < 3; ++k) {
-    o[k] = k == 0 ? p_PJ_[0] : Vec3(o[k - 1] + R * p_PJ_[k]);
-    a[k] = R * a_P_[k];
-    R = (R * calcJointRotation(k, q[k])).eval();
-    const Vec3 c = o[k] + R * com_[k];  // link k's CoM: moved by joints 0..k
+    const Vec3 c = f.o_B[k] + f.R_BL[k] * com_[k];  // link k's CoM: moved by joints 0..k
     moment += mass_[k] * c;
-    for (int j = 0; j <= k; ++j) jacobian.col(j) += mass_[k] * a[j].cross(c - o[j]);
+    for (int j = 0; j <= k; ++j) jacobian.col(j) += mass_[k] * f.a_B[j].cross(c - f.o_B[j]);
   }
 }
 
 Vec3 LegKinematics::calcFootPosition(const Vec3& q) const {
-  std::array<Vec3, 3> o, a;
-  Vec3 p;
-  calcJointFrames(q, o, a, p);
-  return p;
+  // The chain of calcLegFrames without keeping it (the root functions' hot path).
+  Vec3 o = p_PJ_[0];
+  Mat3 R = calcJointRotation(0, q[0]);
+  for (int k = 1; k < 3; ++k) {
+    o += R * p_PJ_[k];
+    R = (R * calcJointRotation(k, q[k])).eval();
+  }
+  return R * p_LF_ + o;
 }
 
 Mat3 LegKinematics::calcFootJacobian(const Vec3& q) const {
-  Vec3 p;
+  return calcFootJacobian(calcLegFrames(q));
+}
+
+Mat3 LegKinematics::calcFootJacobian(const LegFrames& f) const {
   Mat3 J;
-  calcFootPositionAndJacobian(q, p, J);
+  for (int k = 0; k < 3; ++k) J.col(k) = f.a_B[k].cross(f.p_BF - f.o_B[k]);
   return J;
 }
 
 void LegKinematics::calcFootPositionAndJacobian(const Vec3& q, Vec3& p_BF, Mat3& J) const {
-  std::array<Vec3, 3> o, a;
-  calcJointFrames(q, o, a, p_BF);
-  for (int k = 0; k < 3; ++k) J.col(k) = a[k].cross(p_BF - o[k]);
+  const LegFrames f = calcLegFrames(q);
+  p_BF = f.p_BF;
+  J = calcFootJacobian(f);
 }
 
 Vec3 LegKinematics::calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const {
-  std::array<Vec3, 3> o, a;
-  Vec3 p;
-  calcJointFrames(q, o, a, p);
+  return calcFootBiasAcceleration(calcLegFrames(q), qd);
+}
+
+Vec3 LegKinematics::calcFootBiasAcceleration(const LegFrames& f, const Vec3& qd) const {
+  const auto& o = f.o_B;
+  const auto& a = f.a_B;
+  const Vec3& p = f.p_BF;
   // Velocities of the joint origins, axes and foot, for a chain of revolute joints.
   Vec3 p_dot = Vec3::Zero();
   for (int m = 0; m < 3; ++m) p_dot += qd[m] * a[m].cross(p - o[m]);
@@ -157,9 +177,9 @@ IkResult solveFrom(const LegKinematics& kin, const Vec3& target, const Vec3& see
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   r.q = Vec3(q[0], q[1], q[2]);
-  Vec3 p;
-  kin.calcFootPositionAndJacobian(r.q, p, r.J);
-  r.error = (p - target).norm();
+  r.frames = kin.calcLegFrames(r.q);
+  r.J = kin.calcFootJacobian(r.frames);
+  r.error = (r.frames.p_BF - target).norm();
   r.success = r.error <= s.tolerance;
   return r;
 }
@@ -174,10 +194,10 @@ IkResult newtonFrom(const LegKinematics& kin, const Vec3& target, const Vec3& se
                     const IkSettings& s) {
   IkResult r;
   r.q = seed.cwiseMax(kin.lower()).cwiseMin(kin.upper());
-  Vec3 p;
   for (int it = 0; it < 8; ++it) {
-    kin.calcFootPositionAndJacobian(r.q, p, r.J);
-    const Vec3 e = target - p;
+    r.frames = kin.calcLegFrames(r.q);
+    r.J = kin.calcFootJacobian(r.frames);
+    const Vec3 e = target - r.frames.p_BF;
     r.error = e.norm();
     if (r.error <= s.tolerance) {
       r.success = true;
@@ -186,8 +206,9 @@ IkResult newtonFrom(const LegKinematics& kin, const Vec3& target, const Vec3& se
     const Mat3 A = r.J.transpose() * r.J + 1e-9 * Mat3::Identity();
     r.q = (r.q + A.ldlt().solve(r.J.transpose() * e)).cwiseMax(kin.lower()).cwiseMin(kin.upper());
   }
-  kin.calcFootPositionAndJacobian(r.q, p, r.J);
-  r.error = (target - p).norm();
+  r.frames = kin.calcLegFrames(r.q);
+  r.J = kin.calcFootJacobian(r.frames);
+  r.error = (target - r.frames.p_BF).norm();
   r.success = r.error <= s.tolerance;
   return r;
 }

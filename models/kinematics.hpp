@@ -9,6 +9,15 @@
 
 namespace trotlab {
 
+/// A leg's chain at joint angles q in the trunk frame B: the joint origins and axes, each
+/// link's rotation (link k: after joint k) and the foot centre. Computed in one pass
+/// (LegKinematics::calcLegFrames); the queries that take it need no trigonometry.
+struct LegFrames {
+  std::array<Vec3, 3> o_B, a_B;
+  std::array<Mat3, 3> R_BL;
+  Vec3 p_BF = Vec3::Zero();
+};
+
 class LegKinematics {
  public:
   LegKinematics() = default;
@@ -25,6 +34,11 @@ class LegKinematics {
   /// The leg's first mass moment in B, sum_k m_k p_Bk(q) over its three links (p_Bk: link
   /// k's CoM) [kg m], and its Jacobian d/dq [kg m/rad].
   void calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const;
+  /// The chain at q, and the queries above from it.
+  LegFrames calcLegFrames(const Vec3& q) const;
+  Mat3 calcFootJacobian(const LegFrames& f) const;
+  Vec3 calcFootBiasAcceleration(const LegFrames& f, const Vec3& qd) const;
+  void calcMassMoment(const LegFrames& f, Vec3& moment, Mat3& jacobian) const;
   /// Joint axis origins and directions in B at q (for collision checks and tests).
   void calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B, std::array<Vec3, 3>& a_B,
                        Vec3& p_BF) const;
@@ -70,6 +84,7 @@ struct IkResult {
   double error = 0.0;  ///< |FK(q) - target| [m]
   bool success = false;
   Mat3 J = Mat3::Zero();  ///< the foot Jacobian at q (computed with the error)
+  LegFrames frames;       ///< the chain at q
 };
 
 /// Bounded IK: argmin |FK(q) - p_BF|^2 s.t. lower <= q <= upper. A few projected Newton

@@ -209,11 +209,9 @@ void calcFootKinematics(const Model& model, Data& data) {
     const LegKinematics& kin = model.legKinematics(leg);
     const Vec3 q_leg = data.x.q.segment<3>(3 * leg);
     const Vec3 qd_leg = data.x.u.segment<3>(kNumBaseDofs + 3 * leg);
-    std::array<Vec3, 3> o, a;
-    Vec3 p_BF;
-    kin.calcJointFrames(q_leg, o, a, p_BF);
-    Mat3 J;
-    for (int k = 0; k < 3; ++k) J.col(k) = a[k].cross(p_BF - o[k]);
+    const LegFrames frames = kin.calcLegFrames(q_leg);
+    const Vec3& p_BF = frames.p_BF;
+    const Mat3 J = kin.calcFootJacobian(frames);
     const Vec3 r = R * p_BF;
     data.p_WF[leg] = data.p_WB + r;
     auto rows = data.J_c.middleRows<3>(3 * leg);
@@ -222,7 +220,7 @@ void calcFootKinematics(const Model& model, Data& data) {
     rows.block<3, 3>(0, 6 + 3 * leg) = R * J;
     const Vec3 v_rel = R * (J * qd_leg);
     data.Jdot_u.segment<3>(3 * leg) = w.cross(w.cross(r)) + 2.0 * w.cross(v_rel) +
-                                      R * kin.calcFootBiasAcceleration(q_leg, qd_leg);
+                                      R * kin.calcFootBiasAcceleration(frames, qd_leg);
   }
 }
 

@@ -490,7 +490,7 @@ void SrbPlant::updateOutputs(bool joints) {
                                       x.q.segment<3>(3 * leg), q_nominal.segment<3>(3 * leg), ik);
       x.q.segment<3>(3 * leg) = sol.q;
       Vec3 S;
-      kin.calcMassMoment(sol.q, S, dS[leg]);
+      kin.calcMassMoment(sol.frames, S, dS[leg]);
       moment += S;
       J_inv[leg] = sol.J.inverse();
       if (!J_inv[leg].allFinite()) J_inv[leg].setZero();  // singular: no coupling

@@ -158,7 +158,7 @@ bool tryCalcJointReference(const LegKinematics& kin, int leg, const FootReferenc
   }
   const Eigen::PartialPivLU<Mat3> lu(J);
   out.qd = lu.solve(ref.v);
-  out.qdd = lu.solve(ref.a - kin.calcFootBiasAcceleration(out.q, out.qd));
+  out.qdd = lu.solve(ref.a - kin.calcFootBiasAcceleration(sol.frames, out.qd));
   return true;
 }
 
