@@ -1,4 +1,4 @@
-// trotlab rollout: one closed-loop trot rollout on the Simbody plant.
+// trotlab rollout: one closed-loop trot rollout on the full (Simbody) or the reduced plant.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -53,8 +53,9 @@ void runRolloutCommand(const Settings& st, const std::map<std::string, std::stri
 void addRolloutCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "rollout",
-      "Closed-loop trot rollout on the Simbody plant (flat ground or a --scenario, foot "
-      "contact, 250 Hz control, zero-order hold). Writes rollout.csv, touchdowns.csv, "
+      "Closed-loop trot rollout on the full multibody plant (Simbody) or the reduced one "
+      "(--plant srb) (flat ground or a --scenario, foot contact, 250 Hz control, zero-order "
+      "hold). Writes rollout.csv, touchdowns.csv, "
       "summary.yaml, rollout.png and settings.yaml (feed it back with --config to replay) "
       "into --out.");
   auto opts = std::make_shared<SettingsOptions>(
