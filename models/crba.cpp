@@ -10,7 +10,9 @@ namespace trotlab {
 namespace {
 
 /// [r]x^T [r]x = |r|^2 I - r r^T: the parallel-axis term of a unit mass at r.
-Mat3 calcParallelAxis(const Vec3& r) { return r.squaredNorm() * Mat3::Identity() - r * r.transpose(); }
+Mat3 calcParallelAxis(const Vec3& r) {
+  return r.squaredNorm() * Mat3::Identity() - r * r.transpose();
+}
 
 }  // namespace
 
@@ -31,8 +33,9 @@ void calcMassMatrix(const Model&, Data& data) {
     I_B += b.I_Lcm_W + b.mass * calcParallelAxis(r);
   }
   M.block<3, 3>(0, 0) = I_B;
-  M.block<3, 3>(0, 3) = skew(mr);
-  M.block<3, 3>(3, 0) = skew(mr).transpose();
+  const Mat3 S = skew(mr);
+  M.block<3, 3>(0, 3) = S;
+  M.block<3, 3>(3, 0) = S.transpose();
   M.block<3, 3>(3, 3) = m * Mat3::Identity();
   // Joint k of a leg moves the links k..2 (its subtree S): a unit qd_k gives them the linear
   // momentum p = a x (sum m c - m_S o) and the angular momentum about the joint origin o,

@@ -13,8 +13,9 @@ namespace trotlab {
 /// link's rotation (link k: after joint k) and the foot centre. Computed in one pass
 /// (LegKinematics::calcLegFrames); the queries that take it need no trigonometry.
 struct LegFrames {
-  std::array<Vec3, 3> o_B, a_B;
-  std::array<Mat3, 3> R_BL;
+  std::array<Vec3, 3> o_B{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  std::array<Vec3, 3> a_B{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  std::array<Mat3, 3> R_BL{Mat3::Identity(), Mat3::Identity(), Mat3::Identity()};
   Vec3 p_BF = Vec3::Zero();
 };
 
@@ -55,7 +56,6 @@ class LegKinematics {
   const Vec3& getJointAxisInParent(int k) const { return a_P_[k]; }
 
  private:
-
   std::array<Eigen::Isometry3d, 3> X_PJ_;
   std::array<Mat3, 3> R_PJ_;  ///< X_PJ_ split into rotation and translation
   std::array<Mat3, 3> R_PJ_K_, R_PJ_K2_;  ///< R_PJ [a]x and R_PJ [a]x^2

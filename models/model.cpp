@@ -231,7 +231,7 @@ void calcDynamics(const Model& model, Data& data) {
 }
 
 Wrench calcLegInertiaWrench(const Model&, const Data& data, const Vec12& qdd) {
-  // (5.26) w_l = M_ua qdd_d; Simbody's base rows are [moment about B origin; force].
+  // (5.26) w_l = M_ua qdd_d; M's base rows are [moment about the trunk origin B; force].
   const Vec6 w_B = M_ua(data) * qdd;
   Wrench w;
   w.force = w_B.tail<3>();

@@ -120,7 +120,9 @@ class Data {
   RobotState x;                     ///< the state set
   std::array<BodyState, kNumBodies> bodies;  ///< trunk, then links in trotlab joint order
 
-  struct Impl;  ///< the Simbody State (realised on demand by the Simbody-backed queries)
+  /// The Simbody State, realised on demand by the Simbody-backed queries (which may do so
+  /// through a const Data: like every Data, one per thread).
+  struct Impl;
   std::unique_ptr<Impl> impl;
 };
 
@@ -149,7 +151,7 @@ inline auto h_a(const Data& d) { return d.h.tail<12>(); }
 
 /// (5.25)/(5.26) w_l = M_ua qdd, as a wrench [force; moment] in World axes about the robot
 /// CoM (the point and axes of w_MPC in (5.23)). Uses data.M (calcMassMatrix first).
-/// Simbody's base rows of M_ua qdd are [moment about the trunk origin; force]; the moment
+/// The base rows of M_ua qdd are [moment about the trunk origin; force]; the moment
 /// is shifted to the CoM: n_C = n_B - (p_WC - p_WB) x f.
 Wrench calcLegInertiaWrench(const Model& model, const Data& data, const Vec12& qdd);
 

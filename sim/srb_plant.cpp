@@ -69,7 +69,9 @@ struct SrbRhs {
     const PlantSettings& ps = static_cast<const SrbPlant*>(self)->settings_;
     const double* yv = N_VGetArrayPointer(y);
     double* wv = N_VGetArrayPointer(w);
-    for (int i = 0; i < kNRot; ++i) wv[i] = 1.0 / (ps.cvode_rel_tol * std::abs(yv[i]) + ps.cvode_abs_tol);
+    for (int i = 0; i < kNRot; ++i) {
+      wv[i] = 1.0 / (ps.cvode_rel_tol * std::abs(yv[i]) + ps.cvode_abs_tol);
+    }
     return 0;
   }
   static void error(int, const char*, const char* function, char* msg, void* self) {

@@ -143,10 +143,9 @@ bool tryCalcJointReference(const LegKinematics& kin, int leg, const FootReferenc
     return false;
   }
   const Mat3& J = sol.J;
-  // Smallest singular value of J, from the eigenvalues of J^T J (closed form for 3x3: its
-  // relative error ~1e-16 lambda_max / lambda_min, far below the threshold's margin).
-  Eigen::SelfAdjointEigenSolver<Mat3> eig;
-  eig.computeDirect(J.transpose() * J, Eigen::EigenvaluesOnly);
+  // Smallest singular value of J, from the eigenvalues of J^T J (the iterative solver: the
+  // closed-form 3x3 one is only accurate to ~1e-8 lambda_max, the threshold's own size).
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(J.transpose() * J, Eigen::EigenvaluesOnly);
   const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
   if (!(sigma_min > 1e-4)) {
     if (why) {

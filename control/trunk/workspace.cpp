@@ -1,6 +1,7 @@
 #include "control/trunk/workspace.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -44,6 +45,15 @@ Vec2 findVerticalReach(const Model& model, int leg, double stride, const IkSetti
   using Key = std::tuple<std::uint64_t, int, double, double, int, bool, double, double, double,
                          double>;
   const Vec3 tau = load ? load->tau_max : Vec3::Zero();
+  auto compute = [&] {
+    return calcVerticalReach(model.legKinematics(leg), model.getNominalFootPositions()[leg],
+                             model.getNominalJointAngles().segment<3>(3 * leg), stride, ik, load);
+  };
+  // A NaN would break the key's ordering: such arguments are computed, never memoised.
+  if (!std::isfinite(stride) || !std::isfinite(ik.tolerance) || !tau.allFinite() ||
+      (load && !std::isfinite(load->f_z))) {
+    return compute();
+  }
   const Key key(model.getInstanceId(), leg, stride, ik.tolerance, ik.max_iterations,
                 load != nullptr, load ? load->f_z : 0.0, tau.x(), tau.y(), tau.z());
   static std::mutex mutex;
@@ -54,9 +64,7 @@ Vec2 findVerticalReach(const Model& model, int leg, double stride, const IkSetti
     if (it != memo.end()) return it->second;
   }
   // Computed outside the lock (two threads may both compute it: the same value).
-  const Vec2 reach = calcVerticalReach(model.legKinematics(leg), model.getNominalFootPositions()[leg],
-                                       model.getNominalJointAngles().segment<3>(3 * leg), stride,
-                                       ik, load);
+  const Vec2 reach = compute();
   const std::lock_guard<std::mutex> lock(mutex);
   memo.emplace(key, reach);
   return reach;

@@ -26,7 +26,9 @@ Vec2 calcVerticalReach(const LegKinematics& kin, const Vec3& p_BF_nominal, const
 
 /// calcVerticalReach of leg `leg` of `model` from its nominal pose, memoised per model
 /// instance and arguments (a pure function of them, so every controller set up on the same
-/// model in a process, on any thread, gets the same value and pays the IK once).
+/// model in a process, on any thread, gets the same value and pays the IK once). The key
+/// is every argument (IkSettings' and FootLoad's fields: a new field must join it); entries
+/// are a few bytes per model and argument set and are kept for the process.
 Vec2 findVerticalReach(const Model& model, int leg, double stride, const IkSettings& ik = {},
                        const FootLoad* load = nullptr);
 
