@@ -69,16 +69,7 @@ void LegKinematics::calcMassMoment(const LegFrames& f, Vec3& moment, Mat3& jacob
   }
 }
 
-Vec3 LegKinematics::calcFootPosition(const Vec3& q) const {
-  // The chain of calcLegFrames without keeping it (the root functions' hot path).
-  Vec3 o = p_PJ_[0];
-  Mat3 R = calcJointRotation(0, q[0]);
-  for (int k = 1; k < 3; ++k) {
-    o += R * p_PJ_[k];
-    R = (R * calcJointRotation(k, q[k])).eval();
-  }
-  return R * p_LF_ + o;
-}
+Vec3 LegKinematics::calcFootPosition(const Vec3& q) const { return calcLegFrames(q).p_BF; }
 
 Mat3 LegKinematics::calcFootJacobian(const Vec3& q) const {
   return calcFootJacobian(calcLegFrames(q));

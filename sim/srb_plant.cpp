@@ -28,6 +28,10 @@ constexpr double kReleaseGap = 1e-6;  // [m] a resting foot leaves when its refe
 
 /// The body state's quaternion (y[3..6], w first), normalised.
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
+/// R_WB of CVODE's state (y_rot[0..3]: the quaternion, w first, not renormalised).
+Mat3 rotationOf(const double* y_rot) {
+  return Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
+}
 
 std::string flagName(int flag) {
   char* name = CVodeGetReturnFlagName(flag);
@@ -242,18 +246,16 @@ double SrbPlant::calcClearance(const Vec3& p, int leg) const {
 }
 
 void SrbPlant::calcBodyState(double t, const double* y_rot, double* y) const {
-  // The rate first: it reads the segment's initial state y_, which y may be.
-  const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
-  const Vec3 w_B = calcBodyRate(t, y_rot, R);
-  // Within a segment the net force is constant (held contact forces, push, gravity): the
-  // CoM moves with constant acceleration, c = c_0 + v_0 s + a s^2 / 2, exactly.
-  const double s = t - time_;
+  // Everything first: it reads the segment's initial state y_, which y may be.
+  const Vec3 w_B = calcBodyRate(t, y_rot, rotationOf(y_rot));
+  const Vec3 c = calcCenterOfMassAt(t);
+  const Vec3 v = Vec3(y_[7], y_[8], y_[9]) + (t - time_) * a_seg_;
   for (int i = 0; i < 3; ++i) {
-    y[i] = y_[i] + s * y_[7 + i] + 0.5 * s * s * a_seg_[i];
-    y[7 + i] = y_[7 + i] + s * a_seg_[i];
+    y[i] = c[i];
+    y[7 + i] = v[i];
+    y[10 + i] = w_B[i];
   }
   for (int i = 0; i < 4; ++i) y[3 + i] = y_rot[i];
-  for (int i = 0; i < 3; ++i) y[10 + i] = w_B[i];
 }
 
 Vec3 SrbPlant::calcNetForce() const {
@@ -266,9 +268,8 @@ Vec3 SrbPlant::calcNetForce() const {
 
 void SrbPlant::calcRoots(double t, const double* y_rot, double* g) const {
   // The feet need the CoM and the attitude only (not the body rate).
-  const double s = t - time_;
-  const Vec3 c = Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + (0.5 * s * s) * a_seg_;
-  const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
+  const Vec3 c = calcCenterOfMassAt(t);
+  const Mat3 R = rotationOf(y_rot);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (foot_[leg] == Foot::Touching && stance_[leg]) {
       g[leg] = 1.0;  // held by the mapper's force: leaves only when the controller lets go
@@ -279,6 +280,13 @@ void SrbPlant::calcRoots(double t, const double* y_rot, double* g) const {
     // force) leaves once its reference is kReleaseGap above the ground.
     g[leg] = foot_[leg] == Foot::Free ? gap : kReleaseGap - gap;
   }
+}
+
+Vec3 SrbPlant::calcCenterOfMassAt(double t) const {
+  // Within a segment the net force is constant (held contact forces, push, gravity): the
+  // CoM moves with constant acceleration, c = c_0 + v_0 s + a s^2 / 2, exactly.
+  const double s = t - time_;
+  return Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + (0.5 * s * s) * a_seg_;
 }
 
 Vec3 SrbPlant::calcContactAngularImpulse(double s) const {
@@ -298,7 +306,7 @@ Vec3 SrbPlant::calcBodyRate(double t, const double* y_rot, const Mat3& R) const 
 }
 
 void SrbPlant::calcAttitudeRhs(double t, const double* y_rot, double* ydot) const {
-  const Mat3 R = Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
+  const Mat3 R = rotationOf(y_rot);
   const Vec3 w_B = calcBodyRate(t, y_rot, R);
   // dq/dt = q (0, w_B) / 2 on the stored (not renormalised) quaternion.
   const double qw = y_rot[0], qx = y_rot[1], qy = y_rot[2], qz = y_rot[3];

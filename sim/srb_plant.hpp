@@ -85,6 +85,8 @@ class SrbPlant final : public Plant {
   void calcBodyState(double t, const double* y_rot, double* y) const;
   /// Net force on the body: held contact forces, push and gravity [N].
   Vec3 calcNetForce() const;
+  /// The CoM at time t of the current segment (closed form) [m].
+  Vec3 calcCenterOfMassAt(double t) const;
   /// The contact forces' angular impulse about the CoM over the first s seconds of the
   /// current segment, in closed form [N m s].
   Vec3 calcContactAngularImpulse(double s) const;

@@ -118,8 +118,10 @@ TEST_P(SrbPlantTest, TorqueFreeRotationFollowsTheAnalyticSolution) {
     for (const FootContact& c : plant.getContacts()) ASSERT_FALSE(c.active);
   }
   EXPECT_LE(max_err, 1e-7) << "largest |w - w_analytic| [rad/s]";
-  // World angular momentum about the CoM is constant: error of the same integrator order.
-  EXPECT_LE(max_dL, 1e-7 * h0.tail<3>().norm()) << "largest |L - L0| [kg m^2/s]";
+  // World angular momentum about the CoM is constant. Without contact or push the plant's
+  // momentum state does not change, so L = R I_B w_B comes back through the quaternion and
+  // the rate conversions to rounding (~1e-15 relative); 1e-12 catches a wrong frame there.
+  EXPECT_LE(max_dL, 1e-12 * h0.tail<3>().norm()) << "largest |L - L0| [kg m^2/s]";
 }
 
 // Held contact forces (the feet at their anchors, forces that change every hold and turn
