@@ -132,7 +132,8 @@ struct RolloutMetrics {
     v.number("wall_time", "s", wall_time, "the rollout's wall time", C, true);
     v.number("real_time_factor", "-", real_time_factor, "simulated time / wall time", C, true);
     v.number("plant_time", "s", plant_time,
-             "wall time in the plant's advance (the rest is the controller and the loop)", C,
+             "wall time in the plant: applying the controller's output and advancing (the rest is "
+             "the controller and the loop)", C,
              true);
     v.number("plant_real_time_factor", "-", plant_real_time_factor,
              "simulated time / plant time", C, true);

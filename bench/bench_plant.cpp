@@ -43,8 +43,8 @@ namespace {
 
 // A 10 s trot at 0.5 m/s on flat ground (HyQReal; C1 = PD trunk control, C5 = MPC + IC) on
 // either plant. Counters: the rollout's real-time factor, the plant's own (simulated time /
-// time inside Plant::advance) and the plant's share of the rollout's wall time (the rest is
-// the controller).
+// time inside Plant::applyControl and Plant::advance) and the plant's share of the rollout's
+// wall time (the rest is the controller).
 void BM_Rollout10s(benchmark::State& st) {
   const auto model = Model::load("hyqreal");
   PlantSettings ps;

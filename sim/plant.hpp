@@ -46,9 +46,9 @@ struct PlantSettings {
     v.field("cvode_rel_tol", cvode_rel_tol, "-", Range::closed(1e-12, 1e-2),
             "srb plant: CVODE relative tolerance");
     v.field("cvode_abs_tol", cvode_abs_tol, "SI", Range::closed(1e-14, 1e-2),
-            "srb plant: CVODE absolute tolerance (what it integrates: the quaternion and "
-            "the angular momentum in N m s; the CoM's motion and the contact forces' "
-            "angular impulse are exact)");
+            "srb plant: CVODE absolute tolerance (what it integrates: the attitude "
+            "quaternion relative to its closed-form prediction, and the angular momentum in "
+            "N m s; the CoM's motion and the contact forces' angular impulse are exact)");
     v.field("cvode_max_steps", cvode_max_steps, "-", Range::closed(1, 10000000),
             "srb plant: CVODE internal steps allowed per control tick (more: diverged, "
             "CV_TOO_MUCH_WORK)");

@@ -215,7 +215,11 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
       res.samples.push_back(smp);
       break;
     }
+    // The plant's time: applying the output (the reduced plant's contact law and effort
+    // limits) and advancing.
+    const auto p0 = std::chrono::steady_clock::now();
     res.torque_clips += plant.applyControl(out);
+    res.plant_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
     smp.tau_applied = plant.getAppliedTorques();
     Vec3 f = Vec3::Zero();
     for (const Push& p : s.pushes) {
@@ -227,10 +231,10 @@ RolloutResult runRollout(Plant& plant, LocomotionController& controller,
     plant.setExternalForce(f);
     res.samples.push_back(smp);
     try {
-      const auto p0 = std::chrono::steady_clock::now();
+      const auto p1 = std::chrono::steady_clock::now();
       plant.advance(dt);
       res.plant_time +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - p1).count();
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {

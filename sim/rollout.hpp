@@ -97,7 +97,7 @@ struct RolloutResult {
   std::string reason;
   double end_time = 0.0;      ///< [s] simulated
   double wall_time = 0.0;     ///< [s]
-  double plant_time = 0.0;    ///< [s] wall clock spent in the plant (advance)
+  double plant_time = 0.0;    ///< [s] wall clock spent in the plant (applyControl, advance)
   long torque_clips = 0;      ///< joint torques clipped to effort limits (count)
   long mapper_failures = 0;
   std::vector<RolloutSample> samples;

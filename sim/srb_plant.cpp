@@ -20,18 +20,18 @@ namespace trotlab {
 
 namespace {
 constexpr int kN = 13;     // the body state: c (3), q_WB (w, x, y, z), v (3), w_B (3)
-constexpr int kNRot = 7;   // what CVODE integrates: q_WB (4), L_W without the contact impulse (3)
+// What CVODE integrates: dq (4: q_WB = q_pred dq), L_W without the contact impulse (3).
+constexpr int kNRot = 7;
 constexpr int kMaxEventsPerTick = 64;  // touchdowns and lift-offs within one hold
 constexpr int kMaxCenterOfMassPasses = 30;  // placing the trunk origin (updateOutputs)
 constexpr double kLinearPlacementStep = 1e-5;  // [m] placement steps below: linear in r
 constexpr double kReleaseGap = 1e-6;  // [m] a resting foot leaves when its reference is this high
+// [s] segments up to this long start with one step over the whole segment (the attitude's
+// prediction leaves CVODE a small residual); longer ones with CVODE's own first-step estimate.
+constexpr double kMaxWholeFirstStep = 0.1;
 
 /// The body state's quaternion (y[3..6], w first), normalised.
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
-/// R_WB of CVODE's state (y_rot[0..3]: the quaternion, w first, not renormalised).
-Mat3 rotationOf(const double* y_rot) {
-  return Quat(y_rot[0], y_rot[1], y_rot[2], y_rot[3]).normalized().toRotationMatrix();
-}
 
 std::string flagName(int flag) {
   char* name = CVodeGetReturnFlagName(flag);
@@ -171,10 +171,9 @@ void SrbPlant::reset(const RobotState& x0) {
   foot_.fill(Foot::Free);
   x_ = x0;
   x_.quat_WB = Q;
+  has_J_.fill(false);
   steps_ = 0;
   passes_ = 0;
-  first_step_ = 0.0;
-  CVodeSetInitStep(cvode_->mem, 0.0);  // CVODE estimates the first step again
   t_outputs_ = 0.0;
   // Feet at (or within 1 um of) the ground start in contact.
   for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -214,8 +213,8 @@ int SrbPlant::clipToEffortLimits(int leg) {
   // joint state of the hold's start, within the URDF effort limits as on the full plant:
   // the force is scaled down until the most loaded joint is at its limit.
   const Mat3 R = quatOf(y_.data()).toRotationMatrix();
-  const Vec3 tau = -model_->legKinematics(leg).calcFootJacobian(x_.q.segment<3>(3 * leg)).transpose() *
-                   (R.transpose() * F_W_[leg].force_W);
+  const Vec3 tau =
+      -calcFootJacobianAtJointState(leg).transpose() * (R.transpose() * F_W_[leg].force_W);
   const Vec12 effort = model_->getJointEffortLimits();
   double ratio = 0.0;
   int over = 0;
@@ -247,7 +246,8 @@ double SrbPlant::calcClearance(const Vec3& p, int leg) const {
 
 void SrbPlant::calcBodyState(double t, const double* y_rot, double* y) const {
   // Everything first: it reads the segment's initial state y_, which y may be.
-  const Vec3 w_B = calcBodyRate(t, y_rot, rotationOf(y_rot));
+  const Quat q = calcAttitude(t, y_rot);
+  const Vec3 w_B = calcBodyRate(t, y_rot, q.toRotationMatrix());
   const Vec3 c = calcCenterOfMassAt(t);
   const Vec3 v = Vec3(y_[7], y_[8], y_[9]) + (t - time_) * a_seg_;
   for (int i = 0; i < 3; ++i) {
@@ -255,7 +255,7 @@ void SrbPlant::calcBodyState(double t, const double* y_rot, double* y) const {
     y[7 + i] = v[i];
     y[10 + i] = w_B[i];
   }
-  for (int i = 0; i < 4; ++i) y[3 + i] = y_rot[i];
+  y[3] = q.w(), y[4] = q.x(), y[5] = q.y(), y[6] = q.z();
 }
 
 Vec3 SrbPlant::calcNetForce() const {
@@ -269,7 +269,7 @@ Vec3 SrbPlant::calcNetForce() const {
 void SrbPlant::calcRoots(double t, const double* y_rot, double* g) const {
   // The feet need the CoM and the attitude only (not the body rate).
   const Vec3 c = calcCenterOfMassAt(t);
-  const Mat3 R = rotationOf(y_rot);
+  const Mat3 R = calcAttitude(t, y_rot).toRotationMatrix();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     if (foot_[leg] == Foot::Touching && stance_[leg]) {
       g[leg] = 1.0;  // held by the mapper's force: leaves only when the controller lets go
@@ -289,6 +289,51 @@ Vec3 SrbPlant::calcCenterOfMassAt(double t) const {
   return Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + (0.5 * s * s) * a_seg_;
 }
 
+void SrbPlant::setAttitudePrediction() {
+  // The body rate's Taylor series at the segment's start from Euler's equation in the form
+  // b = I_B w_B = R^T L_W: db/dt = -w_B x b + R^T n_W, so
+  //   dw_B/dt = I_B^-1 (R^T n_W - w_B x I_B w_B),
+  //   d2w_B/dt2 = I_B^-1 (-dw_B/dt x b - w_B x db/dt - w_B x R^T n_W + R^T dn_W/dt),
+  // with the moment about the CoM n_W = sum_i (a_i - c) x F_i + (R p_arm) x f_ext and its
+  // rate dn_W/dt = -v x sum_i F_i + (R (w_B x p_arm)) x f_ext (feet fixed, forces held).
+  q_seg_ = quatOf(y_.data());
+  w_seg_ = Vec3(y_[10], y_[11], y_[12]);
+  const Mat3 R = q_seg_.toRotationMatrix();
+  const Vec3 c(y_[0], y_[1], y_[2]), v(y_[7], y_[8], y_[9]);
+  const Vec3 arm_B = p_BT_ - r_BC_;  // the push acts at the trunk link's CoM
+  const Vec3 n_B = R.transpose() * (n_seg_ - c.cross(f_seg_) + (R * arm_B).cross(f_ext_));
+  const Vec3 dn_B = R.transpose() * (f_seg_.cross(v) + (R * w_seg_.cross(arm_B)).cross(f_ext_));
+  const Vec3 b = I_B_ * w_seg_;
+  const Vec3 db = n_B - w_seg_.cross(b);
+  const Vec3 dw = I_B_inv_ * db;
+  const Vec3 ddw = I_B_inv_ * (-dw.cross(b) - w_seg_.cross(db) - w_seg_.cross(n_B) + dn_B);
+  // phi(s) = w_0 s + alpha s^2 / 2 + j s^3 / 6 in calcPredictedAttitude has the body rate
+  // w_0 + alpha s + (j / 2 - w_0 x alpha / 4 - |w_0|^2 w_0 / 4) s^2 + O(s^3): matched to
+  // the series above to second order.
+  alpha_seg_ = dw;
+  jerk_seg_ = ddw + 0.5 * w_seg_.cross(dw) + 0.5 * w_seg_.squaredNorm() * w_seg_;
+}
+
+Quat SrbPlant::calcPredictedAttitude(double t, Vec3& w_pred) const {
+  // q_pred(s) = q_0 p / |p| with p = (1, phi(s) / 2) (trunk axes at the segment's start).
+  // Its body rate is 2 Im(conj(p) dp/ds) / |p|^2 exactly:
+  //   w_pred = (phi' - phi x phi' / 2) / (1 + |phi|^2 / 4).
+  const double s = t - time_;
+  const Vec3 phi = s * w_seg_ + (0.5 * s * s) * alpha_seg_ + (s * s * s / 6.0) * jerk_seg_;
+  const Vec3 phi_dot = w_seg_ + s * alpha_seg_ + (0.5 * s * s) * jerk_seg_;
+  const double p2 = 1.0 + 0.25 * phi.squaredNorm();
+  w_pred = (phi_dot - 0.5 * phi.cross(phi_dot)) / p2;
+  Quat q = q_seg_ * Quat(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z());
+  q.coeffs() /= std::sqrt(p2);
+  return q;
+}
+
+Quat SrbPlant::calcAttitude(double t, const double* y_rot) const {
+  Vec3 w_pred;
+  const Quat dq(y_rot[0], y_rot[1], y_rot[2], y_rot[3]);  // not renormalised by CVODE
+  return (calcPredictedAttitude(t, w_pred) * dq).normalized();
+}
+
 Vec3 SrbPlant::calcContactAngularImpulse(double s) const {
   // The feet in contact stay at a_i and their forces are held, the CoM moves as c(tau) =
   // c_0 + v_0 tau + a tau^2 / 2: int_0^s sum_i (a_i - c) x F_i dtau
@@ -306,14 +351,19 @@ Vec3 SrbPlant::calcBodyRate(double t, const double* y_rot, const Mat3& R) const 
 }
 
 void SrbPlant::calcAttitudeRhs(double t, const double* y_rot, double* ydot) const {
-  const Mat3 R = rotationOf(y_rot);
+  Vec3 w_p;
+  const Quat q_p = calcPredictedAttitude(t, w_p);
+  const Quat dq(y_rot[0], y_rot[1], y_rot[2], y_rot[3]);  // not renormalised
+  const Mat3 R = (q_p * dq).normalized().toRotationMatrix();
   const Vec3 w_B = calcBodyRate(t, y_rot, R);
-  // dq/dt = q (0, w_B) / 2 on the stored (not renormalised) quaternion.
-  const double qw = y_rot[0], qx = y_rot[1], qy = y_rot[2], qz = y_rot[3];
-  ydot[0] = 0.5 * (-qx * w_B.x() - qy * w_B.y() - qz * w_B.z());
-  ydot[1] = 0.5 * (qw * w_B.x() + qy * w_B.z() - qz * w_B.y());
-  ydot[2] = 0.5 * (qw * w_B.y() + qz * w_B.x() - qx * w_B.z());
-  ydot[3] = 0.5 * (qw * w_B.z() + qx * w_B.y() - qy * w_B.x());
+  // q_WB = q_p dq with dq_WB/dt = q_WB (0, w_B) / 2 and dq_p/dt = q_p (0, w_p) / 2:
+  //   d(dq)/dt = (dq (0, w_B) - (0, w_p) dq) / 2
+  //            = (dq_v . (w_p - w_B), dq_w (w_B - w_p) + dq_v x (w_B + w_p)) / 2,
+  // small while the prediction holds (it keeps |dq|).
+  const Vec3 d = dq.vec(), e = w_B - w_p;
+  const Vec3 dv = dq.w() * e + d.cross(w_B + w_p);
+  ydot[0] = -0.5 * d.dot(e);
+  ydot[1] = 0.5 * dv.x(), ydot[2] = 0.5 * dv.y(), ydot[3] = 0.5 * dv.z();
   // dL/dt of the push, which acts at the trunk link's CoM, R (p_BT - r_BC) from the body's.
   const Vec3 n_push = (R * (p_BT_ - r_BC_)).cross(f_ext_);
   ydot[4] = n_push.x(), ydot[5] = n_push.y(), ydot[6] = n_push.z();
@@ -355,7 +405,7 @@ void SrbPlant::advance(double duration) {
                        (cv.last_error.empty() ? "" : " (" + cv.last_error + ")"));
     };
     // The segment's constant net force and the contact forces' moment data; CVODE
-    // integrates the attitude and the push's angular impulse from the body state.
+    // integrates the attitude (relative to its prediction) and the push's angular impulse.
     a_seg_ = calcNetForce() / mass_;
     n_seg_.setZero();
     f_seg_.setZero();
@@ -364,25 +414,24 @@ void SrbPlant::advance(double duration) {
       n_seg_ += anchor_W_[leg].cross(F_W_[leg].force_W);
       f_seg_ += F_W_[leg].force_W;
     }
+    setAttitudePrediction();
     double* y_rot = N_VGetArrayPointer(cv.y);
-    for (int i = 0; i < 4; ++i) y_rot[i] = y_[3 + i];
-    const Vec3 L_W = quatOf(y_.data()) * (I_B_ * Vec3(y_[10], y_[11], y_[12]));
+    y_rot[0] = 1.0, y_rot[1] = y_rot[2] = y_rot[3] = 0.0;  // dq = 1: the prediction's start
+    const Vec3 L_W = q_seg_ * (I_B_ * w_seg_);
     for (int i = 0; i < 3; ++i) y_rot[4 + i] = L_W[i];
     int flag = CVodeReInit(cv.mem, time_, cv.y);
     if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
-    // Start every segment with the first step CVODE estimated for the first whole hold after
-    // reset (CVodeGetActualInitStep returns the step it was given, so that estimate stays):
-    // spares a new estimate, several right-hand sides, at each hold; the first step may grow
-    // by 10^4, so a small one costs a step or two.
-    if (flag == CV_SUCCESS && first_step_ > 0.0) flag = CVodeSetInitStep(cv.mem, first_step_);
+    // The residual CVODE integrates is of fourth order in time: a hold usually takes one
+    // step. CVODE's error test shortens it where not.
+    if (flag == CV_SUCCESS) {
+      flag = CVodeSetInitStep(cv.mem, t_end - time_ <= kMaxWholeFirstStep ? t_end - time_ : 0.0);
+    }
     if (flag != CV_SUCCESS) fail(flag);
     realtype t = time_;
     flag = CVode(cv.mem, t_end, cv.y, &t, CV_NORMAL);
     long n = 0;
     CVodeGetNumSteps(cv.mem, &n);
     steps_ += n;
-    // Only a segment that ran a whole hold sets it (a short one would only shrink it).
-    if (n > 0 && flag != CV_ROOT_RETURN && events == 0) CVodeGetActualInitStep(cv.mem, &first_step_);
     if (flag < 0) fail(flag);
     const double t_seg = flag == CV_ROOT_RETURN ? t : t_end;
     double* y = y_.data();
@@ -440,20 +489,19 @@ void SrbPlant::updateOutputs(bool joints) {
     fc.point_W = anchor_W_[leg] - model_->description().legs[leg].foot_radius * normal_W_[leg];
   };
   // Massless legs: the torques that carry the contact forces, tau = -J^T R^T F (none in the
-  // air).
-  auto setTorques = [&](int leg, const Vec3& q) {
+  // air), with J at the joint state x_.q.
+  auto setTorques = [&](int leg) {
     tau_.segment<3>(3 * leg) =
-        contacts_[leg].active
-            ? Vec3(-model_->legKinematics(leg).calcFootJacobian(q).transpose() *
-                   (R.transpose() * contacts_[leg].force_W))
-            : Vec3::Zero();
+        contacts_[leg].active ? Vec3(-calcFootJacobianAtJointState(leg).transpose() *
+                                     (R.transpose() * contacts_[leg].force_W))
+                              : Vec3::Zero();
   };
   for (int leg = 0; leg < kNumLegs; ++leg) {
     contacts_[leg] = {};
     if (foot_[leg] == Foot::Touching) setContact(leg);
   }
   if (!joints) {  // the same instant: the joint state stays, the commanded forces changed
-    for (int leg = 0; leg < kNumLegs; ++leg) setTorques(leg, x_.q.segment<3>(3 * leg));
+    for (int leg = 0; leg < kNumLegs; ++leg) setTorques(leg);
     return;
   }
   const double s = time_ - t_hold_;
@@ -542,10 +590,22 @@ void SrbPlant::updateOutputs(bool joints) {
     if (foot_[leg] == Foot::Touching) {
       x.u.segment<3>(6 + 3 * leg) = J_inv[leg] * (v_BC_ - b[leg]);
     }
-    setTorques(leg, x.q.segment<3>(3 * leg));
   }
   x_ = x;
   t_outputs_ = time_;
+  // The feet in contact keep this joint state until the next update: their Jacobians once.
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    has_J_[leg] = foot_[leg] == Foot::Touching;
+    if (has_J_[leg]) {
+      J_[leg] = model_->legKinematics(leg).calcFootJacobian(x_.q.segment<3>(3 * leg));
+    }
+    setTorques(leg);
+  }
+}
+
+Mat3 SrbPlant::calcFootJacobianAtJointState(int leg) const {
+  return has_J_[leg] ? J_[leg]
+                     : model_->legKinematics(leg).calcFootJacobian(x_.q.segment<3>(3 * leg));
 }
 
 Vec3 SrbPlant::getBodyAngularVelocity() const {

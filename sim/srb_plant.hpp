@@ -31,8 +31,11 @@
 // polynomial in time. CVODE integrates the rest: the attitude q_WB, driven by
 // w_B = I_B^-1 R^T L_W with L_W = R I_B w_B the angular momentum about the CoM (Euler's
 // equation above is dL_W/dt = the moment), and the push's angular impulse, whose arm turns
-// with the trunk. So CVODE sees a smooth right-hand side that a restart at each hold
-// integrates in a few steps.
+// with the trunk. The attitude is integrated relative to a closed-form prediction,
+// q_WB = q_pred dq: q_pred turns with the body rate's Taylor series at the segment's start
+// to second order (from Euler's equation and its time derivative), so CVODE integrates
+// only what the series misses, which grows with the fourth power of the time since the
+// segment's start; a restart at each hold then usually takes one step.
 #include "sim/plant.hpp"
 
 namespace trotlab {
@@ -90,6 +93,14 @@ class SrbPlant final : public Plant {
   /// The contact forces' angular impulse about the CoM over the first s seconds of the
   /// current segment, in closed form [N m s].
   Vec3 calcContactAngularImpulse(double s) const;
+  /// The segment's attitude prediction from its initial state: the body rate's Taylor series
+  /// to second order (Euler's equation and its time derivative).
+  void setAttitudePrediction();
+  /// The predicted attitude at time t of the current segment, q_0 (1, phi/2) / |(1, phi/2)|
+  /// with phi cubic in time, and its exact body rate w_pred [rad/s].
+  Quat calcPredictedAttitude(double t, Vec3& w_pred) const;
+  /// q_WB at time t of the current segment from CVODE's state (q_WB = q_pred dq).
+  Quat calcAttitude(double t, const double* y_rot) const;
   /// w_B at time t of the current segment from CVODE's state y_rot (q_WB, the angular
   /// momentum without the contact impulse) and R = R(q_WB).
   Vec3 calcBodyRate(double t, const double* y_rot, const Mat3& R) const;
@@ -100,6 +111,9 @@ class SrbPlant final : public Plant {
   /// Scales a stance foot's force so that the joint torques carrying it stay within the
   /// effort limits; returns how many joints were over.
   int clipToEffortLimits(int leg);
+  /// J = d p_BF / dq of `leg` at the joint state x_.q (stored for the feet that were in
+  /// contact at the last joint update).
+  Mat3 calcFootJacobianAtJointState(int leg) const;
   /// r_BC_, v_BC_ at joint angles q and speeds qd.
   void calcCenterOfMassInTrunk(const Vec12& q, const Vec12& qd);
   /// x_, contacts_, tau_ from the body state and the feet; `joints` false: the joint state
@@ -121,6 +135,10 @@ class SrbPlant final : public Plant {
   Vec3 a_seg_ = Vec3::Zero();   ///< CoM acceleration over the current segment [m/s^2]
   /// Over the current segment: sum_i a_i x F_i [N m] and sum_i F_i [N] of the feet in contact.
   Vec3 n_seg_ = Vec3::Zero(), f_seg_ = Vec3::Zero();
+  /// The attitude prediction: the segment's initial q_WB, body rate and the cubic's
+  /// coefficients (calcPredictedAttitude).
+  Quat q_seg_ = Quat::Identity();
+  Vec3 w_seg_ = Vec3::Zero(), alpha_seg_ = Vec3::Zero(), jerk_seg_ = Vec3::Zero();
   Vec3 f_ext_ = Vec3::Zero();
   // Per foot: contact state, contact point (sphere centre) and its ground normal; the held
   // command of the tick.
@@ -132,12 +150,13 @@ class SrbPlant final : public Plant {
   Vec12 q_ref_ = Vec12::Zero(), qd_ref_ = Vec12::Zero(), qdd_ref_ = Vec12::Zero();
   double t_hold_ = 0.0;  ///< start of the held command
   RobotState x_;
+  std::array<Mat3, kNumLegs> J_{};     ///< foot Jacobians at x_.q where has_J_
+  std::array<bool, kNumLegs> has_J_{};
   std::array<FootContact, kNumLegs> contacts_;
   Vec12 tau_ = Vec12::Zero();
   long steps_ = 0;
   long passes_ = 0;
-  double t_outputs_ = 0.0;   ///< time of x_
-  double first_step_ = 0.0;  ///< CVODE's first step in the last segment [s]
+  double t_outputs_ = 0.0;  ///< time of x_
 };
 
 }  // namespace trotlab

@@ -553,7 +553,7 @@ expect_rejected "$N" "$TROTLAB" rollout --set trunk.kp_z=auto --duration 0.5 --o
 check "auto on a key that does not scale is refused, naming the key" contains "$LAST_ERR" "trunk.kp_z"
 expect_exit 0 "$TROTLAB" rollout --robot hyq --set legs.stance_kp=auto --duration 0.5 --out "$S/auto_kp"
 check "an auto key is recorded as HyQ's scaled number" contains "$S/auto_kp/settings.yaml" "^  stance_kp: 36.5 "
-expect_exit 0 "$TROTLAB" rollout --plant srb --set plant.cvode_max_steps=1 --duration 0.5 --out "$S/cv_fail"
+expect_exit 0 "$TROTLAB" rollout --plant srb --set plant.cvode_max_steps=2 --set plant.cvode_rel_tol=1e-12 --set plant.cvode_abs_tol=1e-14 --duration 0.5 --out "$S/cv_fail"
 check "CVODE refusing is diverged with its flag" contains "$S/cv_fail/summary.yaml" "CV_TOO_MUCH_WORK"
 check "a diverged reduced-plant run has no NaN" bash -c "! grep -qi nan '$S/cv_fail/rollout.csv'"
 for run in comp/hyq_protocol comp/hyq_C2 push/hyq_push_C5 terr/hyq_terrain_C5_0; do

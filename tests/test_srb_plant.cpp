@@ -5,6 +5,7 @@
 // reason next to each check.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -124,21 +125,27 @@ TEST_P(SrbPlantTest, TorqueFreeRotationFollowsTheAnalyticSolution) {
   EXPECT_LE(max_dL, 1e-12 * h0.tail<3>().norm()) << "largest |L - L0| [kg m^2/s]";
 }
 
-// Held contact forces (the feet at their anchors, forces that change every hold and turn
-// the body) move the body as the Newton-Euler equations say: a classical RK4 integration
-// of c, v, q_WB and w_B written here (m dv/dt = sum F + m g, I_B dw_B/dt = R^T sum (a_i - c)
-// x F_i - w_B x I_B w_B, dq/dt = q (0, w_B) / 2) with 1e-5 s steps, whose error (~1e-14)
-// is far below the check. The plant runs at tolerance 1e-11; over 10 holds the state
-// agrees to 1e-9 (m, m/s, rad, rad/s), where a wrong moment arm, sign or frame gives
-// errors of 1e-4 and more.
-TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
-  SrbPlant plant(model_, std::make_shared<FlatTerrain>(), tight());
-  plant.reset(standingState(*model_));
+// The body state's largest errors against the Newton-Euler equations over `holds` holds of
+// 4 ms of held contact forces (the feet at their anchors, forces that change every hold, by
+// `rate` times a reference rate, and turn the body): a classical RK4 integration of c, v,
+// q_WB and w_B written here (m dv/dt = sum F + m g, I_B dw_B/dt = R^T sum (a_i - c) x F_i -
+// w_B x I_B w_B, dq/dt = q (0, w_B) / 2) with 1e-5 s steps, whose error (~1e-14) is far
+// below the checks below.
+struct NewtonEulerErrors {
+  double c = 0.0, v = 0.0, q = 0.0, w = 0.0;  // [m, m/s, rad, rad/s]
+  double turned = 0.0;                         // largest |w_B| [rad/s]
+  long steps = 0;                              // CVODE's steps
+};
+
+NewtonEulerErrors compareWithNewtonEuler(const std::shared_ptr<const Model>& model,
+                                         const PlantSettings& ps, int holds, double rate) {
+  SrbPlant plant(model, std::make_shared<FlatTerrain>(), ps);
+  plant.reset(standingState(*model));
   const double m = plant.getMass();
   const Mat3 I = plant.getInertia(), I_inv = I.inverse();
   const double w = m * kGravity;
   ControllerOutput out;
-  out.q_d = model_->getNominalJointAngles();
+  out.q_d = model->getNominalJointAngles();
   out.stance.fill(true);
   // The reference: body state (c, v, q, w_B) after reset.
   Vec3 c = plant.calcCenterOfMass(), v = plant.calcMomentum().head<3>() / m;
@@ -167,21 +174,21 @@ TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
         0.5 * (q_[0] * w_.z() + q_[1] * w_.y() - q_[2] * w_.x());
     return d;
   };
-  double err_c = 0.0, err_v = 0.0, err_q = 0.0, err_w = 0.0, turned = 0.0;
-  for (int k = 0; k < 10; ++k) {
+  NewtonEulerErrors err;
+  for (int k = 0; k < holds; ++k) {
     for (int leg = 0; leg < kNumLegs; ++leg) {
       // About a quarter of the weight each, unequal, with tangential parts inside the cone.
-      const double s = std::sin(1.3 * k + leg);
-      out.F_c[leg] = Vec3(0.05 * w * s, -0.04 * w * std::cos(0.7 * k + 2 * leg),
+      const double s = std::sin(1.3 * rate * k + leg);
+      out.F_c[leg] = Vec3(0.05 * w * s, -0.04 * w * std::cos(0.7 * rate * k + 2 * leg),
                           w * (0.25 + 0.08 * s * (isFront(leg) ? 1.0 : -1.0)));
     }
     plant.applyControl(out);
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const FootContact& fc = plant.getContacts()[leg];
-      ASSERT_TRUE(fc.active);
+      EXPECT_TRUE(fc.active);
       F[leg] = fc.force_W;
-      ASSERT_LE((F[leg] - out.F_c[leg]).norm(), 1e-9 * w) << "passed by the contact law";
-      a[leg] = fc.point_W + model_->description().legs[leg].foot_radius * Vec3::UnitZ();
+      EXPECT_LE((F[leg] - out.F_c[leg]).norm(), 1e-9 * w) << "passed by the contact law";
+      a[leg] = fc.point_W + model->description().legs[leg].foot_radius * Vec3::UnitZ();
     }
     plant.advance(0.004);
     Eigen::Vector4d qv(q.w(), q.x(), q.y(), q.z());
@@ -199,17 +206,43 @@ TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
       w_B += h / 6.0 * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
     }
     q = Quat(qv[0], qv[1], qv[2], qv[3]).normalized();
-    err_c = std::max(err_c, (plant.calcCenterOfMass() - c).norm());
-    err_v = std::max(err_v, (plant.calcMomentum().head<3>() / m - v).norm());
-    err_q = std::max(err_q, plant.getState().quat_WB.angularDistance(q));
-    err_w = std::max(err_w, (plant.getBodyAngularVelocity() - w_B).norm());
-    turned = std::max(turned, w_B.norm());
+    err.c = std::max(err.c, (plant.calcCenterOfMass() - c).norm());
+    err.v = std::max(err.v, (plant.calcMomentum().head<3>() / m - v).norm());
+    err.q = std::max(err.q, plant.getState().quat_WB.angularDistance(q));
+    err.w = std::max(err.w, (plant.getBodyAngularVelocity() - w_B).norm());
+    err.turned = std::max(err.turned, w_B.norm());
   }
-  EXPECT_GT(turned, 0.05) << "the forces turn the body [rad/s]";
-  EXPECT_LE(err_c, 1e-9) << "CoM [m]";
-  EXPECT_LE(err_v, 1e-9) << "CoM velocity [m/s]";
-  EXPECT_LE(err_q, 1e-9) << "attitude [rad]";
-  EXPECT_LE(err_w, 1e-9) << "body rate [rad/s]";
+  err.steps = plant.getStepCount();
+  return err;
+}
+
+// At tolerance 1e-11, over 10 holds the state agrees to 1e-9 (m, m/s, rad, rad/s), where a
+// wrong moment arm, sign or frame gives errors of 1e-4 and more.
+TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
+  const NewtonEulerErrors err = compareWithNewtonEuler(model_, tight(), 10, 1.0);
+  EXPECT_GT(err.turned, 0.05) << "the forces turn the body [rad/s]";
+  EXPECT_LE(err.c, 1e-9) << "CoM [m]";
+  EXPECT_LE(err.v, 1e-9) << "CoM velocity [m/s]";
+  EXPECT_LE(err.q, 1e-9) << "attitude [rad]";
+  EXPECT_LE(err.w, 1e-9) << "body rate [rad/s]";
+}
+
+// At the default tolerances, over 150 holds whose forces spin the body up to 0.5-1.6 rad/s:
+// the CoM's motion is closed form (rounding); the attitude, integrated relative to its
+// third-order prediction, stays within 2 microradians and the body rate within 1e-5 rad/s,
+// in about one CVODE step per hold (at most 1.5 allowed). Integrating the quaternion itself
+// from each hold's start at these tolerances (the plant's formulation before the
+// prediction) misses the attitude bound and takes five steps per hold.
+TEST_P(SrbPlantTest, AtTheDefaultTolerancesTheAttitudeStaysWithinMicroradians) {
+  PlantSettings ps;
+  ps.model = "srb";
+  const NewtonEulerErrors err = compareWithNewtonEuler(model_, ps, 150, 0.17);
+  EXPECT_GT(err.turned, 0.5) << "the forces turn the body [rad/s]";
+  EXPECT_LE(err.c, 1e-12) << "CoM [m]";
+  EXPECT_LE(err.v, 1e-12) << "CoM velocity [m/s]";
+  EXPECT_LE(err.q, 2e-6) << "attitude [rad]";
+  EXPECT_LE(err.w, 1e-5) << "body rate [rad/s]";
+  EXPECT_LE(err.steps, 225) << "CVODE steps in 150 holds";
 }
 
 // Standing under the controller (C1 and C5, walking = false) on the reduced plant, then
@@ -418,12 +451,15 @@ TEST_P(SrbPlantTest, RolloutsAreDeterministic) {
   EXPECT_GE(a.touchdowns.size(), 8u);
 }
 
-// CVODE refusing (here: more internal steps than plant.cvode_max_steps allows in a hold)
-// ends the rollout as `diverged` with CVODE's return flag named, and no sample holds a NaN.
+// CVODE refusing (here: the tightest tolerances allowed need more internal steps than
+// plant.cvode_max_steps allows in a hold) ends the rollout as `diverged` with CVODE's return
+// flag named, and no sample holds a NaN.
 TEST_P(SrbPlantTest, CvodeFailureIsDivergedWithTheFlagNamed) {
   PlantSettings ps;
   ps.model = "srb";
-  ps.cvode_max_steps = 1;
+  ps.cvode_rel_tol = 1e-12;
+  ps.cvode_abs_tol = 1e-14;
+  ps.cvode_max_steps = 2;
   SrbPlant plant(model_, std::make_shared<FlatTerrain>(), ps);
   LocomotionController ctrl(model_, findConfiguration("C1"), ControllerSettings{},
                             findGaitSequence("trot"));
