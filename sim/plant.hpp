@@ -26,8 +26,8 @@ struct PlantSettings {
   ContactSettings contact;
   std::string cvode_method = "adams";  ///< srb plant: CVODE's Adams (the body is not stiff) or BDF
   double cvode_rel_tol = 1e-5;       ///< [-]
-  double cvode_abs_tol = 1e-7;       ///< [-, N m s]: quaternion, angular momentum
-  int cvode_max_steps = 20000;       ///< [-] internal steps per control tick
+  double cvode_abs_tol = 1e-7;       ///< [-, N m s]: attitude residual dq, angular momentum
+  int cvode_max_steps = 20000;       ///< [-] internal steps per segment
   template <class V>
   void visit(V& v) {
     v.choice("model", model, {"simbody", "srb"},
@@ -47,11 +47,14 @@ struct PlantSettings {
             "srb plant: CVODE relative tolerance");
     v.field("cvode_abs_tol", cvode_abs_tol, "SI", Range::closed(1e-14, 1e-2),
             "srb plant: CVODE absolute tolerance (what it integrates: the attitude "
-            "quaternion relative to its closed-form prediction, and the angular momentum in "
-            "N m s; the CoM's motion and the contact forces' angular impulse are exact)");
+            "relative to its closed-form prediction, a quaternion near (1, 0, 0, 0) whose "
+            "vector part, half the angle between the two in rad, it controls to this "
+            "tolerance, which so sets the attitude's accuracy; and the angular momentum "
+            "without the contact impulse in N m s; the CoM's motion and the contact forces' "
+            "angular impulse are exact)");
     v.field("cvode_max_steps", cvode_max_steps, "-", Range::closed(1, 10000000),
-            "srb plant: CVODE internal steps allowed per control tick (more: diverged, "
-            "CV_TOO_MUCH_WORK)");
+            "srb plant: CVODE internal steps allowed per segment (a control tick, or its "
+            "part between two touchdowns or lift-offs; more: diverged, CV_TOO_MUCH_WORK)");
   }
 };
 

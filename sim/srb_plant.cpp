@@ -435,11 +435,8 @@ void SrbPlant::advance(double duration) {
     if (flag < 0) fail(flag);
     const double t_seg = flag == CV_ROOT_RETURN ? t : t_end;
     double* y = y_.data();
-    calcBodyState(t_seg, y_rot, y);
+    calcBodyState(t_seg, y_rot, y);  // reads the segment's start: before time_ moves
     time_ = t_seg;
-    // Renormalise the quaternion between segments (CVODE integrates it freely).
-    const Quat Q = quatOf(y);
-    y[3] = Q.w(), y[4] = Q.x(), y[5] = Q.y(), y[6] = Q.z();
     bool finite = true;
     for (int i = 0; i < kN; ++i) finite = finite && std::isfinite(y[i]);
     if (!finite) {

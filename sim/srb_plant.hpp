@@ -101,7 +101,7 @@ class SrbPlant final : public Plant {
   Quat calcPredictedAttitude(double t, Vec3& w_pred) const;
   /// q_WB at time t of the current segment from CVODE's state (q_WB = q_pred dq).
   Quat calcAttitude(double t, const double* y_rot) const;
-  /// w_B at time t of the current segment from CVODE's state y_rot (q_WB, the angular
+  /// w_B at time t of the current segment from CVODE's state y_rot (dq, the angular
   /// momentum without the contact impulse) and R = R(q_WB).
   Vec3 calcBodyRate(double t, const double* y_rot, const Mat3& R) const;
   void calcAttitudeRhs(double t, const double* y_rot, double* ydot) const;

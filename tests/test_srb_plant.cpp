@@ -71,11 +71,12 @@ PlantSettings tight() {
 //   A1^2 = (2 E I3 - L^2) / (I1 (I3 - I1)), A2^2 = (2 E I3 - L^2) / (I2 (I3 - I2)),
 //   A3^2 = (L^2 - 2 E I1) / (I3 (I3 - I1)), s^2 = (I3 - I2)(L^2 - 2 E I1) / (I1 I2 I3),
 //   k^2 = (I2 - I1)(2 E I3 - L^2) / ((I3 - I2)(L^2 - 2 E I1)).
-// The plant integrates in trunk axes with a quaternion, renormalised between holds, so the
-// check covers its Euler equations, attitude kinematics and frame handling. Over 3 s (750
-// holds, about a period of the nutation) with relative tolerance 1e-11 the global error
-// stays ~1e-9 rad/s; 1e-7 rad/s (5e-8 relative to |w| ~ 2 rad/s) is far below any modelling
-// error (a wrong sign or axis gives O(1)) and still above the integrator's error.
+// The plant integrates its attitude relative to a closed-form prediction from each hold's
+// start, so the check covers that prediction, the attitude kinematics and frame handling.
+// Over 3 s (750 holds, about a period of the nutation) with relative tolerance 1e-11 the
+// global error stays ~1e-9 rad/s; 1e-7 rad/s (5e-8 relative to |w| ~ 2 rad/s) is far below
+// any modelling error (a wrong sign or axis gives O(1)) and still above the integrator's
+// error.
 TEST_P(SrbPlantTest, TorqueFreeRotationFollowsTheAnalyticSolution) {
   SrbPlant plant(model_, std::make_shared<FlatTerrain>(), tight());
   plant.setGravity(false);
@@ -219,6 +220,7 @@ NewtonEulerErrors compareWithNewtonEuler(const std::shared_ptr<const Model>& mod
 // At tolerance 1e-11, over 10 holds the state agrees to 1e-9 (m, m/s, rad, rad/s), where a
 // wrong moment arm, sign or frame gives errors of 1e-4 and more.
 TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
+  SCOPED_TRACE("tolerance 1e-11, 10 holds");
   const NewtonEulerErrors err = compareWithNewtonEuler(model_, tight(), 10, 1.0);
   EXPECT_GT(err.turned, 0.05) << "the forces turn the body [rad/s]";
   EXPECT_LE(err.c, 1e-9) << "CoM [m]";
@@ -230,12 +232,15 @@ TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
 // At the default tolerances, over 150 holds whose forces spin the body up to 0.5-1.6 rad/s:
 // the CoM's motion is closed form (rounding); the attitude, integrated relative to its
 // third-order prediction, stays within 2 microradians and the body rate within 1e-5 rad/s,
-// in about one CVODE step per hold (at most 1.5 allowed). Integrating the quaternion itself
-// from each hold's start at these tolerances (the plant's formulation before the
-// prediction) misses the attitude bound and takes five steps per hold.
+// in about one CVODE step per hold (at most 1.5 allowed). These bounds are empirical, a few
+// times what the prediction achieves on both robots (the tolerances alone would allow ~5e-5
+// rad over 150 holds), so they catch a regression in the prediction's coefficients;
+// integrating the quaternion itself from each hold's start (the plant's formulation before
+// the prediction) misses the attitude bound and takes five steps per hold.
 TEST_P(SrbPlantTest, AtTheDefaultTolerancesTheAttitudeStaysWithinMicroradians) {
   PlantSettings ps;
   ps.model = "srb";
+  SCOPED_TRACE("default tolerances, 150 holds");
   const NewtonEulerErrors err = compareWithNewtonEuler(model_, ps, 150, 0.17);
   EXPECT_GT(err.turned, 0.5) << "the forces turn the body [rad/s]";
   EXPECT_LE(err.c, 1e-12) << "CoM [m]";
