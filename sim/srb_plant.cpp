@@ -422,7 +422,8 @@ void SrbPlant::advance(double duration) {
     int flag = CVodeReInit(cv.mem, time_, cv.y);
     if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
     // The residual CVODE integrates is of fourth order in time: a hold usually takes one
-    // step. CVODE's error test shortens it where not.
+    // step. CVODE's error test shortens it where not. (CVODE's own first-step estimate
+    // would also refuse a remainder a few rounding units long, CV_TOO_CLOSE.)
     if (flag == CV_SUCCESS) {
       flag = CVodeSetInitStep(cv.mem, t_end - time_ <= kMaxWholeFirstStep ? t_end - time_ : 0.0);
     }

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -359,6 +360,30 @@ TEST(SrbContactLaw, AgreesWithTheFullPlantsLawOnAPointFoot) {
   // Both regimes were exercised.
   EXPECT_GT(sliding, 10);
   EXPECT_LT(sliding, 190);
+}
+
+// A remainder of a tick a few rounding units of t long (a touchdown found a hair before the
+// tick's end leaves one) is advanced: CVODE's own first-step estimate refuses such an
+// interval (CV_TOO_CLOSE), so the plant gives it the whole segment as the first step. No
+// failure, and the free flight over it moves nothing beyond rounding.
+TEST_P(SrbPlantTest, ARemainderTooShortForCvodeIsAdvanced) {
+  SrbPlant plant(model_, std::make_shared<FlatTerrain>(), PlantSettings{});
+  plant.setGravity(false);
+  RobotState x0 = standingState(*model_);
+  x0.p_WB.z() += 10.0;
+  x0.u.head<3>() = Vec3(0.3, -0.2, 0.5);
+  x0.u.segment<3>(3) = Vec3(0.4, 0.0, 0.1);
+  plant.reset(x0);
+  for (int k = 0; k < 250; ++k) plant.advance(0.004);
+  const double t = plant.getTime();
+  const Vec3 c = plant.calcCenterOfMass();
+  const Vec6 h = plant.calcMomentum();
+  ASSERT_NEAR(t, 1.0, 1e-12);
+  ASSERT_NO_THROW(plant.advance(1.5 * std::numeric_limits<double>::epsilon() * t));
+  EXPECT_GT(plant.getTime(), t);
+  EXPECT_TRUE(plant.isFinite());
+  EXPECT_LE((plant.calcCenterOfMass() - c).norm(), 1e-12) << "[m]";
+  EXPECT_LE((plant.calcMomentum() - h).norm(), 1e-12 * h.norm()) << "momentum";
 }
 
 // A free foot touches the ground where its reference meets it (CVODE's root finding, not at
