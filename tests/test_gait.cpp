@@ -301,6 +301,69 @@ TEST_P(JointRef, MapsToFootMotionAndMatchesTimeDerivatives) {
   }
 }
 
+// The joint reference's singularity test: the smallest singular value of the foot Jacobian
+// must exceed 1e-4 m/rad. The leg is the robot's LF with its knee range widened to all
+// angles (URDF ranges stop short of the straight knee). At the knee angle where hip, knee
+// and foot line up (found by minimising sigma_min, to ~1e-9 rad) the target is refused and
+// the message names sigma_min; 0.05 rad away (sigma_min ~1e-2 m/rad) it is accepted; and on
+// both sides of the threshold (sigma_min = 1e-4 x (1 -+ 2 %)) the decision is the
+// definition's, with sigma_min from the SVD.
+TEST_P(JointRef, RefusesASingularLegAndDecidesAtTheThreshold) {
+  const auto model = test::robot(GetParam());
+  LegDesc desc = model->description().legs[LF];
+  desc.joints[2].lower = -3.1;
+  desc.joints[2].upper = 3.1;
+  const LegKinematics kin(desc);
+  const Vec3 q_nom = model->getNominalJointAngles().head<3>();
+  auto pose = [&](double knee) { return Vec3(q_nom[0], q_nom[1], knee); };
+  auto sigmaMin = [&](double knee) {
+    return Eigen::JacobiSVD<Mat3>(kin.calcFootJacobian(pose(knee))).singularValues()[2];
+  };
+  // The straight knee: the grid's smallest sigma_min, refined by golden section.
+  double best = 0.0;
+  for (double k = -3.0; k <= 3.0; k += 1e-3) {
+    if (sigmaMin(k) < sigmaMin(best)) best = k;
+  }
+  double a = best - 1e-3, b = best + 1e-3;
+  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 60; ++it) {
+    const double c = b - r * (b - a), d = a + r * (b - a);
+    if (sigmaMin(c) < sigmaMin(d)) {
+      b = d;
+    } else {
+      a = c;
+    }
+  }
+  const double straight = 0.5 * (a + b);
+  ASSERT_LT(sigmaMin(straight), 1e-6) << "the leg has a straight-knee singularity";
+  auto decide = [&](double knee, std::string* why) {
+    FootReference ref;
+    ref.p = kin.calcFootPosition(pose(knee));
+    JointReference jr;
+    // Seeded at the pose itself: the IK returns it, so J is the one at `knee`.
+    return tryCalcJointReference(kin, LF, ref, pose(knee), pose(knee), IkSettings{}, jr, why);
+  };
+  std::string why;
+  EXPECT_FALSE(decide(straight, &why));
+  EXPECT_NE(why.find("singular at the foot target"), std::string::npos) << why;
+  EXPECT_TRUE(decide(straight + 0.05, nullptr));
+  EXPECT_TRUE(decide(straight - 0.05, nullptr));
+  // Knee angles where sigma_min crosses 1e-4 (by bisection on each side), then 2 % off.
+  for (double side : {-1.0, 1.0}) {
+    double lo = straight, hi = straight + side * 0.05;
+    for (int it = 0; it < 80; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (sigmaMin(mid) < 1e-4 ? lo : hi) = mid;
+    }
+    const double k_in = straight + 0.98 * (lo - straight);
+    const double k_out = straight + 1.02 * (lo - straight);
+    ASSERT_LT(sigmaMin(k_in), 1e-4);
+    ASSERT_GT(sigmaMin(k_out), 1e-4);
+    EXPECT_FALSE(decide(k_in, nullptr)) << "sigma_min " << sigmaMin(k_in);
+    EXPECT_TRUE(decide(k_out, nullptr)) << "sigma_min " << sigmaMin(k_out);
+  }
+}
+
 // The World swing path (calcSwingPath): ends at rest on the two footholds, apex h above the
 // chord midpoint at mid-swing, and v, a the time derivatives of p (central differences,
 // step 1e-6 s: truncation <~ 2e-9, rounding 1e-10; tolerance 1e-6).

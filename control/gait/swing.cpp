@@ -143,11 +143,16 @@ bool tryCalcJointReference(const LegKinematics& kin, int leg, const FootReferenc
     return false;
   }
   const Mat3& J = sol.J;
-  // Smallest singular value of J, from the eigenvalues of J^T J (the iterative solver: the
-  // closed-form 3x3 one is only accurate to ~1e-8 lambda_max, the threshold's own size).
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(J.transpose() * J, Eigen::EigenvaluesOnly);
-  const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
-  if (!(sigma_min > 1e-4)) {
+  // The smallest singular value of J must exceed kMinSingularValue: J^T J - sigma^2 I is
+  // positive definite exactly then, which a Cholesky factorisation decides to rounding
+  // (backward stable; ~1e-16 lambda_max against the threshold's 1e-8 m^2/rad^2). The value
+  // itself, for the message only, from the iterative eigenvalue solver (the closed-form 3x3
+  // one is only accurate to ~1e-8 lambda_max, the threshold's own size).
+  constexpr double kMinSingularValue = 1e-4;  // [m/rad]
+  const Mat3 A = J.transpose() * J - kMinSingularValue * kMinSingularValue * Mat3::Identity();
+  if (!J.allFinite() || Eigen::LLT<Mat3>(A).info() != Eigen::Success) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(J.transpose() * J, Eigen::EigenvaluesOnly);
+    const double sigma_min = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
     if (why) {
       *why = "leg " + std::string(kLegNames[leg]) +
              ": singular at the foot target (smallest singular value of J " + fmt(sigma_min) +
