@@ -27,8 +27,10 @@ constexpr int kMaxCenterOfMassPasses = 30;  // placing the trunk origin (updateO
 constexpr double kLinearPlacementStep = 1e-5;  // [m] placement steps below: linear in r
 constexpr double kReleaseGap = 1e-6;  // [m] a resting foot leaves when its reference is this high
 // [s] segments up to this long start with one step over the whole segment (the attitude's
-// prediction leaves CVODE a small residual); longer ones with CVODE's own first-step estimate.
-constexpr double kMaxWholeFirstStep = 0.1;
+// prediction leaves CVODE a small residual); longer ones (only a direct advance() that long:
+// control holds are at most 0.1 s) start from CVODE's own first-step estimate, since each
+// error-test failure shrinks a step by at most 10x and CVODE allows 7 per step.
+constexpr double kMaxWholeFirstStep = 0.5;
 
 /// The body state's quaternion (y[3..6], w first), normalised.
 Quat quatOf(const double* y) { return Quat(y[3], y[4], y[5], y[6]).normalized(); }
@@ -289,19 +291,20 @@ Vec3 SrbPlant::calcCenterOfMassAt(double t) const {
   return Vec3(y_[0], y_[1], y_[2]) + s * Vec3(y_[7], y_[8], y_[9]) + (0.5 * s * s) * a_seg_;
 }
 
-void SrbPlant::setAttitudePrediction() {
+void SrbPlant::updateAttitudePrediction() {
   // The body rate's Taylor series at the segment's start from Euler's equation in the form
   // b = I_B w_B = R^T L_W: db/dt = -w_B x b + R^T n_W, so
   //   dw_B/dt = I_B^-1 (R^T n_W - w_B x I_B w_B),
   //   d2w_B/dt2 = I_B^-1 (-dw_B/dt x b - w_B x db/dt - w_B x R^T n_W + R^T dn_W/dt),
-  // with the moment about the CoM n_W = sum_i (a_i - c) x F_i + (R p_arm) x f_ext and its
-  // rate dn_W/dt = -v x sum_i F_i + (R (w_B x p_arm)) x f_ext (feet fixed, forces held).
+  // with the moment about the CoM n_W = sum_i (a_i - c) x F_i + (R arm_B) x f_ext and its
+  // rate dn_W/dt = -v x sum_i F_i + (R (w_B x arm_B)) x f_ext (feet fixed, forces held).
   q_seg_ = quatOf(y_.data());
   w_seg_ = Vec3(y_[10], y_[11], y_[12]);
   const Mat3 R = q_seg_.toRotationMatrix();
   const Vec3 c(y_[0], y_[1], y_[2]), v(y_[7], y_[8], y_[9]);
   const Vec3 arm_B = p_BT_ - r_BC_;  // the push acts at the trunk link's CoM
   const Vec3 n_B = R.transpose() * (n_seg_ - c.cross(f_seg_) + (R * arm_B).cross(f_ext_));
+  // R^T dn_W/dt:
   const Vec3 dn_B = R.transpose() * (f_seg_.cross(v) + (R * w_seg_.cross(arm_B)).cross(f_ext_));
   const Vec3 b = I_B_ * w_seg_;
   const Vec3 db = n_B - w_seg_.cross(b);
@@ -311,7 +314,7 @@ void SrbPlant::setAttitudePrediction() {
   // w_0 + alpha s + (j / 2 - w_0 x alpha / 4 - |w_0|^2 w_0 / 4) s^2 + O(s^3): matched to
   // the series above to second order.
   alpha_seg_ = dw;
-  jerk_seg_ = ddw + 0.5 * w_seg_.cross(dw) + 0.5 * w_seg_.squaredNorm() * w_seg_;
+  phi3_seg_ = ddw + 0.5 * w_seg_.cross(dw) + 0.5 * w_seg_.squaredNorm() * w_seg_;
 }
 
 Quat SrbPlant::calcPredictedAttitude(double t, Vec3& w_pred) const {
@@ -319,8 +322,8 @@ Quat SrbPlant::calcPredictedAttitude(double t, Vec3& w_pred) const {
   // Its body rate is 2 Im(conj(p) dp/ds) / |p|^2 exactly:
   //   w_pred = (phi' - phi x phi' / 2) / (1 + |phi|^2 / 4).
   const double s = t - time_;
-  const Vec3 phi = s * w_seg_ + (0.5 * s * s) * alpha_seg_ + (s * s * s / 6.0) * jerk_seg_;
-  const Vec3 phi_dot = w_seg_ + s * alpha_seg_ + (0.5 * s * s) * jerk_seg_;
+  const Vec3 phi = s * w_seg_ + (0.5 * s * s) * alpha_seg_ + (s * s * s / 6.0) * phi3_seg_;
+  const Vec3 phi_dot = w_seg_ + s * alpha_seg_ + (0.5 * s * s) * phi3_seg_;
   const double p2 = 1.0 + 0.25 * phi.squaredNorm();
   w_pred = (phi_dot - 0.5 * phi.cross(phi_dot)) / p2;
   Quat q = q_seg_ * Quat(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z());
@@ -414,15 +417,16 @@ void SrbPlant::advance(double duration) {
       n_seg_ += anchor_W_[leg].cross(F_W_[leg].force_W);
       f_seg_ += F_W_[leg].force_W;
     }
-    setAttitudePrediction();
+    updateAttitudePrediction();
     double* y_rot = N_VGetArrayPointer(cv.y);
     y_rot[0] = 1.0, y_rot[1] = y_rot[2] = y_rot[3] = 0.0;  // dq = 1: the prediction's start
     const Vec3 L_W = q_seg_ * (I_B_ * w_seg_);
     for (int i = 0; i < 3; ++i) y_rot[4 + i] = L_W[i];
     int flag = CVodeReInit(cv.mem, time_, cv.y);
     if (flag == CV_SUCCESS) flag = CVodeSetStopTime(cv.mem, t_end);
-    // The residual CVODE integrates is of fourth order in time: a hold usually takes one
-    // step. CVODE's error test shortens it where not. (CVODE's own first-step estimate
+    // The attitude's residual is of fourth order in time: a hold usually takes one step
+    // (the push's angular impulse, whose arm turns, is of first order: a pushed hold may take
+    // more). CVODE's error test shortens the step where needed. (CVODE's own first-step estimate
     // would also refuse a remainder a few rounding units long, CV_TOO_CLOSE.)
     if (flag == CV_SUCCESS) {
       flag = CVodeSetInitStep(cv.mem, t_end - time_ <= kMaxWholeFirstStep ? t_end - time_ : 0.0);

@@ -68,7 +68,7 @@ class SrbPlant final : public Plant {
   const Vec3& getCenterOfMassInTrunk() const { return p_BC_; }
   /// Body angular velocity [rad/s] (trunk axes).
   Vec3 getBodyAngularVelocity() const;
-  /// Integrator statistics since reset: internal steps and reinitialisations.
+  /// Statistics since reset: CVODE's internal steps and the trunk placement's passes.
   long getStepCount() const { return steps_; }
   long getPlacementPasses() const { return passes_; }
 
@@ -93,9 +93,10 @@ class SrbPlant final : public Plant {
   /// The contact forces' angular impulse about the CoM over the first s seconds of the
   /// current segment, in closed form [N m s].
   Vec3 calcContactAngularImpulse(double s) const;
-  /// The segment's attitude prediction from its initial state: the body rate's Taylor series
-  /// to second order (Euler's equation and its time derivative).
-  void setAttitudePrediction();
+  /// The segment's attitude prediction from its initial state y_ and its held forces (n_seg_,
+  /// f_seg_, f_ext_, r_BC_: set those first): the body rate's Taylor series to second order
+  /// (Euler's equation and its time derivative).
+  void updateAttitudePrediction();
   /// The predicted attitude at time t of the current segment, q_0 (1, phi/2) / |(1, phi/2)|
   /// with phi cubic in time, and its exact body rate w_pred [rad/s].
   Quat calcPredictedAttitude(double t, Vec3& w_pred) const;
@@ -137,8 +138,9 @@ class SrbPlant final : public Plant {
   Vec3 n_seg_ = Vec3::Zero(), f_seg_ = Vec3::Zero();
   /// The attitude prediction: the segment's initial q_WB, body rate and the cubic's
   /// coefficients (calcPredictedAttitude).
+  /// phi(s) = w_seg s + alpha_seg s^2 / 2 + phi3_seg s^3 / 6 [rad/s, rad/s^2, rad/s^3].
   Quat q_seg_ = Quat::Identity();
-  Vec3 w_seg_ = Vec3::Zero(), alpha_seg_ = Vec3::Zero(), jerk_seg_ = Vec3::Zero();
+  Vec3 w_seg_ = Vec3::Zero(), alpha_seg_ = Vec3::Zero(), phi3_seg_ = Vec3::Zero();
   Vec3 f_ext_ = Vec3::Zero();
   // Per foot: contact state, contact point (sphere centre) and its ground normal; the held
   // command of the tick.

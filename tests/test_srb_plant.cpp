@@ -74,10 +74,9 @@ PlantSettings tight() {
 //   k^2 = (I2 - I1)(2 E I3 - L^2) / ((I3 - I2)(L^2 - 2 E I1)).
 // The plant integrates its attitude relative to a closed-form prediction from each hold's
 // start, so the check covers that prediction, the attitude kinematics and frame handling.
-// Over 3 s (750 holds, about a period of the nutation) with relative tolerance 1e-11 the
-// global error stays ~1e-9 rad/s; 1e-7 rad/s (5e-8 relative to |w| ~ 2 rad/s) is far below
-// any modelling error (a wrong sign or axis gives O(1)) and still above the integrator's
-// error.
+// Over 3 s (750 holds, about a period of the nutation) at tolerances 1e-11 / 1e-13 the
+// global error stays far below 1e-7 rad/s (5e-8 relative to |w| ~ 2 rad/s), which in turn
+// is far below any modelling error (a wrong sign or axis gives O(1)).
 TEST_P(SrbPlantTest, TorqueFreeRotationFollowsTheAnalyticSolution) {
   SrbPlant plant(model_, std::make_shared<FlatTerrain>(), tight());
   plant.setGravity(false);
@@ -139,7 +138,7 @@ struct NewtonEulerErrors {
   long steps = 0;                              // CVODE's steps
 };
 
-NewtonEulerErrors compareWithNewtonEuler(const std::shared_ptr<const Model>& model,
+NewtonEulerErrors calcNewtonEulerErrors(const std::shared_ptr<const Model>& model,
                                          const PlantSettings& ps, int holds, double rate) {
   SrbPlant plant(model, std::make_shared<FlatTerrain>(), ps);
   plant.reset(standingState(*model));
@@ -218,11 +217,11 @@ NewtonEulerErrors compareWithNewtonEuler(const std::shared_ptr<const Model>& mod
   return err;
 }
 
-// At tolerance 1e-11, over 10 holds the state agrees to 1e-9 (m, m/s, rad, rad/s), where a
+// At tolerances 1e-11 / 1e-13, over 10 holds the state agrees to 1e-9 (m, m/s, rad, rad/s), where a
 // wrong moment arm, sign or frame gives errors of 1e-4 and more.
 TEST_P(SrbPlantTest, HeldContactForcesMoveTheBodyAsNewtonEulerSays) {
   SCOPED_TRACE("tolerance 1e-11, 10 holds");
-  const NewtonEulerErrors err = compareWithNewtonEuler(model_, tight(), 10, 1.0);
+  const NewtonEulerErrors err = calcNewtonEulerErrors(model_, tight(), 10, 1.0);
   EXPECT_GT(err.turned, 0.05) << "the forces turn the body [rad/s]";
   EXPECT_LE(err.c, 1e-9) << "CoM [m]";
   EXPECT_LE(err.v, 1e-9) << "CoM velocity [m/s]";
@@ -242,7 +241,7 @@ TEST_P(SrbPlantTest, AtTheDefaultTolerancesTheAttitudeStaysWithinMicroradians) {
   PlantSettings ps;
   ps.model = "srb";
   SCOPED_TRACE("default tolerances, 150 holds");
-  const NewtonEulerErrors err = compareWithNewtonEuler(model_, ps, 150, 0.17);
+  const NewtonEulerErrors err = calcNewtonEulerErrors(model_, ps, 150, 0.17);
   EXPECT_GT(err.turned, 0.5) << "the forces turn the body [rad/s]";
   EXPECT_LE(err.c, 1e-12) << "CoM [m]";
   EXPECT_LE(err.v, 1e-12) << "CoM velocity [m/s]";
@@ -482,8 +481,9 @@ TEST_P(SrbPlantTest, RolloutsAreDeterministic) {
 }
 
 // CVODE refusing (here: the tightest tolerances allowed need more internal steps than
-// plant.cvode_max_steps allows in a hold) ends the rollout as `diverged` with CVODE's return
-// flag named, and no sample holds a NaN.
+// plant.cvode_max_steps allows in a segment, since the attitude's prediction leaves a
+// residual that 1e-12 resolves only in several steps once the robot walks) ends the rollout
+// as `diverged` with CVODE's return flag named, and no sample holds a NaN.
 TEST_P(SrbPlantTest, CvodeFailureIsDivergedWithTheFlagNamed) {
   PlantSettings ps;
   ps.model = "srb";
