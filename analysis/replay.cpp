@@ -266,11 +266,9 @@ std::string formatReplayHtml(const ReplayRun& run, const Model& model, const Ter
     y_max = std::max(y_max, x.p_WB.y());
     // The leg as a chain of points: HAA, HFE and KFE joint origins, then the foot centre.
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      std::array<Vec3, 3> o_B, a_B;
-      Vec3 p_BF;
-      model.legKinematics(leg).calcJointFrames(x.q.segment<3>(3 * leg), o_B, a_B, p_BF);
-      for (const Vec3& p_B : o_B) legs.add(x.p_WB + R_WB * p_B);
-      legs.add(x.p_WB + R_WB * p_BF);
+      const LegFrames f = model.legKinematics(leg).calcLegFrames(x.q.segment<3>(3 * leg));
+      for (const Vec3& p_B : f.o_B) legs.add(x.p_WB + R_WB * p_B);
+      legs.add(x.p_WB + R_WB * f.p_BF);
       for (int i = 0; i < 3; ++i) grf.add(ro.getNumber(r, c_leg[leg].grf[i]));
       contact.add(ro.getNumber(r, c_leg[leg].contact));
       stance.add(ro.getNumber(r, c_leg[leg].stance));

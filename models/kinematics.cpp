@@ -47,14 +47,6 @@ LegFrames LegKinematics::calcLegFrames(const Vec3& q) const {
   return f;
 }
 
-void LegKinematics::calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B,
-                                    std::array<Vec3, 3>& a_B, Vec3& p_BF) const {
-  const LegFrames f = calcLegFrames(q);
-  o_B = f.o_B;
-  a_B = f.a_B;
-  p_BF = f.p_BF;
-}
-
 void LegKinematics::calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const {
   calcMassMoment(calcLegFrames(q), moment, jacobian);
 }
@@ -79,12 +71,6 @@ Mat3 LegKinematics::calcFootJacobian(const LegFrames& f) const {
   Mat3 J;
   for (int k = 0; k < 3; ++k) J.col(k) = f.a_B[k].cross(f.p_BF - f.o_B[k]);
   return J;
-}
-
-void LegKinematics::calcFootPositionAndJacobian(const Vec3& q, Vec3& p_BF, Mat3& J) const {
-  const LegFrames f = calcLegFrames(q);
-  p_BF = f.p_BF;
-  J = calcFootJacobian(f);
 }
 
 Vec3 LegKinematics::calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const {
@@ -119,13 +105,11 @@ class FootResidual final : public ceres::SizedCostFunction<3, 3> {
                 double** jacobians) const override {
     const Vec3 q(parameters[0][0], parameters[0][1], parameters[0][2]);
     Eigen::Map<Vec3> r(residuals);
-    Vec3 p;
-    Mat3 J;
-    kin_.calcFootPositionAndJacobian(q, p, J);
-    r = p - target_;
+    const LegFrames f = kin_.calcLegFrames(q);
+    r = f.p_BF - target_;
     if (jacobians && jacobians[0]) {
       Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J_out(jacobians[0]);
-      J_out = J;
+      J_out = kin_.calcFootJacobian(f);
     }
     return true;
   }

@@ -28,21 +28,17 @@ class LegKinematics {
   Vec3 calcFootPosition(const Vec3& q) const;
   /// J = d p_BF / dq (3x3).
   Mat3 calcFootJacobian(const Vec3& q) const;
-  /// p_BF and J together (one pass over the chain).
-  void calcFootPositionAndJacobian(const Vec3& q, Vec3& p_BF, Mat3& J) const;
   /// Jdot(q, qd) * qd: the velocity-product part of the foot acceleration [m/s^2].
   Vec3 calcFootBiasAcceleration(const Vec3& q, const Vec3& qd) const;
   /// The leg's first mass moment in B, sum_k m_k p_Bk(q) over its three links (p_Bk: link
   /// k's CoM) [kg m], and its Jacobian d/dq [kg m/rad].
   void calcMassMoment(const Vec3& q, Vec3& moment, Mat3& jacobian) const;
-  /// The chain at q, and the queries above from it.
+  /// The chain at q (joint origins and axes in B, link rotations, foot centre), and the
+  /// queries above from it.
   LegFrames calcLegFrames(const Vec3& q) const;
   Mat3 calcFootJacobian(const LegFrames& f) const;
   Vec3 calcFootBiasAcceleration(const LegFrames& f, const Vec3& qd) const;
   void calcMassMoment(const LegFrames& f, Vec3& moment, Mat3& jacobian) const;
-  /// Joint axis origins and directions in B at q (for collision checks and tests).
-  void calcJointFrames(const Vec3& q, std::array<Vec3, 3>& o_B, std::array<Vec3, 3>& a_B,
-                       Vec3& p_BF) const;
 
   const Vec3& lower() const { return lower_; }
   const Vec3& upper() const { return upper_; }

@@ -90,9 +90,9 @@ Model::Model(RobotDescription desc) : desc_(std::move(desc)) {
   if (!desc_.nominal_from_sidecar) {
     // No pose given: stand with each foot under its HFE joint at 75% of the leg's reach.
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      std::array<Vec3, 3> o, a;
-      Vec3 p;
-      legs_[leg].calcJointFrames(Vec3::Zero(), o, a, p);
+      const LegFrames f = legs_[leg].calcLegFrames(Vec3::Zero());
+      const auto& o = f.o_B;
+      const Vec3& p = f.p_BF;
       const double reach = (o[2] - o[1]).norm() + (p - o[2]).norm();
       const Vec3 target(o[1].x(), o[1].y(), o[1].z() - 0.75 * reach);
       const Vec3 mid = 0.5 * (legs_[leg].lower() + legs_[leg].upper());

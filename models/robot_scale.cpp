@@ -6,10 +6,8 @@ RobotScale calcRobotScale(const Model& model) {
   RobotScale s;
   s.mass = model.getTotalMass();
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    std::array<Vec3, 3> o, a;
-    Vec3 p_BF;
-    model.legKinematics(leg).calcJointFrames(Vec3::Zero(), o, a, p_BF);
-    s.leg_length += 0.25 * ((o[2] - o[1]).norm() + (p_BF - o[2]).norm());
+    const LegFrames f = model.legKinematics(leg).calcLegFrames(Vec3::Zero());
+    s.leg_length += 0.25 * ((f.o_B[2] - f.o_B[1]).norm() + (f.p_BF - f.o_B[2]).norm());
   }
   return s;
 }

@@ -159,10 +159,7 @@ TEST(Footholds, KinematicLimitsAgreeWithNumericIkOnEveryCell) {
                 ++reach_count;
                 Vec3 knee;
                 ASSERT_TRUE(ev.calcReach(p_B, &knee));
-                std::array<Vec3, 3> o, a;
-                Vec3 f;
-                kin.calcJointFrames(r.q, o, a, f);
-                EXPECT_NEAR((knee - o[2]).norm(), 0.0, 1e-6);
+                EXPECT_NEAR((knee - kin.calcLegFrames(r.q).o_B[2]).norm(), 0.0, 1e-6);
               }
               ++checked;
             }

@@ -211,9 +211,10 @@ FootholdEvaluator::FootholdEvaluator(const Model& model, int leg,
   }
 
   // Closed-form IK: HFE and KFE axes parallel (or antiparallel).
-  std::array<Vec3, 3> o, a;
-  Vec3 p;
-  kin_.calcJointFrames(Vec3::Zero(), o, a, p);
+  const LegFrames f = kin_.calcLegFrames(Vec3::Zero());
+  const auto& o = f.o_B;
+  const auto& a = f.a_B;
+  const Vec3& p = f.p_BF;
   knee_reach_ = (o[1] - o[0]).norm() + (o[2] - o[1]).norm();
   shin_length_ = (p - o[2]).norm();
   o0_ = o[0];
@@ -296,12 +297,7 @@ FootholdEvaluator::FootholdEvaluator(const Model& model, int leg,
 bool FootholdEvaluator::calcReach(const Vec3& p_BF, Vec3* p_B_knee) const {
   if (!closed_form_) {
     const IkResult r = solveLegIk(kin_, p_BF, q_nominal_, q_nominal_);
-    if (r.success && p_B_knee) {
-      std::array<Vec3, 3> o, a;
-      Vec3 p;
-      kin_.calcJointFrames(r.q, o, a, p);
-      *p_B_knee = o[2];
-    }
+    if (r.success && p_B_knee) *p_B_knee = r.frames.o_B[2];
     return r.success;
   }
   auto inRange = [&](int k, double c, double s) {
